@@ -1,0 +1,341 @@
+"""Simply supported prismatic girder bridge by modal superposition (Hwang & Nowak 1989, Eqs 18-22).
+
+The deck is an Euler-Bernoulli beam of span ``L``, flexural rigidity ``EI`` and mass per length
+``m`` (Eq 18, ``EI y'''' + m y'' = p``). Its modes are ``phi_n(x) = sin(n pi x / L)`` (Eq 20) with
+circular frequencies ``w_n = n^2 pi^2 sqrt(EI / (m L^4))`` and modal masses ``M_n = m L / 2``;
+each modal coordinate obeys ``z_n'' + 2 xi_n w_n z_n' + w_n^2 z_n = F_n / M_n`` (Eq 21) with
+``F_n = sum_k P_k phi_n(x_k)`` for point loads ``P_k`` at ``x_k`` on the span. Deflection is
+positive downward.
+
+Default number of modes: the midspan deflection is carried by the odd modes, whose static
+contributions fall as ``1/n^4``. Keeping ``n_modes = 5`` (modes 1, 3, 5 at midspan) leaves a
+static error of 0.07 % for a midspan point load (``sum_{odd n > 5} n^-4 / (pi^4/96)``), and the
+moving-load response changes by less than 0.01 % from 5 to 20 modes on the paper's bridge
+(``tests/test_bridge.py`` measures both). Even modes are kept too since they matter for the
+deflection under off-centre axles, which feeds back into the tire forces.
+
+The paper's example (100-ft steel girder bridge) gives ``f1 = 3.935 Hz`` from Cantieni's formula
+(Eq 22) and ``EI = 4.867e12 lb in^2``; the mass per length is not stated, so it is taken as the
+value that makes ``EI`` and ``f1`` consistent (model.md §1.7, [C]): ``m = EI (pi / (w1 L^2))^2``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+import scipy.linalg
+
+from . import _validate as V
+from .units import FT, LB_IN2
+
+__all__ = ["Bridge", "cantieni_frequency", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
+           "PAPER_SPAN", "PAPER_FREQUENCY", "PAPER_FLEXURAL_RIGIDITY"]
+
+#: Default number of modes kept (see the module docstring for why five suffice).
+DEFAULT_N_MODES = 5
+#: Modal damping ratio of every mode [-] [P: "2 percent of the critical damping for each mode"].
+DEFAULT_DAMPING_RATIO = 0.02
+#: The paper's example span, 100 ft [m] [P].
+PAPER_SPAN = 100.0 * FT
+#: The paper's first flexural frequency [Hz] [P] (Cantieni's Eq 22 at 30.48 m gives 3.9352).
+PAPER_FREQUENCY = 3.935
+#: The paper's flexural rigidity, 4.867e12 lb in^2 [N m^2] [P].
+PAPER_FLEXURAL_RIGIDITY = 4.867e12 * LB_IN2
+
+
+def cantieni_frequency(span):
+    """First flexural frequency of a highway bridge from its span (Cantieni 1983; paper Eq 22).
+
+    Parameters
+    ----------
+    span : float or array_like
+        Span length [m], > 0.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``f = 95.4 L^-0.933`` [Hz].
+    """
+    L = V.finite_array("span", span)
+    if np.any(L <= 0):
+        raise ValueError("span must be > 0 m")
+    out = 95.4 * L ** -0.933
+    return float(out) if out.ndim == 0 else out
+
+
+@dataclass(frozen=True)
+class Bridge:
+    """A simply supported prismatic beam analysed by modal superposition.
+
+    Parameters
+    ----------
+    span : float
+        Span length ``L`` [m], > 0.
+    flexural_rigidity : float
+        ``EI`` of the whole cross-section [N m^2], > 0.
+    mass_per_length : float
+        Mass per unit length ``m`` [kg/m], > 0.
+    damping_ratio : float or sequence of float
+        Modal damping ratio [-] in [0, 1): one number for every mode or one per mode.
+        Default 0.02 [P].
+    n_modes : int
+        Number of modes kept, >= 1. Default :data:`DEFAULT_N_MODES`.
+
+    Examples
+    --------
+    >>> b = Bridge.paper_example()
+    >>> round(b.natural_frequencies[0], 3)
+    3.935
+    """
+
+    span: float
+    flexural_rigidity: float
+    mass_per_length: float
+    damping_ratio: float | tuple = DEFAULT_DAMPING_RATIO
+    n_modes: int = DEFAULT_N_MODES
+    _xi: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "span", V.positive("span", self.span, "m"))
+        object.__setattr__(self, "flexural_rigidity",
+                           V.positive("flexural_rigidity", self.flexural_rigidity, "N m^2"))
+        object.__setattr__(self, "mass_per_length",
+                           V.positive("mass_per_length", self.mass_per_length, "kg/m"))
+        if isinstance(self.n_modes, bool) or not isinstance(self.n_modes, (int, np.integer)) \
+                or self.n_modes < 1:
+            raise ValueError(f"n_modes must be an integer >= 1, got {self.n_modes!r}")
+        object.__setattr__(self, "n_modes", int(self.n_modes))
+        xi = V.finite_array("damping_ratio", self.damping_ratio, ndim=(0, 1))
+        if xi.ndim == 1 and xi.size != self.n_modes:
+            raise ValueError(f"damping_ratio must be one number or n_modes={self.n_modes} "
+                             f"numbers, got {xi.size}")
+        if np.any(xi < 0) or np.any(xi >= 1):
+            raise ValueError("damping_ratio must be in [0, 1) (underdamped modes)")
+        if xi.ndim == 1:
+            object.__setattr__(self, "damping_ratio", tuple(float(v) for v in xi))
+        else:
+            object.__setattr__(self, "damping_ratio", float(xi))
+        xi = np.broadcast_to(xi, (self.n_modes,)).astype(float)
+        xi.flags.writeable = False
+        object.__setattr__(self, "_xi", xi)
+
+    # ---------------------------------------------------------------- constructors
+    @classmethod
+    def from_frequency(cls, span, frequency, mass_per_length, **kwargs) -> "Bridge":
+        """Bridge whose first flexural frequency is ``frequency``; ``EI`` follows from it.
+
+        Parameters
+        ----------
+        span : float
+            Span length [m].
+        frequency : float
+            First flexural frequency [Hz], > 0.
+        mass_per_length : float
+            Mass per unit length [kg/m].
+        **kwargs
+            ``damping_ratio``, ``n_modes`` as for :class:`Bridge`.
+        """
+        L = V.positive("span", span, "m")
+        f1 = V.positive("frequency", frequency, "Hz")
+        m = V.positive("mass_per_length", mass_per_length, "kg/m")
+        ei = m * (2.0 * np.pi * f1 * L**2 / np.pi**2) ** 2
+        return cls(L, ei, m, **kwargs)
+
+    @classmethod
+    def from_span(cls, span, mass_per_length, **kwargs) -> "Bridge":
+        """Bridge whose first frequency is Cantieni's ``f = 95.4 L^-0.933`` (Eq 22).
+
+        Parameters
+        ----------
+        span : float
+            Span length [m].
+        mass_per_length : float
+            Mass per unit length [kg/m].
+        **kwargs
+            ``damping_ratio``, ``n_modes`` as for :class:`Bridge`.
+        """
+        L = V.positive("span", span, "m")
+        return cls.from_frequency(L, cantieni_frequency(L), mass_per_length, **kwargs)
+
+    @classmethod
+    def paper_example(cls, **kwargs) -> "Bridge":
+        """The paper's 100-ft simply supported steel girder bridge.
+
+        ``f1 = 3.935 Hz`` [P], ``EI = 4.867e12 lb in^2`` [P]; the mass per length
+        (2579 kg/m, 1.733 kip/ft) is the one implied by those two numbers [C].
+
+        Parameters
+        ----------
+        **kwargs
+            ``damping_ratio``, ``n_modes`` as for :class:`Bridge`.
+        """
+        L, ei = PAPER_SPAN, PAPER_FLEXURAL_RIGIDITY
+        m = ei * (np.pi**2 / (2.0 * np.pi * PAPER_FREQUENCY * L**2)) ** 2
+        return cls(L, ei, m, **kwargs)
+
+    # ---------------------------------------------------------------- modal data
+    @property
+    def modes(self) -> np.ndarray:
+        """Mode numbers ``1 .. n_modes``."""
+        return np.arange(1, self.n_modes + 1)
+
+    @property
+    def angular_frequencies(self) -> np.ndarray:
+        """Circular natural frequencies ``w_n`` [rad/s]."""
+        c = np.sqrt(self.flexural_rigidity / (self.mass_per_length * self.span**4))
+        return (self.modes * np.pi) ** 2 * c
+
+    @property
+    def natural_frequencies(self) -> np.ndarray:
+        """Natural frequencies ``f_n = n^2 f_1`` [Hz]."""
+        return self.angular_frequencies / (2.0 * np.pi)
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """Damping ratio of each mode [-]."""
+        return self._xi
+
+    @property
+    def modal_mass(self) -> float:
+        """Modal mass ``M_n = m L / 2`` of every mode [kg]."""
+        return 0.5 * self.mass_per_length * self.span
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the span [kg]."""
+        return self.mass_per_length * self.span
+
+    def mode_shapes(self, x) -> np.ndarray:
+        """Mode shapes ``sin(n pi x / L)`` at positions ``x`` (zero off the span).
+
+        Parameters
+        ----------
+        x : array_like
+            Positions from the left support [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(n_modes,) + x.shape``.
+        """
+        x = V.finite_array("x", x)
+        on = (x >= 0.0) & (x <= self.span)
+        phi = np.sin(np.multiply.outer(self.modes, np.pi * x / self.span))
+        return np.where(on, phi, 0.0)
+
+    def modal_propagators(self, dt: float) -> np.ndarray:
+        """Exact one-step transition matrices of the free modal oscillators.
+
+        Parameters
+        ----------
+        dt : float
+            Time step [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(n_modes, 2, 2)``: ``[z, z'](t + dt) = E @ [z, z'](t)`` without load.
+        """
+        dt = V.positive("dt", dt, "s")
+        w, xi = self.angular_frequencies, self.damping_ratios
+        A = np.zeros((self.n_modes, 2, 2))
+        A[:, 0, 1] = 1.0
+        A[:, 1, 0] = -(w**2)
+        A[:, 1, 1] = -2.0 * xi * w
+        return scipy.linalg.expm(A * dt)
+
+    # ---------------------------------------------------------------- statics
+    def static_deflection(self, x, positions, loads) -> np.ndarray:
+        """Exact static deflection at ``x`` under point loads (beam influence line).
+
+        Loads off the span (position < 0 or > L) carry no load onto the bridge.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Where the deflection is wanted [m], in [0, L].
+        positions : array_like
+            Load positions from the left support [m]; any shape, the last axis indexes loads.
+        loads : array_like
+            Downward point loads [N], broadcastable against ``positions``.
+
+        Returns
+        -------
+        numpy.ndarray
+            Downward deflection [m], shape ``broadcast(positions, loads).shape[:-1] + x.shape``.
+        """
+        x = V.finite_array("x", x)
+        if np.any((x < 0) | (x > self.span)):
+            raise ValueError(f"x must be within the span [0, {self.span}] m")
+        a = V.finite_array("positions", positions)
+        P = V.finite_array("loads", loads)
+        a, P = np.broadcast_arrays(np.atleast_1d(a), np.atleast_1d(P))
+        L, ei = self.span, self.flexural_rigidity
+        # Influence coefficient of a unit load at a for the deflection at x (Maxwell symmetric):
+        # x <= a: b x (L^2 - b^2 - x^2) / (6 L EI) with b = L - a; else swap the roles.
+        aa = a[..., None, :] if x.ndim else a
+        xx = x[..., None] if x.ndim else x
+        lo = np.minimum(aa, xx)
+        hi = np.maximum(aa, xx)
+        b = L - hi
+        g = b * lo * (L**2 - b**2 - lo**2) / (6.0 * L * ei)
+        g = np.where((aa >= 0) & (aa <= L), g, 0.0)
+        PP = P[..., None, :] if x.ndim else P
+        return np.sum(g * PP, axis=-1)
+
+    def midspan_influence(self, positions) -> np.ndarray:
+        """Static midspan deflection per unit load at ``positions`` [m/N] (zero off span).
+
+        Parameters
+        ----------
+        positions : array_like
+            Load positions from the left support [m].
+        """
+        a = V.finite_array("positions", positions)
+        L = self.span
+        s = np.minimum(a, L - a)  # symmetric about midspan
+        g = s * (3.0 * L**2 - 4.0 * s**2) / (48.0 * self.flexural_rigidity)
+        return np.where((a >= 0) & (a <= L), g, 0.0)
+
+    def static_midspan_deflection(self, positions, loads) -> np.ndarray:
+        """Exact static midspan deflection under point loads [m] (``P L^3 / 48 EI`` at midspan).
+
+        Parameters
+        ----------
+        positions : array_like
+            Load positions [m]; the last axis indexes the loads.
+        loads : array_like
+            Downward point loads [N], broadcastable against ``positions``.
+        """
+        P = V.finite_array("loads", loads)
+        return np.sum(self.midspan_influence(positions) * P, axis=-1)
+
+    def modal_static_midspan_deflection(self, positions, loads) -> np.ndarray:
+        """Static midspan deflection from the truncated modal series (for convergence checks).
+
+        Parameters
+        ----------
+        positions : array_like
+            Load positions [m]; the last axis indexes the loads.
+        loads : array_like
+            Downward point loads [N].
+        """
+        phi = self.mode_shapes(positions)                  # (n_modes, ..., n_loads)
+        P = V.finite_array("loads", loads)
+        z = np.sum(phi * P, axis=-1) / (self.modal_mass * self.angular_frequencies**2).reshape(
+            (-1,) + (1,) * (phi.ndim - 2))
+        phi_mid = np.sin(self.modes * np.pi / 2.0)
+        return np.tensordot(phi_mid, z, axes=(0, 0))
+
+    # ---------------------------------------------------------------- reporting
+    def to_frame(self) -> pd.DataFrame:
+        """One row per mode: mode, frequency [Hz], angular frequency [rad/s], damping ratio."""
+        return pd.DataFrame({
+            "mode": self.modes,
+            "frequency_hz": self.natural_frequencies,
+            "angular_frequency_rad_s": self.angular_frequencies,
+            "damping_ratio": self.damping_ratios,
+            "modal_mass_kg": np.full(self.n_modes, self.modal_mass),
+        })

@@ -1,0 +1,260 @@
+"""The paper's four trucks (S2, S3, T4, T5) built from Tables 2-3 and the unsprung weights.
+
+Hwang & Nowak give each truck's gross-weight statistics (Table 2), the share of the gross weight
+on each axle group and the axle distances (Table 3), the unsprung weight per axle (p. 87), leaf
+springs (Fancher) and 10,000 lb/in per tire. Everything else is an assumption; each one is a
+field of :class:`TruckAssumptions` with its default and its tag ([P] paper, [A] assumption,
+[R] recalled; model.md §2 and §8). ``paper_truck(name, W, friction_ratio=0.05)`` overrides one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+
+from . import _validate as V
+from .data import load_table
+from .suspension import LeafSpring, LinearSuspension
+from .units import FT, G, INCH, LB, LB_PER_IN
+from .vehicles import RigidTruck, TractorTrailer, body_pitch_inertia
+
+__all__ = ["TruckAssumptions", "paper_truck", "PAPER_TRUCKS", "truck_layout"]
+
+#: Names of the paper's trucks (Figure 2).
+PAPER_TRUCKS = ("S2", "S3", "T4", "T5")
+
+
+@dataclass(frozen=True)
+class TruckAssumptions:
+    """Every choice the paper leaves open when building its trucks, with its default.
+
+    Parameters
+    ----------
+    suspension : {"leaf", "linear"}
+        Fancher leaf springs [P] or linear springs with viscous dampers. Default "leaf".
+    spring_rate_front : float
+        Suspension rate per front axle [N/m]. Default 4,000 lb/in [A] (body bounce 2-3 Hz).
+    spring_rate_drive : float
+        Suspension rate per drive (mid) axle, also the single-unit rear axle [N/m].
+        Default 6,000 lb/in [A].
+    spring_rate_trailer : float
+        Suspension rate per semitrailer axle [N/m]. Default 6,000 lb/in [A].
+    friction_ratio : float
+        Leaf-spring friction half-band ``F_c`` over the static sprung load on that spring [-].
+        Default 0.10 [A] (model.md §2.2: 5-15 %).
+    decay_length : float
+        Leaf-spring ``beta`` [m]. Default 0.1 in [A] (model.md §2.2: 0.05-0.5 in).
+    initial_friction : float
+        Leaf-spring start state ``h0 / F_c`` in [-1, 1]. Default 0, the mid-line [A].
+    damping_ratio : float
+        With ``suspension="linear"``: damper as a fraction of critical for the sprung load on
+        that spring, ``c = 2 zeta sqrt(k m)`` [-]. Default 0.10 [A].
+    tire_rate : float
+        Stiffness per tire [N/m]. Default 10,000 lb/in [P].
+    tires_front_axle : int
+        Tires on a front (steer) axle. Default 2 [A].
+    tires_other_axle : int
+        Tires on any other axle (duals). Default 4 [A].
+    unsprung_front, unsprung_mid, unsprung_rear : float
+        Weight of one front, mid (drive) and rear (trailer) axle [N]. Defaults 1,200, 2,500 and
+        1,500 lb [P].
+    single_unit_rear : {"mid", "rear"}
+        Which unsprung weight a single-unit truck's rear (drive) axle has. Default "mid" [A].
+    t4_axles : tuple of 3 int
+        Axles in the T4's front, drive and trailer groups. Default (1, 1, 2), a 2-S2 [A]
+        (S2 (1, 1), S3 (1, 2) and T5 (1, 2, 2) follow from their axle counts).
+    overhang_ratio : float
+        Eq 3's ``r = c / (a + b)``: body overhang beyond each support over the support spacing
+        [-]. Default 0.25 [A].
+    tractor_cg_fraction : float
+        Tractor body mass centre behind the front axle over ``s1`` [-]. Default 0.40 [A].
+    fifth_wheel_fraction : float
+        Fifth wheel behind the front axle over ``s1`` [-]. Default 1.0, over the drive group [A].
+    """
+
+    suspension: str = "leaf"
+    spring_rate_front: float = 4000.0 * LB_PER_IN
+    spring_rate_drive: float = 6000.0 * LB_PER_IN
+    spring_rate_trailer: float = 6000.0 * LB_PER_IN
+    friction_ratio: float = 0.10
+    decay_length: float = 0.1 * INCH
+    initial_friction: float = 0.0
+    damping_ratio: float = 0.10
+    tire_rate: float = 10_000.0 * LB_PER_IN
+    tires_front_axle: int = 2
+    tires_other_axle: int = 4
+    unsprung_front: float = 1200.0 * LB
+    unsprung_mid: float = 2500.0 * LB
+    unsprung_rear: float = 1500.0 * LB
+    single_unit_rear: str = "mid"
+    t4_axles: tuple = (1, 1, 2)
+    overhang_ratio: float = 0.25
+    tractor_cg_fraction: float = 0.40
+    fifth_wheel_fraction: float = 1.0
+
+    def __post_init__(self):
+        if self.suspension not in ("leaf", "linear"):
+            raise ValueError(f"suspension must be 'leaf' or 'linear', got {self.suspension!r}")
+        if self.single_unit_rear not in ("mid", "rear"):
+            raise ValueError("single_unit_rear must be 'mid' or 'rear', "
+                             f"got {self.single_unit_rear!r}")
+        for name in ("spring_rate_front", "spring_rate_drive", "spring_rate_trailer",
+                     "decay_length", "tire_rate", "unsprung_front", "unsprung_mid",
+                     "unsprung_rear"):
+            V.positive(name, getattr(self, name))
+        V.nonnegative("friction_ratio", self.friction_ratio)
+        V.nonnegative("damping_ratio", self.damping_ratio)
+        V.nonnegative("overhang_ratio", self.overhang_ratio)
+        V.in_range("initial_friction", self.initial_friction, -1.0, 1.0)
+        V.in_range("tractor_cg_fraction", self.tractor_cg_fraction, 0.0, 1.0, lo_open=True,
+                   hi_open=True)
+        V.in_range("fifth_wheel_fraction", self.fifth_wheel_fraction, 0.0, 1.5, lo_open=True)
+        for name in ("tires_front_axle", "tires_other_axle"):
+            if int(getattr(self, name)) != getattr(self, name) or getattr(self, name) < 1:
+                raise ValueError(f"{name} must be a whole number >= 1")
+        t4 = tuple(int(v) for v in self.t4_axles)
+        if len(t4) != 3 or min(t4) < 1 or sum(t4) != 4:
+            raise ValueError(f"t4_axles must be 3 whole numbers >= 1 adding up to 4, got "
+                             f"{self.t4_axles!r}")
+        object.__setattr__(self, "t4_axles", t4)
+
+    def table(self):
+        """The assumptions as a DataFrame: name, value (SI), default."""
+        import pandas as pd
+        default = TruckAssumptions()
+        return pd.DataFrame([{"name": f.name, "value": getattr(self, f.name),
+                              "default": getattr(default, f.name)} for f in fields(self)])
+
+
+def truck_layout(name: str, assumptions: TruckAssumptions | None = None) -> dict:
+    """Axle groups of a paper truck: load fractions, axles per group, unsprung weights, spacings.
+
+    Parameters
+    ----------
+    name : {"S2", "S3", "T4", "T5"}
+        Truck type.
+    assumptions : TruckAssumptions, optional
+        Defaults to ``TruckAssumptions()``.
+
+    Returns
+    -------
+    dict
+        ``fractions`` (-), ``axles`` (count), ``unsprung`` [N], ``distances`` [m],
+        ``positions`` ('front', 'drive', 'trailer').
+    """
+    if name not in PAPER_TRUCKS:
+        raise ValueError(f"truck name must be one of {PAPER_TRUCKS}, got {name!r}")
+    A = assumptions or TruckAssumptions()
+    row = load_table("axles").loc[name]
+    if name.startswith("S"):
+        fractions = np.array([row.front_percent, row.rear_percent]) / 100.0
+        axles = (1, 1) if name == "S2" else (1, 2)
+        rear = A.unsprung_mid if A.single_unit_rear == "mid" else A.unsprung_rear
+        unsprung_axle = (A.unsprung_front, rear)
+        positions = ("front", "drive")
+        distances = (row.distance1_ft * FT,)
+    else:
+        fractions = np.array([row.front_percent, row.middle_percent, row.rear_percent]) / 100.0
+        axles = A.t4_axles if name == "T4" else (1, 2, 2)
+        unsprung_axle = (A.unsprung_front, A.unsprung_mid, A.unsprung_rear)
+        positions = ("front", "drive", "trailer")
+        distances = (row.distance1_ft * FT, row.distance2_ft * FT)
+    return dict(fractions=fractions, axles=axles,
+                unsprung=np.array(unsprung_axle) * np.array(axles), distances=distances,
+                positions=positions)
+
+
+def _suspensions(A: TruckAssumptions, positions, axles, sprung_loads):
+    rates = {"front": A.spring_rate_front, "drive": A.spring_rate_drive,
+             "trailer": A.spring_rate_trailer}
+    out = []
+    for pos, n, s in zip(positions, axles, sprung_loads):
+        k = rates[pos] * n
+        if A.suspension == "leaf":
+            out.append(LeafSpring(k, A.friction_ratio * s, A.decay_length, A.initial_friction))
+        else:
+            out.append(LinearSuspension(k, 2.0 * A.damping_ratio * np.sqrt(k * s / G)))
+    return tuple(out)
+
+
+def _tires(A: TruckAssumptions, positions, axles):
+    return tuple(A.tire_rate * n * (A.tires_front_axle if p == "front" else A.tires_other_axle)
+                 for p, n in zip(positions, axles))
+
+
+def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = None,
+                **overrides):
+    """Build one of the paper's trucks at a given gross weight.
+
+    Parameters
+    ----------
+    name : {"S2", "S3", "T4", "T5"}
+        Truck type (Figure 2): single units become a :class:`~dlfkit.vehicles.RigidTruck`,
+        tractor-semitrailers a :class:`~dlfkit.vehicles.TractorTrailer`.
+    gross_weight : float
+        Gross vehicle weight [N] (Table 2's mean T5 is 44.41 kips = 197.5 kN).
+    assumptions : TruckAssumptions, optional
+        The open choices; ``TruckAssumptions()`` by default.
+    **overrides
+        Fields of :class:`TruckAssumptions` to replace, e.g. ``friction_ratio=0.05``.
+
+    Returns
+    -------
+    RigidTruck or TractorTrailer
+
+    Notes
+    -----
+    Axle-group loads are Table 3's fractions of the gross weight [P]; the sprung load on each
+    spring is that minus the group's unsprung weight [D]. A single unit's body mass centre
+    follows from its two sprung loads. A tractor-semitrailer has three sprung loads but four
+    unknowns; with the tractor mass centre ``a1`` and fifth wheel ``a3`` assumed, the tractor
+    weight is ``(S_F - (1 - a3)(S_F + S_M)) / (a3 - a1)``, the kingpin load the rest of
+    ``S_F + S_M``, and the trailer carries kingpin load plus ``S_R`` (model.md §2.1).
+    Pitch inertias follow Eq 3 with an overhang ``overhang_ratio`` times the support spacing.
+    """
+    A = replace(assumptions or TruckAssumptions(), **overrides)
+    W = V.positive("gross_weight", gross_weight, "N")
+    lay = truck_layout(name, A)
+    sprung = lay["fractions"] * W - lay["unsprung"]
+    if np.any(sprung <= 0):
+        raise ValueError(
+            f"gross_weight={W:.0f} N is too small for {name}: the axle-group loads "
+            f"{np.round(lay['fractions'] * W)} N do not exceed the unsprung weights "
+            f"{np.round(lay['unsprung'])} N (need gross_weight > "
+            f"{np.max(lay['unsprung'] / lay['fractions']):.0f} N)")
+    axle_mass = tuple(lay["unsprung"] / G)
+    susp = _suspensions(A, lay["positions"], lay["axles"], sprung)
+    tires = _tires(A, lay["positions"], lay["axles"])
+    if name.startswith("S"):
+        s = lay["distances"][0]
+        body = sprung.sum() / G
+        a1 = sprung[1] / sprung.sum()
+        inertia = body_pitch_inertia(body, a1 * s, (1 - a1) * s, A.overhang_ratio * s)
+        return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
+                          axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires)
+    return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, lay["distances"])
+
+
+def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, distances):
+    s1, span2 = distances
+    a1, a3 = A.tractor_cg_fraction, A.fifth_wheel_fraction
+    sF, sM, sR = sprung
+    w1 = (sF - (1.0 - a3) * (sF + sM)) / (a3 - a1)   # tractor body weight
+    p0 = sF + sM - w1                                  # static kingpin load
+    if w1 <= 0 or p0 <= 0:
+        raise ValueError(f"gross_weight={W:.0f} N with tractor_cg_fraction={a1} and "
+                         f"fifth_wheel_fraction={a3} leaves a tractor weight {w1:.0f} N and "
+                         f"kingpin load {p0:.0f} N; both must be > 0")
+    w2 = p0 + sR
+    a5 = sR / w2
+    # Table 3's second distance is taken from the fifth wheel to the trailer group [A]; with
+    # the default fifth wheel over the drive group it is also the drive-to-trailer distance.
+    s2 = span2 + (1.0 - a3) * s1
+    i1 = body_pitch_inertia(w1 / G, a1 * s1, (1 - a1) * s1, A.overhang_ratio * s1)
+    i2 = body_pitch_inertia(w2 / G, a5 * s2, (1 - a5) * s2, A.overhang_ratio * s2)
+    return TractorTrailer(
+        tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1, trailer_inertia=i2,
+        tractor_wheelbase=s1, trailer_wheelbase=s2, tractor_cg_fraction=a1,
+        fifth_wheel_fraction=a3, trailer_cg_fraction=a5, axle_masses=axle_mass,
+        suspensions=susp, tire_stiffness=tires)

@@ -1,0 +1,214 @@
+"""simulate(): Frýba's moving force, physics sanity, convergence in dt and modes, batches, errors."""
+
+import numpy as np
+import pytest
+
+import dlfkit
+from dlfkit import Bridge, RoadProfile, simulate
+from dlfkit.vehicles import MovingForce, SprungMass, paper_truck
+
+
+# --------------------------------------------------------------------------- Frýba (model.md §6.1)
+def fryba_midspan(t, P, v, bridge):
+    """Closed-form damped response of a constant force crossing a simply supported beam.
+
+    Written from model.md §6.1, independently of the engine: forced phase while 0 <= v t <= L,
+    then free vibration of every mode from its state at t = L / v.
+    """
+    L, m = bridge.span, bridge.mass_per_length
+    F0 = 2 * P / (m * L)
+    y = np.zeros_like(t)
+    T = L / v
+    for j, w, xi in zip(bridge.modes, bridge.angular_frequencies, bridge.damping_ratios):
+        W = j * np.pi * v / L
+        D = (w**2 - W**2) ** 2 + (2 * xi * w * W) ** 2
+        wd = w * np.sqrt(1 - xi**2)
+        A = 2 * xi * w * W * F0 / D
+        B = F0 * W / (D * wd) * (2 * xi**2 * w**2 - (w**2 - W**2))
+
+        def z(tt):
+            return (F0 / D * ((w**2 - W**2) * np.sin(W * tt) - 2 * xi * w * W * np.cos(W * tt))
+                    + np.exp(-xi * w * tt) * (A * np.cos(wd * tt) + B * np.sin(wd * tt)))
+
+        def zdot(tt, h=1e-7):
+            return (z(tt + h) - z(tt - h)) / (2 * h)
+
+        z0, v0 = z(T), zdot(T)
+        tau = t - T
+        free = np.exp(-xi * w * tau) * (z0 * np.cos(wd * tau)
+                                        + (v0 + xi * w * z0) / wd * np.sin(wd * tau))
+        y += np.where(t <= T, z(t), free) * np.sin(j * np.pi / 2)
+    return y
+
+
+@pytest.mark.parametrize("alpha, daf_50_modes", [(0.1, 1.068), (0.5, 1.659), (1.0, 1.501)])
+def test_moving_force_matches_fryba(alpha, daf_50_modes, paper_bridge):
+    b, P = paper_bridge, 100e3
+    v = alpha * 2 * b.natural_frequencies[0] * b.span
+    res = simulate(MovingForce([P]), b, speed=v, approach_length=0.0,
+                   free_vibration=2.0 / b.natural_frequencies[0])
+    y_ref = fryba_midspan(res.t, P, v, b)
+    # Issue tolerance: max midspan deflection within 0.5 % (measured ~1e-5).
+    assert res.max_dynamic[0] == pytest.approx(y_ref.max(), rel=5e-3)
+    assert np.max(np.abs(res.midspan_deflection - y_ref)) < 5e-3 * y_ref.max()
+    # DAF against model.md's 50-mode table: 5 modes within 0.2 %.
+    assert res.dlf == pytest.approx(daf_50_modes, rel=2e-3)
+    assert res.max_static[0] == pytest.approx(P * b.span**3 / (48 * b.flexural_rigidity),
+                                              rel=1e-6)
+
+
+# --------------------------------------------------------------------------- physics sanity
+def test_creeping_speed_on_smooth_road_gives_dlf_one(paper_bridge):
+    res = simulate(paper_truck("T5", 200e3), paper_bridge, speed=0.5, approach_length=1.0,
+                   history=False)
+    # Quasi-static: only the 5-mode truncation (< 0.07 %) and alpha ~ 0.002 remain.
+    assert res.dlf == pytest.approx(1.0, abs=1.5e-3)
+    assert not res.lifted_off
+
+
+@pytest.mark.parametrize("name", ["S2", "T5"])
+@pytest.mark.parametrize("suspension", ["leaf", "linear"])
+def test_vehicle_on_rigid_smooth_road_stays_in_equilibrium(name, suspension, paper_bridge):
+    # On the smooth rigid approach (before the front axle reaches the bridge) nothing excites
+    # the vehicle: it must stay exactly in static equilibrium, leaf friction state included.
+    res = simulate(paper_truck(name, 150e3, suspension=suspension), paper_bridge, speed=20.0,
+                   approach_length=40.0)
+    before = res.front_axle_position < 0.0
+    assert before.sum() > 1000
+    assert np.max(np.abs(res.vehicle_displacement[before])) < 1e-15
+    np.testing.assert_allclose(res.contact_force[before],
+                               np.broadcast_to(res.static_loads_of(0), (before.sum(), 2 if
+                                               name == "S2" else 3)), rtol=1e-14)
+    if suspension == "leaf":
+        assert np.max(np.abs(res.leaf_friction_force[before])) < 1e-9
+
+
+def test_start_state_is_static_equilibrium_on_the_profile(paper_bridge, rough_profile):
+    # On a rigid deck over the rough profile a vehicle started in static equilibrium has,
+    # at t = 0, contact forces equal to its static loads.
+    res = simulate(paper_truck("T5", 200e3), paper_bridge, speed=20.0, profile=rough_profile)
+    np.testing.assert_allclose(res.contact_force[0], res.static_loads_of(0), rtol=1e-10)
+
+
+# --------------------------------------------------------------------------- convergence
+@pytest.mark.parametrize("name, weight, suspension", [
+    ("S2", 70e3, "leaf"), ("S2", 70e3, "linear"), ("T5", 200e3, "linear"),
+])
+def test_time_step_convergence(paper_bridge, rough_profile, name, weight, suspension):
+    truck = paper_truck(name, weight, suspension=suspension)
+    dlf = [simulate(truck, paper_bridge, 24.6, rough_profile, dt=dt, history=False)
+           for dt in (1e-3, 5e-4, 2.5e-4)]
+    assert not any(r.lifted_off for r in dlf)      # smooth dynamics: the 0.1 % criterion
+    d1, d2, d4 = (r.dlf for r in dlf)
+    # Issue tolerance: halving dt changes the DLF by less than 0.1 % (measured <= 6e-5).
+    assert abs(d1 / d2 - 1) < 1e-3
+    assert abs(d2 / d4 - 1) < 1e-3
+
+
+def test_time_step_convergence_with_lift_off(paper_bridge, severe_profile):
+    # With wheels leaving the deck the dynamics are non-smooth and near-chaotic with leaf
+    # springs (model.md §9); halving dt still moves the DLF by less than 0.5 % here
+    # (measured 1.3e-4 for the S2, 2.5e-3 for the T5 on this profile).
+    for name, weight in (("S2", 70e3), ("T5", 200e3)):
+        truck = paper_truck(name, weight)
+        r1 = simulate(truck, paper_bridge, 24.6, severe_profile, history=False)
+        r2 = simulate(truck, paper_bridge, 24.6, severe_profile, dt=5e-4, history=False)
+        assert r1.lifted_off and r2.lifted_off
+        assert abs(r1.dlf / r2.dlf - 1) < 5e-3
+
+
+def test_mode_count_convergence(rough_profile):
+    truck = paper_truck("S2", 70e3)
+    dlf = {n: simulate(truck, Bridge.paper_example(n_modes=n), 24.6, rough_profile, dt=2.5e-4,
+                       history=False).dlf for n in (1, 3, 5, 9)}
+    # The default 5 modes are within 0.1 % of 9; one mode is not enough.
+    assert abs(dlf[5] / dlf[9] - 1) < 1e-3
+    assert abs(dlf[3] / dlf[9] - 1) < 5e-3
+
+
+# --------------------------------------------------------------------------- batches
+def test_batch_equals_single_runs(paper_bridge):
+    trucks = [paper_truck("T5", w) for w in (120e3, 200e3, 300e3)]
+    prof = RoadProfile.from_psd(0.0098e-4, 1.92, start=-80, end=60, n_profiles=3, seed=3)
+    batch = simulate(trucks, paper_bridge, 24.6, prof)
+    for i in range(3):
+        one = simulate(trucks[i], paper_bridge, 24.6, prof[i])
+        assert batch.dlf[i] == one.dlf
+        np.testing.assert_array_equal(batch.midspan_deflection[i], one.midspan_deflection)
+    df = batch.to_frame()
+    assert len(df) == 3 and np.allclose(df["dlf"], batch.dlf)
+    # One vehicle against several profiles, history off.
+    lean = simulate(trucks[1], paper_bridge, 24.6, prof, history=False)
+    assert lean.dlf[1] == batch.dlf[1]
+    with pytest.raises(AttributeError, match="history"):
+        lean.midspan_deflection
+
+
+def test_lift_off_is_reported():
+    # A light single unit on a rough deck at speed lifts a wheel; contact never tensile.
+    b = Bridge.paper_example()
+    rough = RoadProfile.from_psd(0.06e-4, 1.92, start=-80, end=60, seed=11)  # Table 4's max a
+    res = simulate(paper_truck("S2", 50e3), b, 30.0, rough)
+    assert res.lifted_off
+    assert np.min(res.contact_force) == 0.0
+    assert np.isfinite(res.lift_off_time).any()
+    lin = simulate(paper_truck("S2", 50e3), b, 30.0, rough, lift_off=False)
+    assert np.min(lin.contact_force) < 0.0 and not lin.lifted_off
+
+
+def test_sprung_mass_biggs_case_and_history_frame():
+    # Biggs / Yang & Yau case on an undamped 25 m beam (model.md §6.2 [C]): max midspan
+    # 2.407 mm, static 2.206 mm, DAF 1.091; the moving-force equivalent 2.397 mm.
+    b = Bridge(span=25.0, flexural_rigidity=2.87e9 * 2.9, mass_per_length=2303.0, n_modes=5,
+               damping_ratio=0.0)
+    res = simulate(SprungMass(5750.0, 1.595e6, 0.0), b, speed=100 / 3.6, approach_length=0.0)
+    assert res.max_dynamic[0] == pytest.approx(2.407e-3, rel=2e-3)
+    assert res.max_static[0] == pytest.approx(2.206e-3, rel=1e-3)
+    assert res.dlf == pytest.approx(1.091, rel=2e-3)
+    mf = simulate(MovingForce([5750 * 9.80665]), b, speed=100 / 3.6, approach_length=0.0)
+    assert mf.max_dynamic[0] == pytest.approx(2.397e-3, rel=2e-3)
+    h = res.history_frame()
+    assert {"t_s", "midspan_deflection_m", "contact_force_0_n"} <= set(h.columns)
+    assert len(h) == res.t.size
+
+
+# --------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(speed=0.0), "speed"), (dict(speed=-3.0), "speed"), (dict(speed=np.nan), "speed"),
+    (dict(dt=0.0), "dt"), (dict(dt=0.05), "dt"), (dict(approach_length=-1.0), "approach_length"),
+    (dict(free_vibration=-1.0), "free_vibration"),
+])
+def test_bad_arguments_name_parameter(kwargs, name, paper_bridge):
+    args = dict(speed=20.0)
+    args.update(kwargs)
+    with pytest.raises((ValueError, TypeError), match=name):
+        simulate(paper_truck("S2", 70e3), paper_bridge, **args)
+
+
+def test_time_step_too_coarse_for_modes():
+    with pytest.raises(ValueError, match=r"dt=0.001 s is too coarse for n_modes=10"):
+        simulate(MovingForce([1e5]), Bridge.paper_example(n_modes=10), speed=20.0)
+    # ... and the remedy the message names works.
+    simulate(MovingForce([1e5]), Bridge.paper_example(n_modes=10), speed=20.0, dt=5e-4)
+
+
+def test_profile_must_cover_path(paper_bridge):
+    short = RoadProfile.flat(-10.0, 40.0)
+    with pytest.raises(ValueError, match="profile covers"):
+        simulate(paper_truck("T5", 2e5), paper_bridge, 20.0, short)
+    with pytest.raises(TypeError, match="profile"):
+        simulate(paper_truck("T5", 2e5), paper_bridge, 20.0, profile=np.zeros(10))
+
+
+def test_batch_of_mixed_kinds_or_counts_rejected(paper_bridge):
+    with pytest.raises(ValueError, match="one kind"):
+        simulate([paper_truck("S2", 7e4), paper_truck("T5", 2e5)], paper_bridge, 20.0)
+    prof = RoadProfile.flat(-80, 60).as_batch()
+    two = RoadProfile(np.arange(-80, 60.01, 0.05), np.zeros((2, 2801)))
+    with pytest.raises(ValueError, match="pairs vehicles with profiles"):
+        simulate([paper_truck("S2", w) for w in (7e4, 8e4, 9e4)], paper_bridge, 20.0, two)
+    with pytest.raises(TypeError, match="bridge"):
+        simulate(paper_truck("S2", 7e4), "bridge", 20.0)
+    with pytest.raises(TypeError, match="vehicle"):
+        simulate(object(), paper_bridge, 20.0)
+    assert prof.shape[0] == 1
