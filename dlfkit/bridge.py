@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-import scipy.linalg
 
 from . import _validate as V
 from .units import FT, LB_IN2
@@ -240,11 +239,16 @@ class Bridge:
         """
         dt = V.positive("dt", dt, "s")
         w, xi = self.angular_frequencies, self.damping_ratios
-        A = np.zeros((self.n_modes, 2, 2))
-        A[:, 0, 1] = 1.0
-        A[:, 1, 0] = -(w**2)
-        A[:, 1, 1] = -2.0 * xi * w
-        return scipy.linalg.expm(A * dt)
+        # Closed-form exponential of [[0, 1], [-w^2, -2 xi w]] dt (underdamped, xi < 1).
+        wd = w * np.sqrt(1.0 - xi**2)
+        e = np.exp(-xi * w * dt)
+        c, s = np.cos(wd * dt), np.sin(wd * dt)
+        E = np.empty((self.n_modes, 2, 2))
+        E[:, 0, 0] = e * (c + xi * w / wd * s)
+        E[:, 0, 1] = e * s / wd
+        E[:, 1, 0] = -e * w**2 * s / wd
+        E[:, 1, 1] = e * (c - xi * w / wd * s)
+        return E
 
     # ---------------------------------------------------------------- statics
     def static_deflection(self, x, positions, loads) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from dlfkit import Bridge, cantieni_frequency
 from dlfkit.bridge import PAPER_FLEXURAL_RIGIDITY
@@ -97,6 +98,12 @@ def test_mode_shapes_and_propagator(paper_bridge):
     Td = 2 * np.pi / (w * np.sqrt(1 - xi**2))
     E = paper_bridge.modal_propagators(Td)[0]
     np.testing.assert_allclose(E @ [1.0, 0.0], [np.exp(-xi * w * Td), 0.0], atol=1e-12)
+    # Every mode's closed form equals the matrix exponential of its state matrix.
+    dt = 1e-3
+    for Ej, wj, xj in zip(paper_bridge.modal_propagators(dt), paper_bridge.angular_frequencies,
+                          paper_bridge.damping_ratios):
+        A = np.array([[0.0, 1.0], [-wj**2, -2 * xj * wj]])
+        np.testing.assert_allclose(Ej, scipy.linalg.expm(A * dt), rtol=1e-10, atol=1e-14)
 
 
 def test_damping_per_mode_and_to_frame():

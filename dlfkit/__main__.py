@@ -1,0 +1,6 @@
+"""``python -m dlfkit`` runs the command line (see :mod:`dlfkit.cli`)."""
+import sys
+
+from .cli import main
+
+sys.exit(main())

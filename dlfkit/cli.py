@@ -1,0 +1,101 @@
+"""Command line: ``dlfkit <command> --help`` explains each command and the unit of every option.
+
+Options are given in the paper's units where engineers read them (kips, mph, ft) and converted
+to SI at this edge. Bad options print a one-line message and exit with status 2, never a
+traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+__all__ = ["main", "build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse's own errors: usage line + message, exit 2
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _crossing(args) -> int:
+    import dlfkit
+    from dlfkit.units import KIP, MPH
+    from dlfkit.vehicles import paper_truck
+
+    bridge = dlfkit.Bridge.paper_example(n_modes=args.modes)
+    weights = np.full(args.batch, args.gross_weight_kips * KIP)
+    trucks = [paper_truck(args.truck, w, suspension=args.suspension) for w in weights]
+    speed = args.speed_mph * MPH
+    profile = None
+    if args.roughness > 0:
+        from dlfkit.simulation import required_profile_range
+        lo, hi = required_profile_range(trucks[0].length, bridge.span, speed, args.approach)
+        profile = dlfkit.RoadProfile.from_psd(
+            args.roughness * 1e-4, args.index, start=lo - 1, end=hi + 1, n_profiles=args.batch,
+            convention=args.convention, method="fft", seed=args.seed)
+    dlfkit.simulate(trucks[0], bridge, speed, None if profile is None else profile[0],
+                    approach_length=args.approach, history=False)   # compile outside the timing
+    t0 = time.perf_counter()
+    res = dlfkit.simulate(trucks if args.batch > 1 else trucks[0], bridge, speed, profile,
+                          approach_length=args.approach, history=False)
+    wall = time.perf_counter() - t0
+    dlf = np.atleast_1d(res.dlf)
+    print(f"truck {args.truck}, {args.gross_weight_kips:g} kips, {args.speed_mph:g} mph, "
+          f"{args.suspension} springs, a = {args.roughness:g} cm^2/(c/m), n = {args.index:g}, "
+          f"{args.convention} amplitudes, {bridge.n_modes} modes, dt = {res.dt:g} s")
+    print(f"crossings: {dlf.size}   DLF mean {dlf.mean():.4f}  sd {dlf.std(ddof=min(1, dlf.size - 1)):.4f}"
+          f"   lift-off in {np.mean(np.atleast_1d(res.lifted_off)):.0%}")
+    print(f"wall time {wall:.3f} s   per crossing {wall / dlf.size * 1e3:.2f} ms")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``dlfkit`` command."""
+    p = _Parser(prog="dlfkit", description="Dynamic load factors of girder bridges "
+                                           "(Hwang & Nowak 1989).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    c = sub.add_parser("crossing", help="simulate paper trucks crossing the paper's 100-ft bridge",
+                       description="Simulate one crossing (or --batch identical trucks on "
+                                   "independent profiles) of the paper's 100-ft bridge and "
+                                   "print the DLF and the wall time.")
+    c.add_argument("--truck", choices=["S2", "S3", "T4", "T5"], default="T5",
+                   help="paper truck type (default T5)")
+    c.add_argument("--gross-weight-kips", type=float, default=44.41,
+                   help="gross weight [kips] (default 44.41, Table 2's T5 mean)")
+    c.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
+    c.add_argument("--roughness", type=float, default=0.0098,
+                   help="PSD coefficient a [cm^2/(c/m)] (default 0.0098, Table 4's mean; 0 for a "
+                        "smooth deck)")
+    c.add_argument("--index", type=float, default=1.92,
+                   help="PSD exponent n [-] (default 1.92, Table 4's mean)")
+    c.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
+                   help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
+    c.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
+                   help="leaf springs (default) or linear springs with dampers")
+    c.add_argument("--approach", type=float, default=50.0,
+                   help="approach length before the bridge [m] (default 50)")
+    c.add_argument("--modes", type=int, default=5, help="bridge modes kept (default 5)")
+    c.add_argument("--batch", type=int, default=1, help="number of crossings (default 1)")
+    c.add_argument("--seed", type=int, default=1, help="random seed of the profiles (default 1)")
+    c.set_defaults(func=_crossing)
+    return p
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``dlfkit`` command; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, TypeError) as exc:   # bad values: one clear line, no traceback
+        print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

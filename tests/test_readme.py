@@ -1,0 +1,28 @@
+"""The README's quick start runs as written, and its set-up commands match .ci/run."""
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+
+
+def _block(after_heading: str, lang: str) -> str:
+    section = README.split(f"## {after_heading}", 1)[1]
+    return re.search(rf"```{lang}\n(.*?)```", section, re.S).group(1)
+
+
+def test_quick_start_runs_as_written(capsys):
+    code = _block("Quick start", "python")
+    namespace = {}
+    exec(compile(code, "README quick start", "exec"), namespace)
+    assert 1.0 < namespace["res"].dlf < 3.0
+    assert namespace["batch"].to_frame().shape[0] == 20
+    assert "aashto_standard" in capsys.readouterr().out
+
+
+def test_ci_runs_the_readme_commands():
+    setup = _block("Set-up: two commands", "bash")
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert 'pip install -e ".[dev]"' in setup and 'pip install --quiet -e ".[dev]"' in ci
+    assert ".venv/bin/python -m pytest" in setup and ".venv/bin/python -m pytest" in ci
