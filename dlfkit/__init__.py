@@ -11,9 +11,11 @@ __version__ = "0.1.0"
 
 from . import codes, units, vehicles
 from .bridge import Bridge, cantieni_frequency
+from .montecarlo import SpectrumResult, dlf_spectrum, mixture_summary, traffic_mix
 from .results import SimulationResult
 from .road import RoadProfile
 from .simulation import simulate
 
 __all__ = ["Bridge", "RoadProfile", "simulate", "SimulationResult", "cantieni_frequency",
+           "dlf_spectrum", "SpectrumResult", "traffic_mix", "mixture_summary",
            "vehicles", "codes", "units", "__version__"]

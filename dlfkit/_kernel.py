@@ -26,21 +26,7 @@ from numba import njit, prange
 __all__ = ["run_batch"]
 
 
-@njit(cache=True, inline="always")
-def _profile_at(elev, x0, dx, x):
-    """Linear interpolation of a uniform profile: elevation and slope at x."""
-    f = (x - x0) / dx
-    n = elev.shape[0]
-    j = int(math.floor(f))
-    if j < 0:
-        j = 0
-    elif j > n - 2:
-        j = n - 2
-    w = f - j
-    return elev[j] * (1.0 - w) + elev[j + 1] * w, (elev[j + 1] - elev[j]) / dx
-
-
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _leaf_map(h0, dd, fc, beta):
     """Fancher's exponential map: friction force after a monotone stroke dd from h0.
 
@@ -55,76 +41,12 @@ def _leaf_map(h0, dd, fc, beta):
 
 
 @njit(cache=True)
-def _derivs(tau, q, qd, z, zd, h, d0, out_qdd, out_zdd, out_h, out_p, out_ex, phi, dphi,
-            AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, fc, beta,
-            elev, px0, pdx, x_front0, speed, span, modal_mass, lift_off, need_dphi):
-    """Right-hand side at time tau: accelerations, modal forcing, contact loads.
-
-    ``h`` and ``d0`` are the leaf friction forces and compressions at the start of the step;
-    the friction force at this stage follows from them by Fancher's exact map (``out_h``).
-    """
-    n = q.shape[0]
-    nm = z.shape[0]
-    nc = W.shape[0]
-    nl = h.shape[0]
-    for i in range(n):
-        acc = 0.0
-        for j in range(n):
-            acc -= AK[i, j] * q[j] + AC[i, j] * qd[j]
-        out_qdd[i] = acc
-    for m in range(nm):
-        out_zdd[m] = 0.0
-    xf = x_front0 + speed * tau
-    for k in range(nc):
-        xk = xf - offs[k]
-        on = 0.0 <= xk <= span
-        v = 0.0
-        vdot = 0.0
-        if on:
-            th = math.pi * xk / span
-            c = math.cos(th)
-            s_prev, s_cur = 0.0, math.sin(th)
-            c_prev, c_cur = 1.0, c
-            for m in range(nm):
-                phi[m] = s_cur
-                v += s_cur * z[m]
-                if need_dphi:
-                    dphi[m] = (m + 1) * math.pi / span * c_cur
-                    vdot += s_cur * zd[m] + speed * dphi[m] * z[m]
-                    c_prev, c_cur = c_cur, 2.0 * c * c_cur - c_prev
-                s_prev, s_cur = s_cur, 2.0 * c * s_cur - s_prev
-        r, slope = _profile_at(elev, px0, pdx, xk)
-        u = r - v
-        ud = speed * slope - vdot
-        d = cdof[k]
-        y = q[d] if d >= 0 else 0.0
-        yd = qd[d] if d >= 0 else 0.0
-        tf = kt[k] * (y - u) + ct[k] * (yd - ud)
-        ex = 0.0
-        if lift_off and tf > W[k]:
-            ex = tf - W[k]          # the tire would pull on the deck: it lifts off
-        p = W[k] - tf + ex
-        out_p[k] = p
-        out_ex[k] = ex
-        fk = kt[k] * u + ct[k] * ud + ex
-        if d >= 0:
-            for i in range(n):
-                out_qdd[i] += Gc[i, k] * fk
-        if on:
-            for m in range(nm):
-                out_zdd[m] += p * phi[m] / modal_mass
-    for l in range(nl):
-        hl = _leaf_map(h[l], q[la[l]] - q[lb[l]] - d0[l], fc[l], beta[l])
-        out_h[l] = hl
-        for i in range(n):
-            out_qdd[i] += Gl[i, l] * hl
-
-
-@njit(cache=True)
 def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, fc, beta,
               elev, px0, pdx, x_front0, speed, span, modal_mass, phi_mid, E, Eh, dt, n_steps,
               lift_off, need_dphi, record, mid_out, p_out, q_out, h_out, max_out, lift_out,
               minp_out):
+    # One function, no calls with array arguments inside the time loop: numba reference-counts
+    # arrays passed to a function, and those atomic updates dominated the run time before.
     n = q0.shape[1]
     nm = E.shape[0]
     nc = W.shape[1]
@@ -135,19 +57,17 @@ def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, 
     zd = np.zeros(nm)
     h = h0[iv].copy()
     d0 = np.empty(nl)
-    # stage work arrays
-    q2 = np.empty(n); qd2 = np.empty(n); z2 = np.empty(nm); zd2 = np.empty(nm)
-    a1 = np.empty(n); a2 = np.empty(n); a3 = np.empty(n); a4 = np.empty(n)
-    v1 = np.empty(n); v2 = np.empty(n); v3 = np.empty(n)
-    g1 = np.empty(nm); g2 = np.empty(nm); g3 = np.empty(nm); g4 = np.empty(nm)
-    hs = np.empty(nl)
-    p = np.empty(nc); ex = np.empty(nc); pt = np.empty(nc); ext = np.empty(nc)
+    qs = np.empty(n); qds = np.empty(n); zs = np.empty(nm); zds = np.empty(nm)
+    kq = np.empty((4, n)); kv = np.empty((4, n)); kz = np.empty((4, nm))
+    p = np.empty(nc); ex = np.empty(nc)
     phi = np.zeros(nm); dphi = np.zeros(nm)
     AKv, ACv, Gcv, Glv = AK[iv], AC[iv], Gc[iv], Gl[iv]
     ktv, ctv, Wv, offv, fcv, bev = kt[iv], ct[iv], W[iv], offs[iv], fc[iv], beta[iv]
     el = elev[ip]
+    n_el = el.shape[0]
     x0p, dxp = px0[ip], pdx[ip]
     hh = 0.5 * dt
+    c_stage = (0.0, hh, hh, dt)
     best = -np.inf
     for k in range(nc):
         lift_out[b, k] = -1
@@ -156,76 +76,128 @@ def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, 
         t = step * dt
         for l in range(nl):
             d0[l] = q[la[l]] - q[lb[l]]
-        _derivs(t, q, qd, z, zd, h, d0, a1, g1, hs, p, ex, phi, dphi, AKv, ACv, Gcv, Glv, cdof,
-                ktv, ctv, Wv, offv, lb, la, fcv, bev, el, x0p, dxp, x_front0, speed,
-                span, modal_mass, lift_off, need_dphi)
-        mid = 0.0
-        for m in range(nm):
-            mid += phi_mid[m] * z[m]
-        if mid > best:
-            best = mid
-        for k in range(nc):
-            if ex[k] > 0.0 and lift_out[b, k] < 0:
-                lift_out[b, k] = step
-            if p[k] < minp_out[b, k]:
-                minp_out[b, k] = p[k]
-        if record:
-            mid_out[b, step] = mid
-            for k in range(nc):
-                p_out[b, step, k] = p[k]
+        for s in range(4):
+            # ---- the stage state: vehicle by RK4, bridge through the modal propagators
+            cs = c_stage[s]
+            if s == 0:
+                for i in range(n):
+                    qs[i] = q[i]
+                    qds[i] = qd[i]
+                for m in range(nm):
+                    zs[m] = z[m]
+                    zds[m] = zd[m]
+            else:
+                for i in range(n):
+                    qs[i] = q[i] + cs * kv[s - 1, i]
+                    qds[i] = qd[i] + cs * kq[s - 1, i]
+                for m in range(nm):
+                    if s == 1:
+                        zz, vv = z[m], zd[m] + hh * kz[0, m]
+                        zs[m] = Eh[m, 0, 0] * zz + Eh[m, 0, 1] * vv
+                        zds[m] = Eh[m, 1, 0] * zz + Eh[m, 1, 1] * vv
+                    elif s == 2:
+                        zs[m] = Eh[m, 0, 0] * z[m] + Eh[m, 0, 1] * zd[m]
+                        zds[m] = Eh[m, 1, 0] * z[m] + Eh[m, 1, 1] * zd[m] + hh * kz[1, m]
+                    else:
+                        zs[m] = E[m, 0, 0] * z[m] + E[m, 0, 1] * zd[m] + dt * Eh[m, 0, 1] * kz[2, m]
+                        zds[m] = (E[m, 1, 0] * z[m] + E[m, 1, 1] * zd[m]
+                                  + dt * Eh[m, 1, 1] * kz[2, m])
+            tau = t + cs
+            # ---- the derivatives at the stage
             for i in range(n):
-                q_out[b, step, i] = q[i]
+                acc = 0.0
+                kv[s, i] = qds[i]
+                for j in range(n):
+                    acc -= AKv[i, j] * qs[j] + ACv[i, j] * qds[j]
+                kq[s, i] = acc
+            for m in range(nm):
+                kz[s, m] = 0.0
+            xf = x_front0 + speed * tau
+            for k in range(nc):
+                xk = xf - offv[k]
+                on = 0.0 <= xk <= span
+                v = 0.0
+                vdot = 0.0
+                if on:
+                    th = math.pi * xk / span
+                    c = math.cos(th)
+                    s_prev, s_cur = 0.0, math.sin(th)
+                    c_prev, c_cur = 1.0, c
+                    for m in range(nm):
+                        phi[m] = s_cur
+                        v += s_cur * zs[m]
+                        if need_dphi:
+                            dphi[m] = (m + 1) * math.pi / span * c_cur
+                            vdot += s_cur * zds[m] + speed * dphi[m] * zs[m]
+                            c_prev, c_cur = c_cur, 2.0 * c * c_cur - c_prev
+                        s_prev, s_cur = s_cur, 2.0 * c * s_cur - s_prev
+                # road elevation and slope: linear interpolation on the uniform grid
+                f = (xk - x0p) / dxp
+                j0 = int(math.floor(f))
+                if j0 < 0:
+                    j0 = 0
+                elif j0 > n_el - 2:
+                    j0 = n_el - 2
+                w = f - j0
+                u = el[j0] * (1.0 - w) + el[j0 + 1] * w - v
+                ud = speed * (el[j0 + 1] - el[j0]) / dxp - vdot
+                d = cdof[k]
+                y = qs[d] if d >= 0 else 0.0
+                yd = qds[d] if d >= 0 else 0.0
+                tf = ktv[k] * (y - u) + ctv[k] * (yd - ud)
+                e = 0.0
+                if lift_off and tf > Wv[k]:
+                    e = tf - Wv[k]          # the tire would pull on the deck: it lifts off
+                pk = Wv[k] - tf + e
+                if s == 0:
+                    p[k] = pk
+                    ex[k] = e
+                fk = ktv[k] * u + ctv[k] * ud + e
+                if d >= 0:
+                    for i in range(n):
+                        kq[s, i] += Gcv[i, k] * fk
+                if on:
+                    for m in range(nm):
+                        kz[s, m] += pk * phi[m] / modal_mass
             for l in range(nl):
-                h_out[b, step, l] = h[l]
+                hl = _leaf_map(h[l], qs[la[l]] - qs[lb[l]] - d0[l], fcv[l], bev[l])
+                for i in range(n):
+                    kq[s, i] += Glv[i, l] * hl
+            if s == 0:
+                # ---- bookkeeping at the full step
+                mid = 0.0
+                for m in range(nm):
+                    mid += phi_mid[m] * z[m]
+                if mid > best:
+                    best = mid
+                for k in range(nc):
+                    if ex[k] > 0.0 and lift_out[b, k] < 0:
+                        lift_out[b, k] = step
+                    if p[k] < minp_out[b, k]:
+                        minp_out[b, k] = p[k]
+                if record:
+                    mid_out[b, step] = mid
+                    for k in range(nc):
+                        p_out[b, step, k] = p[k]
+                    for i in range(n):
+                        q_out[b, step, i] = q[i]
+                    for l in range(nl):
+                        h_out[b, step, l] = h[l]
+                if step == n_steps:
+                    break
         if step == n_steps:
             break
-        # stage 2: vehicle by an Euler half step, bridge through the half-step propagator
+        # ---- combine: RK4 for the vehicle, Lawson-RK4 for the bridge modes
         for i in range(n):
-            v1[i] = qd[i]
-            q2[i] = q[i] + hh * qd[i]
-            qd2[i] = qd[i] + hh * a1[i]
-        for m in range(nm):
-            zz, vv = z[m], zd[m] + hh * g1[m]
-            z2[m] = Eh[m, 0, 0] * zz + Eh[m, 0, 1] * vv
-            zd2[m] = Eh[m, 1, 0] * zz + Eh[m, 1, 1] * vv
-        _derivs(t + hh, q2, qd2, z2, zd2, h, d0, a2, g2, hs, pt, ext, phi, dphi, AKv, ACv, Gcv,
-                Glv, cdof, ktv, ctv, Wv, offv, lb, la, fcv, bev, el, x0p, dxp,
-                x_front0, speed, span, modal_mass, lift_off, need_dphi)
-        # stage 3
-        for i in range(n):
-            v2[i] = qd2[i]
-            q2[i] = q[i] + hh * v2[i]
-            qd2[i] = qd[i] + hh * a2[i]
+            q[i] += dt / 6.0 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
+            qd[i] += dt / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
         for m in range(nm):
             zz, vv = z[m], zd[m]
-            z2[m] = Eh[m, 0, 0] * zz + Eh[m, 0, 1] * vv
-            zd2[m] = Eh[m, 1, 0] * zz + Eh[m, 1, 1] * vv + hh * g2[m]
-        _derivs(t + hh, q2, qd2, z2, zd2, h, d0, a3, g3, hs, pt, ext, phi, dphi, AKv, ACv, Gcv,
-                Glv, cdof, ktv, ctv, Wv, offv, lb, la, fcv, bev, el, x0p, dxp,
-                x_front0, speed, span, modal_mass, lift_off, need_dphi)
-        # stage 4
-        for i in range(n):
-            v3[i] = qd2[i]
-            q2[i] = q[i] + dt * v3[i]
-            qd2[i] = qd[i] + dt * a3[i]
-        for m in range(nm):
-            zz, vv = z[m], zd[m]
-            z2[m] = E[m, 0, 0] * zz + E[m, 0, 1] * vv + dt * Eh[m, 0, 1] * g3[m]
-            zd2[m] = E[m, 1, 0] * zz + E[m, 1, 1] * vv + dt * Eh[m, 1, 1] * g3[m]
-        _derivs(t + dt, q2, qd2, z2, zd2, h, d0, a4, g4, hs, pt, ext, phi, dphi, AKv, ACv, Gcv,
-                Glv, cdof, ktv, ctv, Wv, offv, lb, la, fcv, bev, el, x0p, dxp,
-                x_front0, speed, span, modal_mass, lift_off, need_dphi)
-        # combine: RK4 for the vehicle, Lawson-RK4 for the bridge modes
-        for i in range(n):
-            q[i] += dt / 6.0 * (v1[i] + 2.0 * v2[i] + 2.0 * v3[i] + qd2[i])
-            qd[i] += dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-        for m in range(nm):
-            zz, vv = z[m], zd[m]
-            g23 = g2[m] + g3[m]
+            g23 = kz[1, m] + kz[2, m]
             z[m] = (E[m, 0, 0] * zz + E[m, 0, 1] * vv
-                    + dt / 6.0 * (E[m, 0, 1] * g1[m] + 2.0 * Eh[m, 0, 1] * g23))
+                    + dt / 6.0 * (E[m, 0, 1] * kz[0, m] + 2.0 * Eh[m, 0, 1] * g23))
             zd[m] = (E[m, 1, 0] * zz + E[m, 1, 1] * vv
-                     + dt / 6.0 * (E[m, 1, 1] * g1[m] + 2.0 * Eh[m, 1, 1] * g23 + g4[m]))
+                     + dt / 6.0 * (E[m, 1, 1] * kz[0, m] + 2.0 * Eh[m, 1, 1] * g23 + kz[3, m]))
         # leaf friction: exact map over the step's stroke (monotone within one short step)
         for l in range(nl):
             h[l] = _leaf_map(h[l], q[la[l]] - q[lb[l]] - d0[l], fcv[l], bev[l])
