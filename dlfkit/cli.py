@@ -54,6 +54,54 @@ def _crossing(args) -> int:
     return 0
 
 
+def _spectrum(args) -> int:
+    import dataclasses
+    from contextlib import ExitStack
+
+    import dlfkit
+    from dlfkit.montecarlo import SpectrumOptions
+    from dlfkit.paper_trucks import TruckAssumptions
+    from dlfkit.units import MPH
+
+    opt = SpectrumOptions(speed=args.speed_mph * MPH, convention=args.convention,
+                          psd_frequency=args.psd_frequency, roughness_per=args.roughness_per,
+                          approach_length=args.approach,
+                          assumptions=dataclasses.replace(TruckAssumptions(),
+                                                          suspension=args.suspension))
+    with ExitStack() as stack:
+        executor = None
+        if args.dask:
+            from dask.distributed import Client
+            client = stack.enter_context(Client(args.dask))
+            executor = client.get_executor()
+        elif args.workers > 1:
+            from concurrent.futures import ProcessPoolExecutor
+            executor = stack.enter_context(ProcessPoolExecutor(args.workers))
+        spec = dlfkit.dlf_spectrum(args.truck, args.weights, args.profiles, seed=args.seed,
+                                   options=opt, executor=executor, batch_size=args.batch_size,
+                                   progress=not args.quiet)
+    print(spec.summary().to_string())
+    if args.out:
+        print(f"written {spec.save(args.out)}")
+    return 0
+
+
+def _bench(args) -> int:
+    from dlfkit.bench import run_bench
+    run_bench(args.weights, args.profiles, seed=args.seed, reference_samples=args.reference)
+    return 0
+
+
+def _positive_int(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {v}")
+    return v
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``dlfkit`` command."""
     p = _Parser(prog="dlfkit", description="Dynamic load factors of girder bridges "
@@ -83,6 +131,51 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--batch", type=int, default=1, help="number of crossings (default 1)")
     c.add_argument("--seed", type=int, default=1, help="random seed of the profiles (default 1)")
     c.set_defaults(func=_crossing)
+
+    m = sub.add_parser("spectrum", help="DLF spectrum of one truck type by Monte Carlo",
+                       description="Sample gross weights (Table 2) and road profiles (Table 4), "
+                                   "run the crossings of the paper's 100-ft bridge, print the "
+                                   "DLF statistics and optionally save every crossing.")
+    m.add_argument("--truck", choices=["S2", "S3", "T4", "T5"], required=True,
+                   help="paper truck type")
+    m.add_argument("--weights", type=_positive_int, default=50,
+                   help="gross weights drawn from Table 2 (default 50)")
+    m.add_argument("--profiles", type=_positive_int, default=20,
+                   help="road profiles per weight (default 20)")
+    m.add_argument("--seed", type=int, default=0, help="root random seed, >= 0 (default 0)")
+    m.add_argument("--out", help="write the crossings to this .parquet or .csv file")
+    m.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
+    m.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
+                   help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
+    m.add_argument("--psd-frequency", choices=["cycles", "radians"], default="cycles",
+                   help="read Table 4's spectrum per cycle/m (default) or per rad/m")
+    m.add_argument("--roughness-per", choices=["weight", "profile"], default="weight",
+                   help="draw a, n once per weight (default) or per profile")
+    m.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
+                   help="leaf springs (default) or linear springs with dampers")
+    m.add_argument("--approach", type=float, default=50.0,
+                   help="approach length before the bridge [m] (default 50)")
+    m.add_argument("--batch-size", type=_positive_int, default=250,
+                   help="crossings per batch (default 250; memory, not results)")
+    m.add_argument("--workers", type=_positive_int, default=1,
+                   help="run batches on a local process pool of this size (default 1: in "
+                        "this process, already using every core)")
+    m.add_argument("--dask", metavar="ADDRESS",
+                   help="run batches on a Dask cluster, e.g. tcp://scheduler:8786")
+    m.add_argument("--quiet", action="store_true", help="no progress bar")
+    m.set_defaults(func=_spectrum)
+
+    b = sub.add_parser("bench", help="time the full Table 5 Monte Carlo against solve_ivp",
+                       description="Run 4 trucks x weights x profiles crossings, print wall "
+                                   "time, crossings per second, peak memory and where the time "
+                                   "goes, and compare a few crossings with the solve_ivp "
+                                   "reference of the test suite.")
+    b.add_argument("--weights", type=_positive_int, default=50, help="weights per truck (50)")
+    b.add_argument("--profiles", type=_positive_int, default=20, help="profiles per weight (20)")
+    b.add_argument("--seed", type=int, default=1, help="root random seed (default 1)")
+    b.add_argument("--reference", type=int, default=2,
+                   help="crossings per truck re-run with solve_ivp (default 2; 0 skips)")
+    b.set_defaults(func=_bench)
     return p
 
 

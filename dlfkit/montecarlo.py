@@ -146,12 +146,21 @@ class SpectrumOptions:
         Profile amplitudes ``sqrt(4 S dg)`` (Eq 15, default) or ``sqrt(2 S dg)``.
     gamma_range : (float, float)
         PSD band [cycles/m]. Default (0.05, 3.0) [A].
+    psd_frequency : {"cycles", "radians"}
+        Unit of the spatial frequency in Table 4's spectrum. "cycles" (default) reads
+        ``S(gamma) = a gamma^-n`` with gamma in cycles/m as printed; "radians" reads Eqs 15-17 in
+        rad/m with the same ``a``, which in cycles/m is ``a (2 pi)^(1 - n) gamma^-n`` [A]
+        (a hypothesis, model.md §9).
     roughness_scale : float
         Factor on every sampled ``a`` [-] (1 = Table 4 as printed); for sensitivity studies.
     dx : float
         Profile sample spacing [m]. Default 0.02.
     approach_length : float
         Front axle start before the bridge [m]. Default 50 [A].
+    fade_in_length : float
+        The generated profile rises from flat over its first ``fade_in_length`` metres (a
+        raised-cosine ramp, :meth:`RoadProfile.faded_in`) so the vehicle, started in static
+        equilibrium, is not kicked by the slope under it [m], >= 0. Default 10 [A].
     dt : float
         Time step [s]. Default 0.001 [P].
     lift_off : bool
@@ -164,9 +173,11 @@ class SpectrumOptions:
     roughness_per: str = "weight"
     convention: str = "paper"
     gamma_range: tuple = (0.05, 3.0)
+    psd_frequency: str = "cycles"
     roughness_scale: float = 1.0
     dx: float = 0.02
     approach_length: float = DEFAULT_APPROACH_LENGTH
+    fade_in_length: float = 10.0
     dt: float = DEFAULT_DT
     lift_off: bool = True
     assumptions: TruckAssumptions = field(default_factory=TruckAssumptions)
@@ -178,8 +189,12 @@ class SpectrumOptions:
                              f"{self.roughness_per!r}")
         if self.convention not in ("paper", "one-sided"):
             raise ValueError(f"convention must be 'paper' or 'one-sided', got {self.convention!r}")
+        if self.psd_frequency not in ("cycles", "radians"):
+            raise ValueError(f"psd_frequency must be 'cycles' or 'radians', got "
+                             f"{self.psd_frequency!r}")
         V.nonnegative("roughness_scale", self.roughness_scale)
         V.nonnegative("approach_length", self.approach_length, "m")
+        V.nonnegative("fade_in_length", self.fade_in_length, "m")
         object.__setattr__(self, "gamma_range", tuple(float(g) for g in self.gamma_range))
         if not isinstance(self.assumptions, TruckAssumptions):
             raise TypeError("assumptions must be a TruckAssumptions")
@@ -206,24 +221,36 @@ def _profile_seed(seed: int, i: int, j: int) -> int:
     return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
-def _run_batch(task: dict) -> dict:
-    """Run one batch of crossings; a top-level function of plain data, so it pickles."""
-    opt: SpectrumOptions = task["options"]
-    bridge: Bridge = task["bridge"]
-    trucks = [paper_truck(task["truck"], w, opt.assumptions) for w in task["weights"]]
-    lo, hi = required_profile_range(task["vehicle_length"], bridge.span, opt.speed,
-                                    opt.approach_length)
+def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
+                     vehicle_length: float) -> RoadProfile:
+    """The road profiles of some crossings, each from its own seed, faded in at the start."""
+    lo, hi = required_profile_range(vehicle_length, bridge.span, opt.speed, opt.approach_length)
     # Each profile from its own seed: the draws do not depend on how crossings are batched.
     rows = [RoadProfile.from_psd(a, n, start=lo - 1.0, end=hi + 1.0, dx=opt.dx,
                                  gamma_range=opt.gamma_range, convention=opt.convention,
-                                 method="fft", seed=s).as_batch()[0]
-            for a, n, s in zip(task["a"], task["n"], task["profile_seed"])]
+                                 method="fft", seed=int(s)).as_batch()[0]
+            for a, n, s in zip(part["a_m3"], part["n"], part["profile_seed"])]
     x = np.linspace(lo - 1.0, hi + 1.0, rows[0].size)
-    res = simulate(trucks, bridge, opt.speed, RoadProfile(x, np.stack(rows)),
-                   approach_length=opt.approach_length, dt=opt.dt, lift_off=opt.lift_off,
-                   history=False)
-    return {"index": task["index"], "max_dynamic": res.max_dynamic,
-            "max_static": res.max_static, "lift_off": np.isfinite(res.lift_off_time).any(axis=1)}
+    return RoadProfile(x, np.stack(rows)).faded_in(opt.fade_in_length)
+
+
+def _run_batch(task: dict) -> dict:
+    """Run one batch of crossings; a top-level function of plain data, so it pickles."""
+    import time
+    opt: SpectrumOptions = task["options"]
+    bridge: Bridge = task["bridge"]
+    part: pd.DataFrame = task["part"]
+    t0 = time.perf_counter()
+    trucks = [paper_truck(task["truck"], w, opt.assumptions) for w in part["gross_weight_n"]]
+    t1 = time.perf_counter()
+    profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
+    t2 = time.perf_counter()
+    res = simulate(trucks, bridge, opt.speed, profiles, approach_length=opt.approach_length,
+                   dt=opt.dt, lift_off=opt.lift_off, history=False)
+    t3 = time.perf_counter()
+    return {"max_dynamic": res.max_dynamic, "max_static": res.max_static,
+            "lift_off": np.isfinite(res.lift_off_time).any(axis=1),
+            "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2}}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -244,6 +271,7 @@ class SpectrumResult:
 
     frame: pd.DataFrame
     params: dict
+    timing: dict = field(default_factory=dict, repr=False)
 
     def to_frame(self) -> pd.DataFrame:
         """One row per crossing, inputs and outputs (a copy)."""
@@ -321,9 +349,12 @@ def _draws(truck, n_weights, n_profiles, seed, opt):
     if opt.roughness_per == "weight":
         a, idx = np.repeat(a, n_profiles), np.repeat(idx, n_profiles)
     wi, pj = np.divmod(np.arange(n_weights * n_profiles), n_profiles)
+    a_used = a * opt.roughness_scale
+    if opt.psd_frequency == "radians":
+        a_used = a_used * (2.0 * np.pi) ** (1.0 - idx)   # S_gamma = 2 pi S_Omega(2 pi gamma)
     return pd.DataFrame({
         "truck": truck, "weight_index": wi, "profile_index": pj,
-        "gross_weight_n": weights[wi], "a_m3": a * opt.roughness_scale, "n": idx,
+        "gross_weight_n": weights[wi], "a_m3": a_used, "n": idx,
         "profile_seed": [_profile_seed(seed, i, j) for i, j in zip(wi, pj)]})
 
 
@@ -391,10 +422,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     tasks = []
     for start in range(0, len(frame), batch_size):
         part = frame.iloc[start:start + batch_size]
-        tasks.append({"index": start, "truck": truck, "bridge": bridge, "options": opt,
-                      "vehicle_length": length,
-                      "weights": part["gross_weight_n"].to_numpy(), "a": part["a_m3"].to_numpy(),
-                      "n": part["n"].to_numpy(), "profile_seed": part["profile_seed"].to_numpy()})
+        tasks.append({"truck": truck, "bridge": bridge, "options": opt,
+                      "vehicle_length": length, "part": part})
     outputs = _execute(tasks, executor, _progress(len(frame), progress))
     mx = np.concatenate([o["max_dynamic"] for o in outputs])
     ms = np.concatenate([o["max_static"] for o in outputs])
@@ -407,7 +436,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
               "bridge": {"span": bridge.span, "flexural_rigidity": bridge.flexural_rigidity,
                          "mass_per_length": bridge.mass_per_length,
                          "damping_ratio": bridge.damping_ratio, "n_modes": bridge.n_modes}}
-    return SpectrumResult(frame, params)
+    timing = {k: float(sum(o["timing"][k] for o in outputs)) for k in outputs[0]["timing"]}
+    return SpectrumResult(frame, params, timing)
 
 
 def _execute(tasks, executor, bar):
@@ -418,14 +448,14 @@ def _execute(tasks, executor, bar):
             for k, t in enumerate(tasks):
                 out[k] = _run_batch(t)
                 if bar is not None:
-                    bar.update(len(t["weights"]))
+                    bar.update(len(t["part"]))
         else:
             from concurrent.futures import as_completed
             futures = {executor.submit(_run_batch, t): k for k, t in enumerate(tasks)}
             for f in as_completed(futures):
                 out[futures[f]] = f.result()
                 if bar is not None:
-                    bar.update(len(tasks[futures[f]]["weights"]))
+                    bar.update(len(tasks[futures[f]]["part"]))
     finally:
         if bar is not None:
             bar.close()

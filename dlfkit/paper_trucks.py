@@ -211,7 +211,8 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
     unknowns; with the tractor mass centre ``a1`` and fifth wheel ``a3`` assumed, the tractor
     weight is ``(S_F - (1 - a3)(S_F + S_M)) / (a3 - a1)``, the kingpin load the rest of
     ``S_F + S_M``, and the trailer carries kingpin load plus ``S_R`` (model.md §2.1).
-    Pitch inertias follow Eq 3 with an overhang ``overhang_ratio`` times the support spacing.
+    Pitch inertias follow Eq 3 with an overhang ``overhang_ratio`` times the support spacing,
+    clipped to a triangular distribution where the mass centre leaves the body's middle third.
     """
     A = replace(assumptions or TruckAssumptions(), **overrides)
     W = V.positive("gross_weight", gross_weight, "N")
@@ -230,7 +231,7 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
         s = lay["distances"][0]
         body = sprung.sum() / G
         a1 = sprung[1] / sprung.sum()
-        inertia = body_pitch_inertia(body, a1 * s, (1 - a1) * s, A.overhang_ratio * s)
+        inertia = body_pitch_inertia(body, a1 * s, (1 - a1) * s, A.overhang_ratio * s, clip=True)
         return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
                           axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires)
     return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, lay["distances"])
@@ -251,8 +252,8 @@ def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, distances):
     # Table 3's second distance is taken from the fifth wheel to the trailer group [A]; with
     # the default fifth wheel over the drive group it is also the drive-to-trailer distance.
     s2 = span2 + (1.0 - a3) * s1
-    i1 = body_pitch_inertia(w1 / G, a1 * s1, (1 - a1) * s1, A.overhang_ratio * s1)
-    i2 = body_pitch_inertia(w2 / G, a5 * s2, (1 - a5) * s2, A.overhang_ratio * s2)
+    i1 = body_pitch_inertia(w1 / G, a1 * s1, (1 - a1) * s1, A.overhang_ratio * s1, clip=True)
+    i2 = body_pitch_inertia(w2 / G, a5 * s2, (1 - a5) * s2, A.overhang_ratio * s2, clip=True)
     return TractorTrailer(
         tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1, trailer_inertia=i2,
         tractor_wheelbase=s1, trailer_wheelbase=s2, tractor_cg_fraction=a1,

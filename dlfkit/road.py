@@ -397,6 +397,26 @@ class RoadProfile:
         """Elevations as a read-only view of shape (n_profiles, n) [m]."""
         return self.elevation.reshape(self.n_profiles, self.x.size)
 
+    def faded_in(self, length) -> "RoadProfile":
+        """The profile with its start faded in from flat over ``length`` metres.
+
+        Elevations are multiplied by a raised-cosine ramp ``(1 - cos(pi s / length)) / 2``,
+        ``s`` the distance from the profile's start (1 beyond ``length``), so that a vehicle
+        started in static equilibrium at the start rolls onto the roughness smoothly instead of
+        being kicked by the profile's slope under it.
+
+        Parameters
+        ----------
+        length : float
+            Fade-in length [m], >= 0 (0 returns the profile unchanged).
+        """
+        length = nonnegative("length", length, "m")
+        if length == 0.0:
+            return self
+        s = np.clip((self.x - self.x[0]) / length, 0.0, 1.0)
+        ramp = 0.5 * (1.0 - np.cos(np.pi * s))
+        return RoadProfile(self.x, self.elevation * ramp)
+
     def covers(self, lo, hi) -> bool:
         """True if ``[lo, hi]`` [m] lies inside ``[start, end]``."""
         lo = as_float("lo", lo)

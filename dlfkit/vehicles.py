@@ -504,7 +504,7 @@ def trapezoid_inertia(density, p, q, h) -> float:
     return rho * h**3 * (p * p + 4 * p * q + q * q) / (36.0 * (p + q))
 
 
-def body_pitch_inertia(mass, a, b, c) -> float:
+def body_pitch_inertia(mass, a, b, c, *, clip: bool = False) -> float:
     """Pitch inertia of a truck body with a trapezoidal mass distribution (paper Eq 3).
 
     ``I = (W/6) [4 (r^2 + r + 1) a b + (2 r^2 + 2 r - 1)(a^2 + b^2)]``, ``r = c / (a + b)``,
@@ -519,6 +519,10 @@ def body_pitch_inertia(mass, a, b, c) -> float:
         Mass centre to front and to rear support (axle or kingpin) [m], > 0.
     c : float
         Body overhang beyond each support [m], >= 0.
+    clip : bool
+        If the mass centre lies outside the middle third of the body (no trapezoid with
+        non-negative sides has it), use the nearest valid trapezoid - a triangle,
+        ``W (A + B)^2 / 18`` - instead of raising [A] (model.md §1.2: "clip or reject").
 
     Returns
     -------
@@ -529,7 +533,7 @@ def body_pitch_inertia(mass, a, b, c) -> float:
     ------
     ValueError
         If the ends do not form a trapezoid with non-negative sides
-        (``A / (A + B)`` outside [1/3, 2/3]).
+        (``A / (A + B)`` outside [1/3, 2/3]) and ``clip`` is False.
     """
     W = V.positive("mass", mass, "kg")
     a, b = V.positive("a", a, "m"), V.positive("b", b, "m")
@@ -537,6 +541,8 @@ def body_pitch_inertia(mass, a, b, c) -> float:
     A, B = a + c, b + c
     ratio = A / (A + B)
     if not (1.0 / 3.0 - 1e-12 <= ratio <= 2.0 / 3.0 + 1e-12):
+        if clip:
+            return W * (A + B) ** 2 / 18.0
         raise ValueError(f"body ends a+c={A:.3f} m and b+c={B:.3f} m from the mass centre give "
                          f"(a+c)/(a+b+2c) = {ratio:.3f}; a trapezoid needs it in [1/3, 2/3]")
     r = c / (a + b)

@@ -66,6 +66,7 @@ def test_eq3_equals_trapezoid_eq2_and_limits():
     assert body_pitch_inertia(W, 1.0, 2.0, 0.0) == pytest.approx(W * 3.0**2 / 18, rel=1e-12)
     with pytest.raises(ValueError, match="trapezoid"):
         body_pitch_inertia(W, 1.0, 5.0, 0.0)
+    assert body_pitch_inertia(W, 1.0, 5.0, 0.0, clip=True) == pytest.approx(W * 36 / 18)
 
 
 @pytest.mark.parametrize("name", ["S2", "S3", "T4", "T5"])

@@ -1,0 +1,136 @@
+"""``dlfkit bench``: time the full Table 5 Monte Carlo and compare with the solve_ivp reference.
+
+Measured in one run: wall time of 4 trucks x ``n_weights`` x ``n_profiles`` crossings, crossings
+per second, peak resident memory, where the time goes (sampling, profile synthesis, the compiled
+crossing loop), and - on a few of the same samples - the time per crossing of the independent
+``solve_ivp`` reference of the test suite (``tests/reference.py``, found in a source checkout)
+with the DLF difference between the two.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import resource
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["run_bench", "load_reference"]
+
+
+def load_reference():
+    """The test suite's independent reference module, or None outside a source checkout."""
+    path = Path(__file__).resolve().parents[1] / "tests" / "reference.py"
+    if not path.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location("dlfkit_tests_reference", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def _reference_comparison(spectrum, n_samples: int, bridge, out: list):
+    """Re-run the first ``n_samples`` crossings of a spectrum with the engine and the reference."""
+    from . import simulate
+    from .montecarlo import _sample_profiles
+    from .paper_trucks import paper_truck
+
+    ref = load_reference()
+    if ref is None or n_samples <= 0:
+        return None
+    fr = spectrum.frame.iloc[:n_samples]
+    opt = spectrum.options
+    trucks = [paper_truck(spectrum.params["truck"], w, opt.assumptions)
+              for w in fr["gross_weight_n"]]
+    prof = _sample_profiles(fr, opt, bridge, trucks[0].length)
+    t0 = time.perf_counter()
+    eng = simulate(trucks, bridge, opt.speed, prof, approach_length=opt.approach_length,
+                   dt=opt.dt, lift_off=opt.lift_off, history=False)
+    t_eng = (time.perf_counter() - t0) / n_samples
+    t0 = time.perf_counter()
+    dlf_ref = [ref.reference_crossing(trucks[i], bridge, opt.speed, prof.x, prof.as_batch()[i],
+                                      approach_length=opt.approach_length,
+                                      lift_off=opt.lift_off, compiled=False).dlf
+               for i in range(n_samples)]
+    t_ref = (time.perf_counter() - t0) / n_samples
+    for i in range(n_samples):
+        out.append({"truck": spectrum.params["truck"], "sample": i, "dlf_engine": eng.dlf_all[i],
+                    "dlf_reference": dlf_ref[i]})
+    return t_eng, t_ref
+
+
+def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
+              reference_samples: int = 2, print_fn=print) -> dict:
+    """Run the benchmark and print its report.
+
+    Parameters
+    ----------
+    n_weights, n_profiles : int
+        Monte Carlo size per truck [-] (the paper's 50 x 20 by default).
+    seed : int
+        Root seed [-].
+    reference_samples : int
+        Crossings per truck re-run with the solve_ivp reference [-] (0 skips it).
+    print_fn : callable
+        Where the report lines go.
+
+    Returns
+    -------
+    dict
+        The measured numbers.
+    """
+    import numba
+
+    from . import Bridge, dlf_spectrum
+    from .montecarlo import table5
+
+    bridge = Bridge.paper_example()
+    dlf_spectrum("S2", 1, 2, seed=seed, progress=False)          # compile outside the timing
+    timings = {}
+    spectra = {}
+    t_all = time.perf_counter()
+    for truck in ("S2", "S3", "T4", "T5"):
+        t0 = time.perf_counter()
+        spectra[truck] = dlf_spectrum(truck, n_weights, n_profiles, bridge=bridge, seed=seed,
+                                      progress=False)
+        timings[truck] = time.perf_counter() - t0
+    wall = time.perf_counter() - t_all
+    n = 4 * n_weights * n_profiles
+    phases = pd.DataFrame([s.timing for s in spectra.values()]).sum()
+    print_fn(f"Table 5 Monte Carlo: 4 trucks x {n_weights} weights x {n_profiles} profiles = "
+             f"{n} crossings on {numba.get_num_threads()} threads")
+    print_fn(f"  wall time {wall:.2f} s   ({', '.join(f'{k} {v:.2f} s' for k, v in timings.items())})")
+    print_fn(f"  {n / wall:.0f} crossings/s   {wall / n * 1e3:.2f} ms per crossing   "
+             f"peak memory {_peak_rss_mb():.0f} MB")
+    if len(phases):
+        total = phases.sum()
+        print_fn("  where the time goes: " + ", ".join(
+            f"{k} {v:.2f} s ({v / total:.0%})" for k, v in phases.items()))
+    print_fn(table5(spectra).round(3).to_string(index=False))
+    result = {"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
+              "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb()}
+    rows = []
+    per = [_reference_comparison(spectra[t], reference_samples, bridge, rows) for t in spectra]
+    per = [p for p in per if p is not None]
+    if per:
+        t_eng = np.mean([p[0] for p in per])
+        t_ref = np.mean([p[1] for p in per])
+        df = pd.DataFrame(rows)
+        rel = (df["dlf_engine"] / df["dlf_reference"] - 1).abs()
+        # The engine's per-crossing cost in the full run (batches of 250) is what counts.
+        ratio = t_ref / (wall / n)
+        print_fn(f"solve_ivp reference (tests/reference.py, plain Python right-hand side): "
+                 f"{t_ref:.2f} s per crossing on {len(df)} of the same samples")
+        print_fn(f"  engine {wall / n * 1e3:.2f} ms per crossing in the full run: {ratio:.0f}x "
+                 f"faster; DLF difference max {rel.max():.2e}, mean {rel.mean():.2e}")
+        result.update(reference_s_per_crossing=t_ref, speedup=ratio,
+                      dlf_rel_diff_max=float(rel.max()))
+    else:
+        print_fn("solve_ivp reference not found (needs a source checkout with tests/); skipped")
+    return result
