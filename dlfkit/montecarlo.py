@@ -208,7 +208,13 @@ class SpectrumOptions:
 
     @classmethod
     def from_dict(cls, d: dict) -> "SpectrumOptions":
-        """Inverse of :meth:`to_dict`."""
+        """Inverse of :meth:`to_dict`.
+
+        Parameters
+        ----------
+        d : dict
+            As returned by :meth:`to_dict`.
+        """
         d = dict(d)
         a = dict(d.pop("assumptions"))
         a["t4_axles"] = tuple(a["t4_axles"])
@@ -296,7 +302,13 @@ class SpectrumResult:
         return probability_paper(self.dlf)
 
     def save(self, path) -> Path:
-        """Write to Parquet (``.parquet``) or CSV (any other suffix), parameters included."""
+        """Write to Parquet (``.parquet``) or CSV (any other suffix), parameters included.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            Destination file.
+        """
         path = Path(path)
         meta = json.dumps(self.params)
         if path.suffix == ".parquet":
@@ -314,7 +326,13 @@ class SpectrumResult:
 
     @classmethod
     def load(cls, path) -> "SpectrumResult":
-        """Read a result written by :meth:`save`."""
+        """Read a result written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            A ``.parquet`` or CSV file written by :meth:`save`.
+        """
         path = Path(path)
         if path.suffix == ".parquet":
             import pyarrow.parquet as pq

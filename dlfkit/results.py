@@ -137,7 +137,13 @@ class SimulationResult:
         return a
 
     def static_loads_of(self, i: int) -> np.ndarray:
-        """Static axle-group loads of crossing ``i`` [N]."""
+        """Static axle-group loads of crossing ``i`` [N].
+
+        Parameters
+        ----------
+        i : int
+            Crossing index in the batch.
+        """
         return self.static_loads[i]
 
     # ------------------------------------------------------------ tables
@@ -155,7 +161,13 @@ class SimulationResult:
         })
 
     def history_frame(self, i: int = 0) -> pd.DataFrame:
-        """Time history of crossing ``i``: time, front axle position, deflections, forces."""
+        """Time history of crossing ``i``: time, front axle position, deflections, forces.
+
+        Parameters
+        ----------
+        i : int
+            Crossing index in the batch.
+        """
         cols = {"t_s": self.t, "front_axle_position_m": self.front_axle_position,
                 "midspan_deflection_m": self._need(self.midspan_deflection_all)[i],
                 "midspan_static_m": self.midspan_static_all[i]}

@@ -418,7 +418,13 @@ class RoadProfile:
         return RoadProfile(self.x, self.elevation * ramp)
 
     def covers(self, lo, hi) -> bool:
-        """True if ``[lo, hi]`` [m] lies inside ``[start, end]``."""
+        """True if ``[lo, hi]`` lies inside ``[start, end]``.
+
+        Parameters
+        ----------
+        lo, hi : float
+            The stretch of road [m].
+        """
         lo = as_float("lo", lo)
         hi = as_float("hi", hi)
         if hi < lo:
@@ -672,11 +678,25 @@ class RoadProfile:
     # ---- analysis ----------------------------------------------------------------------------
 
     def psd(self, *, nperseg=None, convention="one-sided"):
-        """Welch PSD estimate averaged over the batch; see :func:`psd_estimate`."""
+        """Welch PSD estimate averaged over the batch; see :func:`psd_estimate`.
+
+        Parameters
+        ----------
+        nperseg : int, optional
+            Samples per Welch segment.
+        convention : {"one-sided", "paper"}
+            Sidedness of the returned PSD (see :func:`psd_estimate`).
+        """
         return psd_estimate(self, nperseg=nperseg, convention=convention)
 
     def iri(self, *, speed=80.0 / 3.6) -> np.ndarray:
-        """International Roughness Index of each profile [m/km]; see :func:`iri`."""
+        """International Roughness Index of each profile [m/km]; see :func:`iri`.
+
+        Parameters
+        ----------
+        speed : float
+            Quarter-car speed [m/s]; ASTM E1926's 80 km/h by default.
+        """
         return iri(self, speed=speed)
 
 
