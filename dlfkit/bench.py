@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib.util
 import resource
+import sys
 import time
 from pathlib import Path
 
@@ -27,6 +28,7 @@ def load_reference():
         return None
     spec = importlib.util.spec_from_file_location("dlfkit_tests_reference", path)
     mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod          # dataclasses look their module up while it loads
     spec.loader.exec_module(mod)
     return mod
 
@@ -56,7 +58,7 @@ def _reference_comparison(spectrum, n_samples: int, bridge, out: list):
     t0 = time.perf_counter()
     dlf_ref = [ref.reference_crossing(trucks[i], bridge, opt.speed, prof.x, prof.as_batch()[i],
                                       approach_length=opt.approach_length,
-                                      lift_off=opt.lift_off, compiled=False).dlf
+                                      lift_off=opt.lift_off).dlf
                for i in range(n_samples)]
     t_ref = (time.perf_counter() - t0) / n_samples
     for i in range(n_samples):
@@ -125,7 +127,7 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
         rel = (df["dlf_engine"] / df["dlf_reference"] - 1).abs()
         # The engine's per-crossing cost in the full run (batches of 250) is what counts.
         ratio = t_ref / (wall / n)
-        print_fn(f"solve_ivp reference (tests/reference.py, plain Python right-hand side): "
+        print_fn(f"solve_ivp reference (tests/reference.py, DOP853 rtol 1e-10, compiled RHS): "
                  f"{t_ref:.2f} s per crossing on {len(df)} of the same samples")
         print_fn(f"  engine {wall / n * 1e3:.2f} ms per crossing in the full run: {ratio:.0f}x "
                  f"faster; DLF difference max {rel.max():.2e}, mean {rel.mean():.2e}")

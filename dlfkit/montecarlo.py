@@ -247,7 +247,10 @@ def _run_batch(task: dict) -> dict:
     bridge: Bridge = task["bridge"]
     part: pd.DataFrame = task["part"]
     t0 = time.perf_counter()
-    trucks = [paper_truck(task["truck"], w, opt.assumptions) for w in part["gross_weight_n"]]
+    built = {}   # one truck per distinct weight: the profiles of a weight share it
+    for w in part["gross_weight_n"].unique():
+        built[w] = paper_truck(task["truck"], w, opt.assumptions)
+    trucks = [built[w] for w in part["gross_weight_n"]]
     t1 = time.perf_counter()
     profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
     t2 = time.perf_counter()

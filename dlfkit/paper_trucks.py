@@ -10,6 +10,7 @@ field of :class:`TruckAssumptions` with its default and its tag ([P] paper, [A] 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -127,6 +128,12 @@ class TruckAssumptions:
                               "default": getattr(default, f.name)} for f in fields(self)])
 
 
+@lru_cache(maxsize=None)
+def _axles_row(name: str):
+    # Table 3 is read once: building trucks sits inside Monte Carlo loops.
+    return load_table("axles").loc[name]
+
+
 def truck_layout(name: str, assumptions: TruckAssumptions | None = None) -> dict:
     """Axle groups of a paper truck: load fractions, axles per group, unsprung weights, spacings.
 
@@ -146,7 +153,7 @@ def truck_layout(name: str, assumptions: TruckAssumptions | None = None) -> dict
     if name not in PAPER_TRUCKS:
         raise ValueError(f"truck name must be one of {PAPER_TRUCKS}, got {name!r}")
     A = assumptions or TruckAssumptions()
-    row = load_table("axles").loc[name]
+    row = _axles_row(name)
     if name.startswith("S"):
         fractions = np.array([row.front_percent, row.rear_percent]) / 100.0
         axles = (1, 1) if name == "S2" else (1, 2)
