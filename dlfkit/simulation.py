@@ -70,20 +70,29 @@ def required_profile_range(vehicle_length, bridge_span, speed, approach_length,
 
 
 def _as_systems(vehicle):
+    """Compiled systems of the distinct vehicle objects, and each vehicle's index among them.
+
+    A Monte Carlo batch repeats one truck over many profiles; compiling it once keeps the
+    set-up and the static reference curves proportional to the distinct vehicles only.
+    """
     vehicles = list(vehicle) if isinstance(vehicle, Sequence) else [vehicle]
     if not vehicles:
         raise ValueError("vehicle must be a vehicle or a non-empty sequence of vehicles")
-    systems = []
-    for v in vehicles:
+    first_seen, inverse, systems, where = {}, [], [], []
+    for i, v in enumerate(vehicles):
         if not hasattr(v, "system"):
             raise TypeError(f"vehicle must be a dlfkit vehicle model, got {type(v).__name__}")
-        systems.append(v.system())
+        if id(v) not in first_seen:
+            first_seen[id(v)] = len(systems)
+            systems.append(v.system())
+            where.append(i)
+        inverse.append(first_seen[id(v)])
     first = systems[0].layout()
-    for i, s in enumerate(systems[1:], 1):
+    for i, s in zip(where[1:], systems[1:]):
         if s.layout() != first:
             raise ValueError(f"vehicle[{i}] is a {s.kind} with another layout than vehicle[0] "
                              f"({systems[0].kind}); a batch holds vehicles of one kind")
-    return systems
+    return systems, np.asarray(inverse, dtype=np.int64), where
 
 
 def _stack(systems: list[VehicleSystem]) -> dict:
@@ -136,14 +145,14 @@ def _uniform_profiles(profile, lo, hi):
             np.full(n, float(x[1] - x[0])))
 
 
-def _check_time_step(dt, bridge: Bridge, systems):
+def _check_time_step(dt, bridge: Bridge, systems, where):
     w_b = bridge.angular_frequencies[-1]
     if w_b * dt > MAX_BRIDGE_OMEGA_DT:
         raise ValueError(
             f"dt={dt:g} s is too coarse for n_modes={bridge.n_modes} (highest mode "
             f"{w_b / 2 / np.pi:.1f} Hz): need dt <= {MAX_BRIDGE_OMEGA_DT / w_b:.3g} s, or fewer "
             "modes")
-    for i, s in enumerate(systems):
+    for i, s in zip(where, systems):
         if s.n_dof == 0:
             continue
         w_v = 2 * np.pi * s.natural_frequencies("lockup")[-1]
@@ -232,19 +241,19 @@ def simulate(vehicle, bridge: Bridge, speed, profile: RoadProfile | None = None,
     dt = V.positive("dt", dt, "s")
     approach_length = V.nonnegative("approach_length", approach_length, "m")
     free_vibration = V.nonnegative("free_vibration", free_vibration, "s")
-    systems = _as_systems(vehicle)
-    _check_time_step(dt, bridge, systems)
+    systems, vehicle_of, where = _as_systems(vehicle)
+    _check_time_step(dt, bridge, systems, where)
     st = _stack(systems)
 
     length = float(st["offs"].max())
     lo, hi = required_profile_range(length, bridge.span, speed, approach_length, free_vibration)
     elev, px0, pdx = _uniform_profiles(profile, lo, hi)
-    nv, npf = len(systems), elev.shape[0]
+    nv, npf = vehicle_of.size, elev.shape[0]
     if nv != 1 and npf != 1 and nv != npf:
         raise ValueError(f"a batch pairs vehicles with profiles: got {nv} vehicles and {npf} "
                          "profiles (give 1 of either, or as many of both)")
     B = max(nv, npf)
-    vidx = np.arange(B) % nv if nv > 1 else np.zeros(B, np.int64)
+    vidx = vehicle_of[np.arange(B) % nv]                  # sample -> distinct vehicle
     pidx = np.arange(B) % npf if npf > 1 else np.zeros(B, np.int64)
     vidx, pidx = vidx.astype(np.int64), pidx.astype(np.int64)
 
