@@ -212,3 +212,9 @@ def test_batch_of_mixed_kinds_or_counts_rejected(paper_bridge):
     with pytest.raises(TypeError, match="vehicle"):
         simulate(object(), paper_bridge, 20.0)
     assert prof.shape[0] == 1
+
+
+def test_time_step_too_coarse_for_vehicle(paper_bridge):
+    stiff = SprungMass(100.0, 1e9)          # 503 Hz: RK4 needs dt <= 0.16 ms
+    with pytest.raises(ValueError, match=r"too coarse for vehicle\[1\]"):
+        simulate([SprungMass(5750.0, 1.6e6), stiff], paper_bridge, speed=20.0)
