@@ -147,8 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
     m.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
                    help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
-    m.add_argument("--psd-frequency", choices=["cycles", "radians"], default="cycles",
-                   help="read Table 4's spectrum per cycle/m (default) or per rad/m")
+    m.add_argument("--psd-frequency", choices=["cycles", "radians"], default="radians",
+                   help="read Table 4's spectrum per rad/m (default, docs/calibration.md) or "
+                        "per cycle/m as printed")
     m.add_argument("--roughness-per", choices=["weight", "profile"], default="weight",
                    help="draw a, n once per weight (default) or per profile")
     m.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",

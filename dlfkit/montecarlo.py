@@ -147,10 +147,11 @@ class SpectrumOptions:
     gamma_range : (float, float)
         PSD band [cycles/m]. Default (0.05, 3.0) [A].
     psd_frequency : {"cycles", "radians"}
-        Unit of the spatial frequency in Table 4's spectrum. "cycles" (default) reads
-        ``S(gamma) = a gamma^-n`` with gamma in cycles/m as printed; "radians" reads Eqs 15-17 in
-        rad/m with the same ``a``, which in cycles/m is ``a (2 pi)^(1 - n) gamma^-n`` [A]
-        (a hypothesis, model.md §9).
+        Unit of the spatial frequency in Table 4's spectrum. "cycles" reads
+        ``S(gamma) = a gamma^-n`` with gamma in cycles/m as printed (decks of median IRI 6.2 m/km,
+        nearly every crossing lifts a wheel); "radians" (default) reads Eqs 15-17 in rad/m with
+        the same ``a``, which in cycles/m is ``a (2 pi)^(1 - n) gamma^-n`` [A] (a hypothesis,
+        model.md §9; median IRI 2.9 m/km; chosen in docs/calibration.md).
     roughness_scale : float
         Factor on every sampled ``a`` [-] (1 = Table 4 as printed); for sensitivity studies.
     dx : float
@@ -173,7 +174,7 @@ class SpectrumOptions:
     roughness_per: str = "weight"
     convention: str = "paper"
     gamma_range: tuple = (0.05, 3.0)
-    psd_frequency: str = "cycles"
+    psd_frequency: str = "radians"
     roughness_scale: float = 1.0
     dx: float = 0.02
     approach_length: float = DEFAULT_APPROACH_LENGTH

@@ -5,6 +5,7 @@ on each axle group and the axle distances (Table 3), the unsprung weight per axl
 springs (Fancher) and 10,000 lb/in per tire. Everything else is an assumption; each one is a
 field of :class:`TruckAssumptions` with its default and its tag ([P] paper, [A] assumption,
 [R] recalled; model.md §2 and §8). ``paper_truck(name, W, friction_ratio=0.05)`` overrides one.
+The defaults are the set chosen against Table 5 in ``docs/calibration.md`` (its §4, "C9").
 """
 
 from __future__ import annotations
@@ -45,7 +46,8 @@ class TruckAssumptions:
         Leaf-spring friction half-band ``F_c`` over the static sprung load on that spring [-].
         Default 0.10 [A] (model.md §2.2: 5-15 %).
     decay_length : float
-        Leaf-spring ``beta`` [m]. Default 0.1 in [A] (model.md §2.2: 0.05-0.5 in).
+        Leaf-spring ``beta`` [m]. Default 0.25 in [A] (model.md §2.2: 0.05-0.5 in; chosen in
+        docs/calibration.md).
     initial_friction : float
         Leaf-spring start state ``h0 / F_c`` in [-1, 1]. Default 0, the mid-line [A].
     damping_ratio : float
@@ -53,10 +55,16 @@ class TruckAssumptions:
         that spring, ``c = 2 zeta sqrt(k m)`` [-]. Default 0.10 [A].
     tire_rate : float
         Stiffness per tire [N/m]. Default 10,000 lb/in [P].
+    tire_damping_ratio : float
+        Tire damping of each axle group as a fraction of critical for its unsprung mass on its
+        tires, ``c = 2 zeta_t sqrt(k_t m_axle)`` [-]. Default 0.03 [A/R] (about 1 kN s/m per
+        tire; the paper's tires are pure springs, 0 reproduces that).
     tires_front_axle : int
         Tires on a front (steer) axle. Default 2 [A].
     tires_other_axle : int
-        Tires on any other axle (duals). Default 4 [A].
+        "Tires" of 10,000 lb/in on any other axle. Default 2 [A]: a dual assembly counts as one
+        tire, i.e. about 5,000 lb/in per physical tire, the usual measured range
+        (docs/calibration.md); 4 counts every physical tire at 10,000 lb/in.
     unsprung_front, unsprung_mid, unsprung_rear : float
         Weight of one front, mid (drive) and rear (trailer) axle [N]. Defaults 1,200, 2,500 and
         1,500 lb [P].
@@ -79,12 +87,13 @@ class TruckAssumptions:
     spring_rate_drive: float = 6000.0 * LB_PER_IN
     spring_rate_trailer: float = 6000.0 * LB_PER_IN
     friction_ratio: float = 0.10
-    decay_length: float = 0.1 * INCH
+    decay_length: float = 0.25 * INCH
     initial_friction: float = 0.0
     damping_ratio: float = 0.10
     tire_rate: float = 10_000.0 * LB_PER_IN
+    tire_damping_ratio: float = 0.03
     tires_front_axle: int = 2
-    tires_other_axle: int = 4
+    tires_other_axle: int = 2
     unsprung_front: float = 1200.0 * LB
     unsprung_mid: float = 2500.0 * LB
     unsprung_rear: float = 1500.0 * LB
@@ -106,6 +115,7 @@ class TruckAssumptions:
             V.positive(name, getattr(self, name))
         V.nonnegative("friction_ratio", self.friction_ratio)
         V.nonnegative("damping_ratio", self.damping_ratio)
+        V.in_range("tire_damping_ratio", self.tire_damping_ratio, 0.0, 1.0, hi_open=True)
         V.nonnegative("overhang_ratio", self.overhang_ratio)
         V.in_range("initial_friction", self.initial_friction, -1.0, 1.0)
         V.in_range("tractor_cg_fraction", self.tractor_cg_fraction, 0.0, 1.0, lo_open=True,
@@ -234,14 +244,17 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
     axle_mass = tuple(lay["unsprung"] / G)
     susp = _suspensions(A, lay["positions"], lay["axles"], sprung)
     tires = _tires(A, lay["positions"], lay["axles"])
+    tire_c = tuple(2.0 * A.tire_damping_ratio * np.sqrt(k * m) for k, m in zip(tires, axle_mass))
     if name.startswith("S"):
         s = lay["distances"][0]
         body = sprung.sum() / G
         a1 = sprung[1] / sprung.sum()
         inertia = body_pitch_inertia(body, a1 * s, (1 - a1) * s, A.overhang_ratio * s, clip=True)
         return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
-                          axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires)
-    return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, lay["distances"])
+                          axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires,
+                          tire_damping=tire_c)
+    return _tractor_trailer(name, W, A, sprung, axle_mass, susp, (tires, tire_c),
+                            lay["distances"])
 
 
 def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, distances):
@@ -265,4 +278,4 @@ def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, distances):
         tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1, trailer_inertia=i2,
         tractor_wheelbase=s1, trailer_wheelbase=s2, tractor_cg_fraction=a1,
         fifth_wheel_fraction=a3, trailer_cg_fraction=a5, axle_masses=axle_mass,
-        suspensions=susp, tire_stiffness=tires)
+        suspensions=susp, tire_stiffness=tires[0], tire_damping=tires[1])

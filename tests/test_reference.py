@@ -32,7 +32,9 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 
 import dlfkit  # noqa: E402
-from dlfkit.vehicles import MovingForce, SprungMass, paper_truck  # noqa: E402
+from dlfkit.units import INCH  # noqa: E402
+from dlfkit.vehicles import MovingForce, SprungMass  # noqa: E402
+from dlfkit.vehicles import paper_truck as calibrated_truck  # noqa: E402
 from reference import (  # noqa: E402
     G, _System, cosine_profile, reference_crossing, reference_vehicle,
     rigid_truck_mass_matrix, static_midspan, tractor_trailer_mass_matrix,
@@ -54,6 +56,16 @@ PAPER_BRIDGE = dlfkit.Bridge.paper_example()
 
 def _profile(bridge, a, seed):
     return cosine_profile(-APPROACH - 20.0, bridge.span + 20.0, dx=0.02, a=a, seed=seed)
+
+
+# Most cases were designed on the paper's literal trucks (four 10,000 lb/in tires on a dual
+# axle, undamped tires, beta = 0.1 in), whose lift-off behaviour they rely on; the *_calibrated
+# cases check the defaults (damped tires) too.
+LITERAL = dict(tires_other_axle=4, tire_damping_ratio=0.0, decay_length=0.1 * INCH)
+
+
+def paper_truck(name, weight, **kw):
+    return calibrated_truck(name, weight, **{**LITERAL, **kw})
 
 
 # name: (vehicle factory, bridge, speed, profile (a, seed) or None, expect lift-off[, lift_off])
@@ -83,11 +95,16 @@ CASES = {
                                PAPER_BRIDGE, TRUCK_SPEED, (A_MEAN, 1), True),
     "S2light_leaf_liftoff": (lambda: paper_truck("S2", 50e3), PAPER_BRIDGE, TRUCK_SPEED,
                              (A_MEAN / 4, 1), True),
+    # the calibrated defaults: damped tires (the contact damper sees the road slope)
+    "S2_calibrated_rough": (lambda: calibrated_truck("S2", 70e3), PAPER_BRIDGE, TRUCK_SPEED,
+                            (A_MEAN / 16, 1), False),
+    "T5_calibrated_rough": (lambda: calibrated_truck("T5", 200e3), PAPER_BRIDGE, TRUCK_SPEED,
+                            (A_MEAN / 16, 1), False),
     # the linear model (tension allowed) on the same deck as S2light_linear_liftoff
     "S2light_linear_tension": (lambda: paper_truck("S2", 50e3, suspension="linear"),
                                PAPER_BRIDGE, TRUCK_SPEED, (A_MEAN, 1), False, False),
 }
-SLOW_CASES = {"T5_linear_rough", "T5_leaf_rough", "S2light_linear_liftoff",
+SLOW_CASES = {"T5_linear_rough", "T5_leaf_rough", "S2light_linear_liftoff", "T5_calibrated_rough",
               "S2light_leaf_liftoff", "S2light_linear_tension"}
 
 

@@ -5,7 +5,17 @@ import pytest
 
 import dlfkit
 from dlfkit import Bridge, RoadProfile, simulate
-from dlfkit.vehicles import MovingForce, SprungMass, paper_truck
+from dlfkit.units import INCH
+from dlfkit.vehicles import MovingForce, SprungMass
+from dlfkit.vehicles import paper_truck as calibrated_truck
+
+# The lift-off and convergence cases below were designed on the paper's literal trucks (four
+# 10,000 lb/in tires per dual axle, undamped tires, beta = 0.1 in); the defaults are also run.
+LITERAL = dict(tires_other_axle=4, tire_damping_ratio=0.0, decay_length=0.1 * INCH)
+
+
+def paper_truck(name, weight, **kw):
+    return calibrated_truck(name, weight, **{**LITERAL, **kw})
 
 
 # --------------------------------------------------------------------------- Frýba (model.md §6.1)
@@ -91,11 +101,13 @@ def test_start_state_is_static_equilibrium_on_the_profile(paper_bridge, rough_pr
 
 
 # --------------------------------------------------------------------------- convergence
-@pytest.mark.parametrize("name, weight, suspension", [
-    ("S2", 70e3, "leaf"), ("S2", 70e3, "linear"), ("T5", 200e3, "linear"),
+@pytest.mark.parametrize("name, weight, suspension, defaults", [
+    ("S2", 70e3, "leaf", False), ("S2", 70e3, "linear", False), ("T5", 200e3, "linear", False),
+    ("S2", 70e3, "leaf", True), ("T5", 200e3, "leaf", True),
 ])
-def test_time_step_convergence(paper_bridge, rough_profile, name, weight, suspension):
-    truck = paper_truck(name, weight, suspension=suspension)
+def test_time_step_convergence(paper_bridge, rough_profile, name, weight, suspension, defaults):
+    make = calibrated_truck if defaults else paper_truck
+    truck = make(name, weight, suspension=suspension)
     dlf = [simulate(truck, paper_bridge, 24.6, rough_profile, dt=dt, history=False)
            for dt in (1e-3, 5e-4, 2.5e-4)]
     assert not any(r.lifted_off for r in dlf)      # smooth dynamics: the 0.1 % criterion

@@ -93,8 +93,17 @@ def test_paper_truck_unsprung_and_tires():
     v = paper_truck("T5", 200e3)
     np.testing.assert_allclose(np.array(v.axle_masses) * G, np.array([1200, 5000, 3000]) * LB,
                                rtol=1e-12)
-    np.testing.assert_allclose(v.tire_stiffness, np.array([2, 8, 8]) * 10_000 * LB_PER_IN,
+    # Default: a dual assembly counts as one 10,000 lb/in "tire" (docs/calibration.md).
+    np.testing.assert_allclose(v.tire_stiffness, np.array([2, 4, 4]) * 10_000 * LB_PER_IN,
                                rtol=1e-12)
+    every_tire = paper_truck("T5", 200e3, tires_other_axle=4)
+    np.testing.assert_allclose(every_tire.tire_stiffness,
+                               np.array([2, 8, 8]) * 10_000 * LB_PER_IN, rtol=1e-12)
+    # Tire damping: zeta_t of critical for the axle mass on its tires.
+    zeta = np.array(v.tire_damping) / (2 * np.sqrt(np.array(v.tire_stiffness)
+                                                   * np.array(v.axle_masses)))
+    np.testing.assert_allclose(zeta, 0.03, rtol=1e-12)
+    assert paper_truck("T5", 200e3, tire_damping_ratio=0.0).tire_damping == (0.0, 0.0, 0.0)
     # Kingpin equilibrium: trailer moments about the kingpin.
     assert v.kingpin_load == pytest.approx(v.trailer_mass * G * (1 - v.trailer_cg_fraction))
     s2 = paper_truck("S2", 70e3, single_unit_rear="rear")
