@@ -29,7 +29,7 @@ import pandas as pd
 from . import _validate as V
 from .units import FT, LB_IN2
 
-__all__ = ["Bridge", "cantieni_frequency", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
+__all__ = ["Bridge", "cantieni_frequency", "fryba_midspan_deflection", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
            "PAPER_SPAN", "PAPER_FREQUENCY", "PAPER_FLEXURAL_RIGIDITY"]
 
 #: Default number of modes kept (see the module docstring for why five suffice).
@@ -343,3 +343,57 @@ class Bridge:
             "damping_ratio": self.damping_ratios,
             "modal_mass_kg": np.full(self.n_modes, self.modal_mass),
         })
+
+
+def fryba_midspan_deflection(t, force: float, speed: float, bridge: Bridge) -> np.ndarray:
+    """Closed-form midspan deflection under a constant force crossing a damped simple beam [m].
+
+    Each mode ``j`` obeys ``z'' + 2 xi w z' + w^2 z = (2P/(mL)) sin(Omega t)``,
+    ``Omega = j pi v / L``, from rest while the force is on the span (``0 <= t <= L/v``), then
+    vibrates freely (model.md §6.1; Frýba's solution with the paper's modal damping). The force
+    enters at ``t = 0``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times from the force's entry [s].
+    force : float
+        The force [N], downward.
+    speed : float
+        Its speed [m/s].
+    bridge : Bridge
+        The beam (its modes and damping ratios are used).
+
+    Returns
+    -------
+    numpy.ndarray
+        Downward midspan deflection [m] summed over ``bridge.n_modes`` modes.
+    """
+    t = np.asarray(t, dtype=float)
+    L, m = bridge.span, bridge.mass_per_length
+    F0 = 2.0 * float(force) / (m * L)
+    T = L / float(speed)
+    y = np.zeros_like(t)
+    for j, w, xi in zip(bridge.modes, bridge.angular_frequencies, bridge.damping_ratios):
+        W = j * np.pi * speed / L
+        D = (w**2 - W**2) ** 2 + (2 * xi * w * W) ** 2
+        wd = w * np.sqrt(1 - xi**2)
+        A = 2 * xi * w * W * F0 / D
+        B = F0 * W / (D * wd) * (2 * xi**2 * w**2 - (w**2 - W**2))
+
+        def z(tt):
+            return (F0 / D * ((w**2 - W**2) * np.sin(W * tt) - 2 * xi * w * W * np.cos(W * tt))
+                    + np.exp(-xi * w * tt) * (A * np.cos(wd * tt) + B * np.sin(wd * tt)))
+
+        def zdot(tt):
+            return (F0 / D * ((w**2 - W**2) * W * np.cos(W * tt)
+                              + 2 * xi * w * W**2 * np.sin(W * tt))
+                    + np.exp(-xi * w * tt) * ((wd * B - xi * w * A) * np.cos(wd * tt)
+                                              - (wd * A + xi * w * B) * np.sin(wd * tt)))
+
+        z0, v0 = z(T), zdot(T)
+        tau = np.maximum(t - T, 0.0)      # the free phase only matters after T (no overflow)
+        free = np.exp(-xi * w * tau) * (z0 * np.cos(wd * tau)
+                                        + (v0 + xi * w * z0) / wd * np.sin(wd * tau))
+        y += np.where(t <= T, z(t), free) * np.sin(j * np.pi / 2)
+    return y

@@ -177,6 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--reference", type=int, default=2,
                    help="crossings per truck re-run with solve_ivp (default 2; 0 skips)")
     b.set_defaults(func=_bench)
+
+    from dlfkit.report import add_report_parser   # standard library only at import
+    add_report_parser(sub)
     return p
 
 

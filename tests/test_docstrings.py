@@ -8,7 +8,8 @@ import pytest
 numpydoc = pytest.importorskip("numpydoc.docscrape")
 
 MODULES = ["bridge", "road", "vehicles", "suspension", "paper_trucks", "simulation", "results",
-           "codes", "data", "units", "montecarlo", "sensitivity", "bench"]
+           "codes", "data", "units", "montecarlo", "sensitivity", "bench", "widgets", "plotting",
+           "report"]
 
 
 def _public_callables():

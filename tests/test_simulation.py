@@ -5,6 +5,7 @@ import pytest
 
 import dlfkit
 from dlfkit import Bridge, RoadProfile, simulate
+from dlfkit.bridge import fryba_midspan_deflection
 from dlfkit.units import INCH
 from dlfkit.vehicles import MovingForce, SprungMass
 from dlfkit.vehicles import paper_truck as calibrated_truck
@@ -19,36 +20,16 @@ def paper_truck(name, weight, **kw):
 
 
 # --------------------------------------------------------------------------- Frýba (model.md §6.1)
-def fryba_midspan(t, P, v, bridge):
-    """Closed-form damped response of a constant force crossing a simply supported beam.
-
-    Written from model.md §6.1, independently of the engine: forced phase while 0 <= v t <= L,
-    then free vibration of every mode from its state at t = L / v.
-    """
-    L, m = bridge.span, bridge.mass_per_length
-    F0 = 2 * P / (m * L)
-    y = np.zeros_like(t)
-    T = L / v
-    for j, w, xi in zip(bridge.modes, bridge.angular_frequencies, bridge.damping_ratios):
-        W = j * np.pi * v / L
-        D = (w**2 - W**2) ** 2 + (2 * xi * w * W) ** 2
-        wd = w * np.sqrt(1 - xi**2)
-        A = 2 * xi * w * W * F0 / D
-        B = F0 * W / (D * wd) * (2 * xi**2 * w**2 - (w**2 - W**2))
-
-        def z(tt):
-            return (F0 / D * ((w**2 - W**2) * np.sin(W * tt) - 2 * xi * w * W * np.cos(W * tt))
-                    + np.exp(-xi * w * tt) * (A * np.cos(wd * tt) + B * np.sin(wd * tt)))
-
-        def zdot(tt, h=1e-7):
-            return (z(tt + h) - z(tt - h)) / (2 * h)
-
-        z0, v0 = z(T), zdot(T)
-        tau = t - T
-        free = np.exp(-xi * w * tau) * (z0 * np.cos(wd * tau)
-                                        + (v0 + xi * w * z0) / wd * np.sin(wd * tau))
-        y += np.where(t <= T, z(t), free) * np.sin(j * np.pi / 2)
-    return y
+def test_fryba_closed_form_matches_the_reference_table():
+    # The closed form itself against model.md §6.1's [C] table (50 modes, 2 % damping) and its
+    # undamped limit: the classical Frýba v0 / (1 - alpha^2) ... maximum 1.757 v0 at alpha 0.615.
+    b = Bridge.paper_example(n_modes=50)
+    for alpha, daf in [(0.1, 1.068), (0.5, 1.659), (1.0, 1.501)]:
+        v = alpha * 2 * b.natural_frequencies[0] * b.span
+        t = np.linspace(0, b.span / v + 2 / b.natural_frequencies[0], 20001)
+        y = fryba_midspan_deflection(t, 1e5, v, b)
+        assert y.max() / (1e5 * b.span**3 / (48 * b.flexural_rigidity)) == pytest.approx(
+            daf, abs=1.5e-3)
 
 
 @pytest.mark.parametrize("alpha, daf_50_modes", [(0.1, 1.068), (0.5, 1.659), (1.0, 1.501)])
@@ -57,7 +38,7 @@ def test_moving_force_matches_fryba(alpha, daf_50_modes, paper_bridge):
     v = alpha * 2 * b.natural_frequencies[0] * b.span
     res = simulate(MovingForce([P]), b, speed=v, approach_length=0.0,
                    free_vibration=2.0 / b.natural_frequencies[0])
-    y_ref = fryba_midspan(res.t, P, v, b)
+    y_ref = fryba_midspan_deflection(res.t, P, v, b)
     # Issue tolerance: max midspan deflection within 0.5 % (measured ~1e-5).
     assert res.max_dynamic[0] == pytest.approx(y_ref.max(), rel=5e-3)
     assert np.max(np.abs(res.midspan_deflection - y_ref)) < 5e-3 * y_ref.max()

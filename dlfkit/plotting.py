@@ -1,0 +1,626 @@
+"""Bokeh figure builders for the workbench notebooks and panels.
+
+Every builder is a pure function: it takes arrays (already in the units to display), returns a
+``bokeh.plotting.figure`` with fixed ``width`` and ``height`` (figures inside ipywidgets boxes do
+not stretch, jupyter_bokeh #164), and puts its data in named :class:`ColumnDataSource` objects
+that :func:`source_of` finds again. Panels (:mod:`dlfkit.widgets`) update a figure in place by
+assigning ``source.data``; :func:`set_units` relabels its axes and hover tooltips after a change
+of unit system. Nothing here computes physics.
+
+Builders
+--------
+* :func:`line_figure` - curves sharing one x column (time histories, influence lines, Fig 7).
+* :func:`deflection_figure` - dynamic and static midspan deflection vs front-axle position (Fig 7).
+* :func:`multi_line_figure` - any number of curves with their own x (contact forces, loops).
+* :func:`psd_figure` - a PSD estimate against its target on log-log axes (Eq 17).
+* :func:`mode_shape_figure` - bridge mode shapes (Eq 20).
+* :func:`hysteresis_figure` - leaf-spring force against compression (Fancher loops).
+* :func:`probability_paper_figure` - samples on normal probability paper (Figs 8-9): the y axis
+  is the standard normal quantile ``z = Phi^-1(p)`` labelled with ``p`` in percent.
+* :func:`band_figure` - a mean with a +- one standard deviation band against a parameter.
+* :func:`category_figure` - a mean with +- one standard deviation whiskers per category.
+* :func:`add_points` - scatter markers added to a figure (e.g. simulated DLFs on Fig 1).
+
+:func:`notebook_output` loads BokehJS into a notebook from inline resources (no CDN), so
+executed notebooks and their HTML show the plots offline.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+from bokeh.models import (ColumnDataSource, FactorRange, FixedTicker, HoverTool, Range1d,
+                          Whisker)
+from bokeh.palettes import Category10_10
+from bokeh.plotting import figure
+from scipy import stats
+
+__all__ = [
+    "FIG_WIDTH", "FIG_HEIGHT", "PALETTE", "PROBABILITY_TICKS_PERCENT", "plotting_positions",
+    "probability_ticks", "source_of", "set_units", "line_figure", "deflection_figure",
+    "multi_line_figure", "psd_figure", "mode_shape_figure", "hysteresis_figure",
+    "probability_paper_figure", "band_figure", "category_figure", "add_points",
+    "notebook_output", "inline_resources", "BOKEH_COMPONENTS",
+]
+
+#: Default figure width [px] (fixed: figures inside widget boxes do not stretch).
+FIG_WIDTH = 640
+#: Default figure height [px].
+FIG_HEIGHT = 300
+#: Colours of successive series.
+PALETTE = tuple(Category10_10)
+#: Probability-paper tick labels: non-exceedance probability [%].
+PROBABILITY_TICKS_PERCENT = (0.1, 1.0, 5.0, 10.0, 25.0, 50.0, 75.0, 90.0, 95.0, 99.0, 99.9)
+_TOOLS = "pan,box_zoom,wheel_zoom,reset,save"
+
+
+# ----------------------------------------------------------------------------------- helpers
+def _label(name: str, unit: str) -> str:
+    return f"{name} [{unit}]" if unit else name
+
+
+def _array(name, values) -> np.ndarray:
+    a = np.asarray(values, dtype=float)
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be a 1-D array, got shape {a.shape}")
+    return a
+
+
+def _spec(fig, **spec):
+    fig.tags = [dict(spec)]
+    return fig
+
+
+def _new_figure(title, x_label, x_unit, y_label, y_unit, width, height, **kw):
+    fig = figure(title=title, width=int(width), height=int(height), tools=_TOOLS,
+                 x_axis_label=_label(x_label, x_unit), y_axis_label=_label(y_label, y_unit),
+                 **kw)
+    fig.toolbar.logo = None
+    return fig
+
+
+def _hover(fig, spec) -> None:
+    """(Re)build the hover tooltips from the figure's spec (labels and units)."""
+    x_fmt, y_fmt = spec.get("x_format", "{0.000}"), spec.get("y_format", "{0.000}")
+    x_name = _label(spec["x_label"], spec["x_unit"])
+    if spec["kind"] == "multi_line":
+        tips = [("", "@label"), (x_name, f"$x{x_fmt}"),
+                (_label(spec["y_label"], spec["y_unit"]), f"$y{y_fmt}")]
+    elif spec["kind"] == "probability":
+        tips = [("", "@series"), (x_name, f"@value{x_fmt}"),
+                ("probability", "@probability{0.000%}"), ("z", "@z{0.00}")]
+    else:
+        tips = [(x_name, f"@x{x_fmt}")]
+        tips += [(_label(lab, spec["y_unit"]), f"@{{{col}}}{y_fmt}")
+                 for col, lab in spec["series"].items()]
+    tools = [t for t in fig.tools if isinstance(t, HoverTool)]
+    if tools:
+        tools[0].tooltips = tips
+        return
+    glyphs = [r for r in fig.renderers
+              if type(getattr(r, "glyph", None)).__name__ in ("Line", "Scatter", "MultiLine")]
+    if spec["kind"] in ("line", "band"):
+        # One renderer answers (its source holds every column), so each column shows once.
+        fig.add_tools(HoverTool(tooltips=tips, mode="vline", renderers=glyphs[:1]))
+    else:
+        fig.add_tools(HoverTool(tooltips=tips, renderers=glyphs))
+
+
+def source_of(fig, name: str | None = None) -> ColumnDataSource:
+    """The ColumnDataSource named ``name`` behind a figure's renderers (the first if None).
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        A figure made by this module.
+    name : str, optional
+        Source name (e.g. ``"estimate"`` or ``"target"`` of :func:`psd_figure`).
+    """
+    for r in fig.renderers:
+        src = getattr(r, "data_source", None)
+        if isinstance(src, ColumnDataSource) and (name is None or src.name == name):
+            return src
+    raise KeyError(f"figure {fig.title.text!r} has no data source named {name!r}")
+
+
+def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None) -> None:
+    """Relabel a figure's axes and hover tooltips with new units (data are set separately).
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        A figure made by this module.
+    x_unit, y_unit : str, optional
+        New unit strings; None keeps the current one.
+    """
+    spec = dict(fig.tags[0])
+    if x_unit is not None:
+        spec["x_unit"] = x_unit
+    if y_unit is not None:
+        spec["y_unit"] = y_unit
+    fig.tags = [spec]
+    fig.xaxis.axis_label = _label(spec["x_label"], spec["x_unit"])
+    if spec["kind"] != "probability":
+        fig.yaxis.axis_label = _label(spec["y_label"], spec["y_unit"])
+    _hover(fig, spec)
+
+
+# ------------------------------------------------------------------ probability paper support
+def plotting_positions(n: int, method: str = "hazen") -> np.ndarray:
+    """Plotting positions of the sorted sample of size ``n`` [-].
+
+    Parameters
+    ----------
+    n : int
+        Sample size, >= 1.
+    method : {"hazen", "weibull"}
+        ``(i - 0.5) / n`` (Hazen; the one :func:`dlfkit.montecarlo.probability_paper` uses) or
+        ``i / (n + 1)`` (Weibull).
+    """
+    if isinstance(n, bool) or int(n) != n or n < 1:
+        raise ValueError(f"n must be a whole number >= 1, got {n!r}")
+    i = np.arange(1, int(n) + 1)
+    if method == "hazen":
+        return (i - 0.5) / n
+    if method == "weibull":
+        return i / (n + 1.0)
+    raise ValueError(f"method must be 'hazen' or 'weibull', got {method!r}")
+
+
+def probability_ticks() -> tuple[np.ndarray, dict]:
+    """Probability-paper ticks: positions ``z = Phi^-1(p)`` and labels ``p`` in percent."""
+    z = stats.norm.ppf(np.asarray(PROBABILITY_TICKS_PERCENT) / 100.0)
+    labels = {float(zi): f"{p:g}" for zi, p in zip(z, PROBABILITY_TICKS_PERCENT)}
+    return z, labels
+
+
+# ----------------------------------------------------------------------------------- builders
+def line_figure(x, series: Mapping[str, Sequence[float]], *,
+                legend: Mapping[str, str] | None = None,
+                title: str = "", x_label: str = "x", x_unit: str = "", y_label: str = "y",
+                y_unit: str = "", x_axis_type: str = "linear", y_axis_type: str = "linear",
+                dashes: Mapping[str, str] | None = None, markers: bool = False,
+                legend_location: str = "top_left", width: int = FIG_WIDTH,
+                height: int = FIG_HEIGHT, name: str = "lines"):
+    """Curves sharing one x column, one ColumnDataSource (columns ``x`` and the series keys).
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Abscissa, in display units.
+    series : mapping of str to array_like, shape (n,)
+        Column name -> ordinate values, in display units.
+    legend : mapping of str to str, optional
+        Column name -> legend label (default the column name).
+    title, x_label, x_unit, y_label, y_unit : str
+        Title, axis names and units (axes read "name [unit]").
+    x_axis_type, y_axis_type : {"linear", "log"}
+        Axis scales.
+    dashes : mapping of str to str, optional
+        Column name -> bokeh line dash ("dashed", "dotted", ...).
+    markers : bool
+        Draw markers instead of lines (discrete values such as natural frequencies).
+    legend_location : str
+        Bokeh legend location ("top_left", "bottom_right", ...).
+    width, height : int
+        Size [px].
+    name : str
+        Name of the data source.
+    """
+    xv = _array("x", x)
+    data = {"x": xv}
+    for k, v in series.items():
+        if k == "x":
+            raise ValueError("a series may not be called 'x'")
+        v = _array(k, v)
+        if v.shape != xv.shape:
+            raise ValueError(f"series {k!r} has {v.size} points, x has {xv.size}")
+        data[k] = v
+    legend = dict(legend or {})
+    dashes = dict(dashes or {})
+    fig = _new_figure(title, x_label, x_unit, y_label, y_unit, width, height,
+                      x_axis_type=x_axis_type, y_axis_type=y_axis_type)
+    src = ColumnDataSource(data, name=name)
+    for i, k in enumerate(series):
+        color = PALETTE[i % len(PALETTE)]
+        if markers:
+            fig.scatter("x", k, source=src, color=color, size=9, legend_label=legend.get(k, k),
+                        marker=("circle", "triangle", "square", "diamond")[i % 4])
+        else:
+            fig.line("x", k, source=src, color=color, line_width=2,
+                     line_dash=dashes.get(k, "solid"), legend_label=legend.get(k, k))
+    fig.legend.click_policy = "hide"
+    fig.legend.location = legend_location
+    spec = dict(kind="line", x_label=x_label, x_unit=x_unit, y_label=y_label, y_unit=y_unit,
+                series={k: legend.get(k, k) for k in series})
+    _spec(fig, **spec)
+    _hover(fig, spec)
+    return fig
+
+
+def deflection_figure(position, dynamic, static, *, length_unit: str = "m",
+                      deflection_unit: str = "mm", title: str = "Midspan deflection (Fig 7)",
+                      width: int = FIG_WIDTH, height: int = FIG_HEIGHT):
+    """Dynamic and static midspan deflection against the front-axle position (the paper's Fig 7).
+
+    Parameters
+    ----------
+    position : array_like
+        Front-axle position from the left support [length_unit].
+    dynamic, static : array_like
+        Downward midspan deflection, dynamic and static [deflection_unit].
+    length_unit, deflection_unit : str
+        Unit labels.
+    title : str
+        Figure title.
+    width, height : int
+        Size [px].
+    """
+    return line_figure(position, {"dynamic": dynamic, "static": static},
+                       legend={"dynamic": "dynamic", "static": "static (influence line)"},
+                       dashes={"static": "dashed"}, title=title,
+                       x_label="front axle position", x_unit=length_unit,
+                       y_label="midspan deflection (down)", y_unit=deflection_unit,
+                       width=width, height=height, name="deflection")
+
+
+def multi_line_figure(xs: Sequence, ys: Sequence, labels: Sequence[str], *, title: str = "",
+                      x_label: str = "x", x_unit: str = "", y_label: str = "y", y_unit: str = "",
+                      x_axis_type: str = "linear", y_axis_type: str = "linear",
+                      width: int = FIG_WIDTH, height: int = FIG_HEIGHT, name: str = "curves"):
+    """Any number of curves, each with its own x, in one source (columns xs, ys, label, color).
+
+    Parameters
+    ----------
+    xs, ys : sequence of array_like
+        One x and one y array per curve, in display units.
+    labels : sequence of str
+        Legend label of each curve.
+    title, x_label, x_unit, y_label, y_unit : str
+        Title, axis names and units.
+    x_axis_type, y_axis_type : {"linear", "log"}
+        Axis scales.
+    width, height : int
+        Size [px].
+    name : str
+        Name of the data source.
+    """
+    data = multi_line_data(xs, ys, labels)
+    fig = _new_figure(title, x_label, x_unit, y_label, y_unit, width, height,
+                      x_axis_type=x_axis_type, y_axis_type=y_axis_type)
+    src = ColumnDataSource(data, name=name)
+    fig.multi_line("xs", "ys", source=src, color="color", line_width=2, legend_field="label")
+    fig.legend.location = "top_left"
+    spec = dict(kind="multi_line", x_label=x_label, x_unit=x_unit, y_label=y_label,
+                y_unit=y_unit)
+    _spec(fig, **spec)
+    _hover(fig, spec)
+    return fig
+
+
+def multi_line_data(xs, ys, labels) -> dict:
+    """The ``data`` dict of a :func:`multi_line_figure` source (for in-place updates)."""
+    xs = [_array("xs[i]", x) for x in xs]
+    ys = [_array("ys[i]", y) for y in ys]
+    labels = [str(s) for s in labels]
+    if not (len(xs) == len(ys) == len(labels)):
+        raise ValueError(f"xs, ys and labels must have equal lengths, got {len(xs)}, {len(ys)}, "
+                         f"{len(labels)}")
+    for i, (x, y) in enumerate(zip(xs, ys)):
+        if x.shape != y.shape:
+            raise ValueError(f"curve {i}: x has {x.size} points, y has {y.size}")
+    return {"xs": xs, "ys": ys, "label": labels,
+            "color": [PALETTE[i % len(PALETTE)] for i in range(len(xs))]}
+
+
+def _positive_pairs(x, y):
+    x, y = _array("gamma", x), _array("psd", y)
+    if x.shape != y.shape:
+        raise ValueError(f"gamma has {x.size} points, psd has {y.size}")
+    keep = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
+    return {"x": x[keep], "psd": y[keep]}
+
+
+def psd_data(gamma, psd) -> dict:
+    """The ``data`` dict of a :func:`psd_figure` source: non-positive points dropped (log axes)."""
+    return _positive_pairs(gamma, psd)
+
+
+def psd_figure(gamma, psd, target_gamma=None, target_psd=None, *, psd_unit: str = "m^3",
+               frequency_unit: str = "c/m", title: str = "Road profile PSD (Eq 17)",
+               width: int = FIG_WIDTH, height: int = FIG_HEIGHT):
+    """A PSD estimate (source ``"estimate"``) and its target (source ``"target"``), log-log.
+
+    Points with a non-positive frequency or PSD are left out (they have no place on log axes).
+
+    Parameters
+    ----------
+    gamma, psd : array_like
+        Estimated PSD against spatial frequency [frequency_unit], [psd_unit].
+    target_gamma, target_psd : array_like, optional
+        The target spectrum ``a gamma^-n`` on its own grid.
+    psd_unit, frequency_unit : str
+        Unit labels.
+    title : str
+        Figure title.
+    width, height : int
+        Size [px].
+    """
+    fig = _new_figure(title, "spatial frequency", frequency_unit, "PSD", psd_unit, width, height,
+                      x_axis_type="log", y_axis_type="log")
+    est = ColumnDataSource(psd_data(gamma, psd), name="estimate")
+    fig.line("x", "psd", source=est, color=PALETTE[0], line_width=1.5, legend_label="estimate")
+    if target_gamma is None:
+        target_gamma, target_psd = [], []
+    tgt = ColumnDataSource(psd_data(target_gamma, target_psd), name="target")
+    fig.line("x", "psd", source=tgt, color=PALETTE[3], line_width=2.5, line_dash="dashed",
+             legend_label="target a γ^-n")
+    fig.legend.location = "bottom_left"
+    spec = dict(kind="psd", x_label="spatial frequency", x_unit=frequency_unit, y_label="PSD",
+                y_unit=psd_unit, x_format="{0.000}", y_format="{0.00e}")
+    _spec(fig, **spec)
+    fig.add_tools(HoverTool(tooltips=[(_label("γ", frequency_unit), "@x{0.000}"),
+                                      (_label("PSD", psd_unit), "@psd{0.00e}")]))
+    return fig
+
+
+def mode_shape_figure(x, shapes, frequencies, *, length_unit: str = "m",
+                      title: str = "Mode shapes sin(nπx/L) (Eq 20)", width: int = FIG_WIDTH,
+                      height: int = FIG_HEIGHT):
+    """Mode shapes against position, one curve per mode labelled with its frequency.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Positions [length_unit].
+    shapes : array_like, shape (n_modes, n)
+        Mode shape values [-].
+    frequencies : array_like, shape (n_modes,)
+        Natural frequencies [Hz].
+    length_unit : str
+        Unit label of x.
+    title : str
+        Figure title.
+    width, height : int
+        Size [px].
+    """
+    xs, ys, labels = mode_shape_data(x, shapes, frequencies)
+    return multi_line_figure(xs, ys, labels, title=title, x_label="position", x_unit=length_unit,
+                             y_label="mode shape", y_unit="", width=width, height=height,
+                             name="modes")
+
+
+def mode_shape_data(x, shapes, frequencies):
+    """``(xs, ys, labels)`` of :func:`mode_shape_figure`."""
+    x = _array("x", x)
+    shapes = np.atleast_2d(np.asarray(shapes, dtype=float))
+    f = np.atleast_1d(np.asarray(frequencies, dtype=float))
+    if shapes.shape != (f.size, x.size):
+        raise ValueError(f"shapes must have shape (n_modes, n) = ({f.size}, {x.size}), "
+                         f"got {shapes.shape}")
+    labels = [f"mode {i + 1}: {fi:.2f} Hz" for i, fi in enumerate(f)]
+    return [x] * f.size, list(shapes), labels
+
+
+def hysteresis_figure(compressions, forces, labels, *, compression_unit: str = "mm",
+                      force_unit: str = "kN", title: str = "Leaf-spring hysteresis (Fancher)",
+                      width: int = 420, height: int = FIG_HEIGHT):
+    """Spring force against compression, one loop per curve.
+
+    Parameters
+    ----------
+    compressions, forces : sequence of array_like
+        Compression (axle minus body) [compression_unit] and force increment [force_unit] of
+        each loop.
+    labels : sequence of str
+        Legend label of each loop.
+    compression_unit, force_unit : str
+        Unit labels.
+    title : str
+        Figure title.
+    width, height : int
+        Size [px].
+    """
+    return multi_line_figure(compressions, forces, labels, title=title, x_label="compression",
+                             x_unit=compression_unit, y_label="spring force increment",
+                             y_unit=force_unit, width=width, height=height, name="hysteresis")
+
+
+def probability_paper_data(samples) -> dict:
+    """The ``data`` dict of a :func:`probability_paper_figure` source.
+
+    Parameters
+    ----------
+    samples : mapping of str to array_like or DataFrame
+        Series name -> sample values (Hazen plotting positions are computed), or a DataFrame
+        with columns ``probability`` and ``z`` and a value column (``dlf`` or ``value``) that
+        already carries its positions (e.g. :func:`dlfkit.montecarlo.traffic_mix`).
+    """
+    cols = {"value": [], "probability": [], "z": [], "series": [], "color": []}
+    for i, (name, s) in enumerate(samples.items()):
+        if hasattr(s, "columns") and {"probability", "z"} <= set(s.columns):
+            vcol = "dlf" if "dlf" in s.columns else "value"
+            order = np.argsort(s[vcol].to_numpy(dtype=float), kind="stable")
+            v = s[vcol].to_numpy(dtype=float)[order]
+            p = s["probability"].to_numpy(dtype=float)[order]
+            z = s["z"].to_numpy(dtype=float)[order]
+        else:
+            v = np.sort(_array(f"samples[{name!r}]", s))
+            if v.size == 0:
+                raise ValueError(f"samples[{name!r}] is empty")
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"samples[{name!r}] holds NaN or inf")
+            p = plotting_positions(v.size)
+            z = stats.norm.ppf(p)
+        cols["value"].append(v)
+        cols["probability"].append(p)
+        cols["z"].append(z)
+        cols["series"] += [str(name)] * v.size
+        cols["color"] += [PALETTE[i % len(PALETTE)]] * v.size
+    for k in ("value", "probability", "z"):
+        cols[k] = np.concatenate(cols[k]) if cols[k] else np.zeros(0)
+    return cols
+
+
+def probability_paper_figure(samples, *, x_label: str = "DLF", x_unit: str = "",
+                             title: str = "Normal probability paper", width: int = FIG_WIDTH,
+                             height: int = 420, legend_location: str = "bottom_right"):
+    """Samples on normal probability paper (the paper's Figs 8-9).
+
+    The y coordinate of the i-th smallest of n values is ``z = Phi^-1((i - 0.5) / n)``, the
+    standard normal quantile of its Hazen plotting position; the y axis is ticked at
+    ``z = Phi^-1(p)`` for ``p`` = 0.1, 1, 5, ..., 99.9 % and labelled with ``p``. A normal sample
+    plots on a straight line whose slope is 1/sd.
+
+    Parameters
+    ----------
+    samples : mapping of str to array_like or DataFrame
+        Series name -> values; see :func:`probability_paper_data`.
+    x_label, x_unit : str
+        Name and unit of the values.
+    title : str
+        Figure title.
+    width, height : int
+        Size [px].
+    legend_location : str
+        Bokeh legend location (the lower right is empty for rising curves).
+    """
+    fig = _new_figure(title, x_label, x_unit, "probability", "%", width, height)
+    src = ColumnDataSource(probability_paper_data(samples), name="points")
+    fig.scatter("value", "z", source=src, color="color", legend_field="series", size=5,
+                alpha=0.7)
+    ticks, labels = probability_ticks()
+    fig.yaxis.ticker = FixedTicker(ticks=list(ticks))
+    fig.yaxis.major_label_overrides = labels
+    fig.yaxis.axis_label = "non-exceedance probability [%] (normal scale)"
+    fig.y_range = Range1d(stats.norm.ppf(0.0005), stats.norm.ppf(0.9995))
+    fig.ygrid.ticker = FixedTicker(ticks=list(ticks))
+    fig.legend.location = legend_location
+    fig.legend.click_policy = "hide"
+    spec = dict(kind="probability", x_label=x_label, x_unit=x_unit, y_label="probability",
+                y_unit="%")
+    _spec(fig, **spec)
+    _hover(fig, spec)
+    return fig
+
+
+def band_data(x, mean, sd) -> dict:
+    """The ``data`` dict of a :func:`band_figure` source (columns x, mean, sd, lower, upper)."""
+    x, m, s = _array("x", x), _array("mean", mean), _array("sd", sd)
+    if not (x.shape == m.shape == s.shape):
+        raise ValueError("x, mean and sd must have equal lengths")
+    return {"x": x, "mean": m, "sd": s, "lower": m - s, "upper": m + s}
+
+
+def band_figure(x, mean, sd, *, title: str = "", x_label: str = "x", x_unit: str = "",
+                y_label: str = "DLF", y_unit: str = "", width: int = FIG_WIDTH,
+                height: int = FIG_HEIGHT):
+    """A mean curve with a +- one standard deviation band (parameter studies).
+
+    Parameters
+    ----------
+    x, mean, sd : array_like, shape (n,)
+        Parameter values [x_unit], mean and standard deviation of the response [y_unit].
+    title, x_label, x_unit, y_label, y_unit : str
+        Title, axis names and units.
+    width, height : int
+        Size [px].
+    """
+    fig = _new_figure(title, x_label, x_unit, y_label, y_unit, width, height)
+    src = ColumnDataSource(band_data(x, mean, sd), name="band")
+    fig.varea("x", "lower", "upper", source=src, fill_alpha=0.2, color=PALETTE[0],
+              legend_label="mean ± sd")
+    fig.line("x", "mean", source=src, color=PALETTE[0], line_width=2, legend_label="mean")
+    fig.scatter("x", "mean", source=src, color=PALETTE[0], size=6)
+    fig.legend.location = "top_left"
+    spec = dict(kind="band", x_label=x_label, x_unit=x_unit, y_label=y_label, y_unit=y_unit,
+                series={"mean": "mean", "sd": "sd"})
+    _spec(fig, **spec)
+    _hover(fig, spec)
+    return fig
+
+
+def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
+                    x_label: str = "", y_label: str = "DLF", y_unit: str = "",
+                    width: int = FIG_WIDTH, height: int = FIG_HEIGHT):
+    """Mean +- one standard deviation per category (ISO classes, suspension types, assumptions).
+
+    Parameters
+    ----------
+    categories : sequence of str
+        Category names (x factors).
+    mean, sd : array_like
+        Mean and standard deviation per category [y_unit].
+    title, x_label, y_label, y_unit : str
+        Title, axis names and unit.
+    width, height : int
+        Size [px].
+    """
+    cats = [str(c) for c in categories]
+    d = band_data(np.arange(len(cats)), mean, sd)
+    d["x"] = cats
+    fig = _new_figure(title, x_label, "", y_label, y_unit, width, height,
+                      x_range=FactorRange(*cats))
+    src = ColumnDataSource(d, name="categories")
+    fig.scatter("x", "mean", source=src, size=10, color=PALETTE[0], legend_label="mean")
+    fig.add_layout(Whisker(source=src, base="x", lower="lower", upper="upper",
+                           line_color=PALETTE[0]))
+    for end in ("lower", "upper"):      # invisible, so the automatic range holds the whiskers
+        fig.scatter("x", end, source=src, size=0, alpha=0.0)
+    fig.xaxis.major_label_orientation = 0.6 if max(map(len, cats), default=0) > 6 else 0.0
+    spec = dict(kind="category", x_label=x_label, x_unit="", y_label=y_label, y_unit=y_unit,
+                series={"mean": "mean", "sd": "sd"})
+    _spec(fig, **spec)
+    fig.add_tools(HoverTool(tooltips=[("", "@x"), ("mean", "@mean{0.000}"),
+                                      ("sd", "@sd{0.000}")]))
+    return fig
+
+
+def add_points(fig, x, y, label: str, *, color: str | None = None, marker: str = "circle",
+               size: int = 9, name: str | None = None):
+    """Add scatter markers to a figure (e.g. simulated DLFs on the code curves of Fig 1).
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        The figure; modified and returned.
+    x, y : array_like
+        Marker coordinates in the figure's units.
+    label : str
+        Legend label.
+    color : str, optional
+        Marker colour (default the next palette colour).
+    marker : str
+        Bokeh marker type.
+    size : int
+        Marker size [px].
+    name : str, optional
+        Source name (default ``label``).
+    """
+    x, y = np.atleast_1d(_array("x", np.atleast_1d(x))), _array("y", np.atleast_1d(y))
+    color = color or PALETTE[(len(fig.renderers) + 2) % len(PALETTE)]
+    src = ColumnDataSource({"x": x, "y": y}, name=name or label)
+    fig.scatter("x", "y", source=src, marker=marker, size=size, color=color, legend_label=label)
+    return fig
+
+
+#: BokehJS bundles the figures here need (core plus widgets, for the summary Div); the GL,
+#: tables and MathJax bundles would add 2.3 MB of JavaScript to every executed notebook.
+BOKEH_COMPONENTS = ("bokeh", "bokeh-widgets")
+
+
+def inline_resources():
+    """Inline BokehJS resources with only :data:`BOKEH_COMPONENTS` (no CDN, works offline)."""
+    from bokeh.resources import Resources
+    return Resources(mode="inline", components=list(BOKEH_COMPONENTS))
+
+
+def notebook_output() -> None:
+    """Load BokehJS into the running notebook from inline resources (works offline, no CDN).
+
+    Static figures are then shown with ``bokeh.io.show(fig)``; panels in a live session use
+    ``jupyter_bokeh.BokehModel`` and need no call.
+    """
+    from bokeh.io import output_notebook
+    output_notebook(resources=inline_resources(), hide_banner=True)

@@ -1,0 +1,396 @@
+"""``dlfkit report``: run every workbench notebook with papermill and write an offline HTML report.
+
+Each notebook in ``notebooks/`` runs in a fresh kernel of *this* Python (whatever kernelspecs
+the user has installed), with ``report_mode = True`` so that it shows static bokeh figures
+instead of live widgets; nbconvert turns each executed notebook into an HTML page and an index
+page links them. BokehJS is embedded inline in every page (no CDN, no widget JavaScript from
+unpkg), so the pages open and show their plots without a network connection.
+
+Sample sizes: by default the paper's (notebook 04: 50 weights x 20 profiles x 4 trucks, Fig 8
+with 10, 20 and 40 profiles per weight) and correspondingly larger studies elsewhere, see
+:data:`PAPER_PARAMETERS`; ``--quick`` keeps the notebooks' committed defaults (seconds each).
+``-p NAME VALUE`` overrides a parameter in every notebook that declares it.
+
+Wire into the command line with ``add_report_parser(subparsers)``; the parser calls
+:func:`run_report`, which returns the exit status (0 all notebooks ran, 1 one or more failed;
+bad options raise ``ValueError``, which the CLI prints as one line and exits with status 2).
+"""
+
+from __future__ import annotations
+
+import ast
+import datetime as _dt
+import html
+import json
+import os
+import sys
+import time
+from functools import lru_cache
+from pathlib import Path
+
+__all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebooks",
+           "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
+           "parse_value"]
+
+#: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
+PAPER_PARAMETERS = {
+    "02_road_roughness": {"n_profiles": 20, "length_m": 1000.0, "iri_length_m": 1000.0},
+    "03_bridge_dynamics": {"n_speeds": 60},
+    "04_dynamic_load_factor": {"n_weights": 50, "n_profiles": 20,
+                               "profile_counts": [10, 20, 40]},
+    "05_parameter_studies": {"n_samples": 40, "speeds_mph": [25, 35, 45, 55, 65, 75],
+                             "spans_ft": [30, 50, 70, 100, 130, 160, 200],
+                             "iso_classes": ["A", "B", "C", "D", "E"]},
+}
+
+
+# ------------------------------------------------------------------------------ discovery
+def notebook_dir() -> Path:
+    """The workbench's ``notebooks/`` folder (beside the package in a checkout or a wheel)."""
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "notebooks", here.parent / "notebooks"):
+        if candidate.is_dir() and any(candidate.glob("[0-9][0-9]_*.ipynb")):
+            return candidate
+    raise ValueError(f"the workbench notebooks were not found beside {here}; "
+                     "give their folder with --source DIR")
+
+
+def find_notebooks(source: Path, only=None) -> list[Path]:
+    """The numbered notebooks ``NN_name.ipynb`` in ``source``, in order, optionally filtered.
+
+    Parameters
+    ----------
+    source : pathlib.Path
+        Folder to search.
+    only : sequence of str, optional
+        Names or number prefixes to keep (``"04"``, ``"04_dynamic_load_factor"``).
+    """
+    books = sorted(p for p in Path(source).glob("[0-9][0-9]_*.ipynb"))
+    if not books:
+        raise ValueError(f"no notebooks named NN_*.ipynb in {source}")
+    if only:
+        keep = []
+        for key in only:
+            match = [b for b in books if b.stem == key or b.stem.split("_")[0] == key
+                     or b.name == key]
+            if not match:
+                raise ValueError(f"--notebooks {key!r} matches none of "
+                                 f"{[b.stem for b in books]}")
+            keep += [m for m in match if m not in keep]
+        books = sorted(keep)
+    return books
+
+
+def parse_value(text: str):
+    """A command-line parameter value: a Python literal or else the text itself.
+
+    Parameters
+    ----------
+    text : str
+        As typed: ``60``, ``0.5``, ``[10, 20]``, ``True``, ``'T5'`` or plain ``T5``.
+    """
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def _coerce(name: str, value, declared: dict, notebook: str):
+    """Match an override to the type the notebook's parameters cell annotates."""
+    kind = declared.get("inferred_type_name", "None")
+    if kind == "float" and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if kind == "int" and isinstance(value, float) and value.is_integer():
+        return int(value)
+    expected = {"int": int, "float": float, "bool": bool, "str": str, "list": list,
+                "dict": dict}.get(kind)
+    if expected is not None and (not isinstance(value, expected)
+                                 or (expected is int and isinstance(value, bool))):
+        raise ValueError(f"parameter {name} of {notebook} is {kind} "
+                         f"({declared.get('help', '').strip()}), got {value!r}")
+    return value
+
+
+# ------------------------------------------------------------------------------ execution
+@lru_cache(maxsize=None)
+def current_env_kernel_manager():
+    """A kernel-manager class whose ``python3`` kernel is this interpreter (``sys.executable``).
+
+    papermill and nbclient otherwise resolve ``python3`` through the kernelspecs on the
+    machine, where a user-level spec can point at another Python without dlfkit.
+    """
+    import ipykernel.kernelspec as iks
+    from jupyter_client.kernelspec import KernelSpec, KernelSpecManager
+    from jupyter_client.manager import AsyncKernelManager
+    from traitlets import default
+
+    class CurrentEnvKernelSpecManager(KernelSpecManager):
+        def get_kernel_spec(self, kernel_name):
+            if kernel_name == "python3":
+                return KernelSpec(resource_dir=iks.RESOURCES, **iks.get_kernel_dict())
+            return super().get_kernel_spec(kernel_name)
+
+    class CurrentEnvKernelManager(AsyncKernelManager):
+        @default("kernel_spec_manager")
+        def _kernel_spec_manager_default(self):
+            return CurrentEnvKernelSpecManager(data_dir=self.data_dir)
+
+    return CurrentEnvKernelManager
+
+
+def _kernel_env() -> dict:
+    """Environment for kernels: they must import this very dlfkit, even from a plain checkout."""
+    env = dict(os.environ)
+    root = str(Path(__file__).resolve().parents[1])
+    paths = [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
+    import site
+    site_dirs = set(site.getsitepackages() + [site.getusersitepackages()])
+    if root not in site_dirs and root not in [str(Path(p).resolve()) for p in paths]:
+        env["PYTHONPATH"] = os.pathsep.join([root] + paths)
+    env.setdefault("OMP_NUM_THREADS", "1")
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
+    return env
+
+
+def execute_notebook(source: Path, output: Path, parameters: dict, *, timeout: float = 1800.0):
+    """Execute one notebook with papermill in a kernel of this Python.
+
+    Parameters
+    ----------
+    source, output : pathlib.Path
+        Input notebook and where to write the executed copy.
+    parameters : dict
+        Values injected after the ``parameters`` cell.
+    timeout : float
+        Per-cell time limit [s].
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The executed notebook.
+
+    Raises
+    ------
+    papermill.PapermillExecutionError
+        If a cell raised (the executed copy, with the traceback, is still written).
+    """
+    import papermill as pm
+    saved = dict(os.environ)
+    os.environ.clear()
+    os.environ.update(_kernel_env())
+    try:
+        return pm.execute_notebook(
+            str(source), str(output), parameters=parameters, kernel_name="python3",
+            cwd=str(Path(source).parent), progress_bar=False, execution_timeout=timeout,
+            kernel_manager_class=current_env_kernel_manager())
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+
+
+def to_html(notebook, path: Path) -> Path:
+    """Write an executed notebook as a standalone HTML page (nbconvert, lab template).
+
+    Bokeh's JavaScript is already inline in the notebook's outputs; widget state is dropped so
+    the page does not try to fetch the widget manager from unpkg.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        The executed notebook.
+    path : pathlib.Path
+        Where to write the page.
+    """
+    import nbformat
+    from nbconvert import HTMLExporter
+    nb = nbformat.from_dict(json.loads(json.dumps(notebook)))
+    nb.metadata.pop("widgets", None)
+    exporter = HTMLExporter(template_name="lab")
+    body, _ = exporter.from_notebook_node(nb)
+    Path(path).write_text(body, encoding="utf-8")
+    return Path(path)
+
+
+def _title(nb) -> str:
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            for line in cell.source.splitlines():
+                if line.startswith("# "):
+                    return line[2:].strip()
+    return ""
+
+
+def _index_page(rows, meta) -> str:
+    def esc(s):
+        return html.escape(str(s))
+    trs = []
+    for r in rows:
+        status = ("<span class='ok'>ok</span>" if r["ok"]
+                  else f"<span class='bad'>failed</span><br><small>{esc(r['error'])}</small>")
+        params = ", ".join(f"{esc(k)} = {esc(v)}" for k, v in r["parameters"].items()
+                           if k != "report_mode") or "defaults"
+        trs.append(f"<tr><td><a href='{esc(r['html'])}'>{esc(r['name'])}</a></td>"
+                   f"<td>{esc(r['title'])}</td><td>{status}</td>"
+                   f"<td class='num'>{r['seconds']:.1f}</td><td>{params}</td>"
+                   f"<td><a href='{esc(r['ipynb'])}'>ipynb</a></td></tr>")
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>dlfkit report</title>
+<style>
+body {{ font-family: system-ui, sans-serif; max-width: 70rem; margin: 2rem auto; color: #222; }}
+table {{ border-collapse: collapse; width: 100%; }}
+td, th {{ border-bottom: 1px solid #ddd; padding: .4rem .6rem; text-align: left;
+          vertical-align: top; }}
+td.num {{ text-align: right; }} .ok {{ color: #080; }} .bad {{ color: #b00; }}
+small {{ color: #555; }}
+</style></head><body>
+<h1>dlfkit report</h1>
+<p>Hwang &amp; Nowak (1989), <i>Dynamic Analysis of Girder Bridges</i>, reproduced with dlfkit
+{esc(meta['dlfkit_version'])}. Generated {esc(meta['generated'])} in {meta['seconds']:.1f} s
+with {esc(meta['mode'])}.</p>
+<table><tr><th>notebook</th><th>title</th><th>status</th><th>time [s]</th>
+<th>parameters</th><th>executed</th></tr>
+{''.join(trs)}
+</table>
+<p><small>Python {esc(meta['python'])}. Figures are embedded with their JavaScript and open
+offline; equations are typeset by MathJax when a network connection is available.</small></p>
+</body></html>
+"""
+
+
+# ------------------------------------------------------------------------------ command line
+def add_report_parser(subparsers):
+    """Add the ``report`` command to an argparse subparsers object (``dlfkit report``).
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        From ``parser.add_subparsers()`` (dlfkit.cli.build_parser's).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``report`` parser; its ``func`` default is :func:`run_report`.
+    """
+    r = subparsers.add_parser(
+        "report", help="run every notebook and write an offline HTML report",
+        description="Execute the workbench notebooks with papermill (report mode: static "
+                    "figures) and write one HTML page per notebook plus index.html. The "
+                    "pages embed their plotting JavaScript and open offline.")
+    r.add_argument("--out", required=True, metavar="DIR",
+                   help="output folder (created if needed; pages in it are replaced)")
+    r.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
+                   metavar=("NAME", "VALUE"),
+                   help="set a notebook parameter in every notebook that declares it, e.g. "
+                        "-p speed_mph 60 [mph] or -p profile_counts '[10, 20]'; values are "
+                        "Python literals, else text; repeatable")
+    r.add_argument("--quick", action="store_true",
+                   help="the notebooks' committed defaults (seconds each) instead of the "
+                        "paper's sample sizes (50 weights x 20 profiles x 4 trucks)")
+    r.add_argument("--notebooks", nargs="+", metavar="NAME",
+                   help="only these notebooks, by name or number (e.g. 01 04)")
+    r.add_argument("--source", metavar="DIR",
+                   help="folder holding the notebooks (default: dlfkit's notebooks/)")
+    r.add_argument("--timeout", type=float, default=1800.0,
+                   help="time limit per notebook cell [s] (default 1800)")
+    r.set_defaults(func=run_report)
+    return r
+
+
+def run_report(args) -> int:
+    """Run the report for parsed ``args``; return the exit status.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed by the parser of :func:`add_report_parser`: ``out``, ``parameter``, ``quick``,
+        ``notebooks``, ``source``, ``timeout``.
+
+    Returns
+    -------
+    int
+        0 if every notebook ran, 1 if any failed (its page shows the traceback).
+
+    Raises
+    ------
+    ValueError
+        Bad options (unknown parameter, wrong type, missing folder), before anything runs.
+    """
+    try:
+        import nbconvert  # noqa: F401
+        import nbformat
+        import papermill as pm
+        from papermill.exceptions import PapermillExecutionError
+    except ImportError as exc:
+        raise ValueError(f"dlfkit report needs papermill and nbconvert ({exc}); install them "
+                         "with: pip install 'dlfkit[notebooks]'") from None
+
+    from . import __version__
+
+    source = Path(args.source) if args.source else notebook_dir()
+    if not source.is_dir():
+        raise ValueError(f"--source {source} is not a folder")
+    books = find_notebooks(source, args.notebooks)
+    if args.timeout <= 0:
+        raise ValueError(f"--timeout must be > 0 s, got {args.timeout}")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} exists and is not a folder")
+
+    declared = {b.stem: pm.inspect_notebook(str(b)) for b in books}
+    overrides = {}
+    for name, text in args.parameter:
+        if not any(name in d for d in declared.values()):
+            known = sorted({k for d in declared.values() for k in d})
+            raise ValueError(f"-p {name}: no notebook has a parameter {name!r}; known: "
+                             f"{', '.join(known)}")
+        overrides[name] = parse_value(text)
+    plans = []
+    for b in books:
+        params = {} if args.quick else dict(PAPER_PARAMETERS.get(b.stem, {}))
+        params = {k: v for k, v in params.items() if k in declared[b.stem]}
+        for k, v in overrides.items():
+            if k in declared[b.stem]:
+                params[k] = _coerce(k, v, declared[b.stem][k], b.stem)
+        if "report_mode" in declared[b.stem]:
+            params["report_mode"] = True
+        plans.append((b, params))
+
+    out.mkdir(parents=True, exist_ok=True)
+    mode = "the notebooks' quick defaults" if args.quick else "the paper's sample sizes"
+    print(f"dlfkit report: {len(books)} notebooks from {source} -> {out} ({mode})", flush=True)
+    rows, start = [], time.perf_counter()
+    for b, params in plans:
+        t0 = time.perf_counter()
+        executed = out / b.name
+        error = None
+        try:
+            nb = execute_notebook(b, executed, params, timeout=args.timeout)
+        except PapermillExecutionError as exc:
+            error = f"{exc.ename}: {exc.evalue}".strip()
+            nb = nbformat.read(executed, as_version=4)
+        except Exception as exc:          # kernel died, timeout, ...: report and go on
+            error = f"{type(exc).__name__}: {exc}".splitlines()[0]
+            nb = nbformat.read(b, as_version=4) if not executed.exists() else \
+                nbformat.read(executed, as_version=4)
+        page = to_html(nb, out / f"{b.stem}.html")
+        seconds = time.perf_counter() - t0
+        rows.append({"name": b.stem, "title": _title(nb), "ok": error is None, "error": error,
+                     "seconds": seconds, "parameters": params, "html": page.name,
+                     "ipynb": executed.name})
+        status = "ok" if error is None else f"FAILED ({error})"
+        print(f"  {b.stem:<28} {status:<6} {seconds:7.1f} s", flush=True)
+    total = time.perf_counter() - start
+    meta = {"dlfkit_version": __version__, "generated": _dt.datetime.now().isoformat(
+        timespec="seconds"), "seconds": total, "mode": mode,
+        "python": f"{sys.version.split()[0]} ({sys.executable})"}
+    (out / "index.html").write_text(_index_page(rows, meta), encoding="utf-8")
+    (out / "report.json").write_text(json.dumps({**meta, "notebooks": rows}, indent=2,
+                                                default=str), encoding="utf-8")
+    failed = [r["name"] for r in rows if not r["ok"]]
+    print(f"dlfkit report: {len(rows) - len(failed)}/{len(rows)} notebooks ok in {total:.1f} s; "
+          f"open {out / 'index.html'}", flush=True)
+    if failed:
+        print(f"dlfkit report: failed: {', '.join(failed)}", file=sys.stderr)
+        return 1
+    return 0

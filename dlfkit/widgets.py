@@ -1,0 +1,1262 @@
+"""Interactive panels of the workbench: ipywidgets controls driving bokeh figures.
+
+Each panel factory returns a :class:`Panel` exposing
+
+* ``controls`` - dict of ipywidgets controls, in engineer units chosen by the ``units`` toggle
+  (``"US"``: ft, kips, mph, in; ``"SI"``: m, kN, km/h, mm), converted to SI at this edge;
+* ``sources`` - dict of bokeh ``ColumnDataSource`` objects holding the plotted data (display
+  units); a control change recomputes and assigns ``source.data``, so the figures (wrapped in a
+  ``jupyter_bokeh.BokehModel``) update in place;
+* ``widget`` - the ``ipywidgets.VBox`` to display; ``update()`` recomputes from the settings;
+* ``settings`` (SI), ``summary`` (the headline numbers, SI) and ``show(static=...)``.
+
+Panels: :func:`crossing_panel` (a truck crossing the bridge, Fig 7), :func:`road_panel` (profile
+and PSD, Eqs 8-17, IRI), :func:`truck_panel` (frequencies, leaf-spring loops, free vibration
+after a bump) and :func:`bridge_panel` (modes, influence line, moving force against Frýba).
+
+Controls are built lazily: a panel computes and draws without ipywidgets until ``controls`` or
+``widget`` is touched, so a report (``dlfkit report``) can show static bokeh figures with
+``panel.show(static=True)`` and no widget state (whose JavaScript an offline HTML could not load).
+
+The scenario helpers :class:`CrossingSettings` (every input of one crossing, SI) and
+:func:`sweep` (a parameter study on common random numbers) are what the panels and notebook 05
+compute with; :func:`dlfkit.bridge.fryba_midspan_deflection` is the closed-form moving-force reference of
+model.md §6.1 that the bridge panel compares the engine with.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from . import plotting as P
+from .bridge import PAPER_SPAN, Bridge, fryba_midspan_deflection
+from .data import load_table
+from .paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
+from .road import ISO8608_CLASSES, RoadProfile, profile_variance, psd_estimate
+from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, MAX_BRIDGE_OMEGA_DT,
+                         MAX_VEHICLE_OMEGA_DT, required_profile_range, simulate)
+from .suspension import LeafSpring, leaf_spring_loop
+from .units import CM2_PER_CYCLE_PER_M, FT, INCH, KIP, KMH, LB_PER_IN, MPH
+from .vehicles import MovingForce
+
+__all__ = [
+    "UNIT_SYSTEMS", "to_display", "to_si", "unit_label", "CrossingSettings", "sweep",
+    "Panel", "crossing_panel", "road_panel", "truck_panel",
+    "bridge_panel", "PAPER_MASS_PER_LENGTH", "truck_properties", "time_step",
+]
+
+#: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, model.md §1.7 [C]);
+#: the panels keep it when the span changes and take f1 from Cantieni's Eq 22.
+PAPER_MASS_PER_LENGTH = Bridge.paper_example().mass_per_length
+
+#: Unit systems: quantity -> (display unit, SI value of one display unit). Quantities without a
+#: US/SI difference (roughness, percent, ...) appear in both with the same entry.
+UNIT_SYSTEMS = {
+    "US": {"length": ("ft", FT), "speed": ("mph", MPH), "force": ("kips", KIP),
+           "deflection": ("in", INCH), "short": ("in", INCH), "elevation": ("in", INCH),
+           "stiffness": ("lb/in", LB_PER_IN)},
+    "SI": {"length": ("m", 1.0), "speed": ("km/h", KMH), "force": ("kN", 1e3),
+           "deflection": ("mm", 1e-3), "short": ("mm", 1e-3), "elevation": ("mm", 1e-3),
+           "stiffness": ("kN/m", 1e3)},
+}
+for _sys in UNIT_SYSTEMS.values():
+    _sys.update({"percent": ("%", 0.01), "ratio": ("-", 1.0),
+                 "roughness": ("cm²/(c/m)", CM2_PER_CYCLE_PER_M), "exponent": ("-", 1.0),
+                 "spatial_frequency": ("c/m", 1.0), "psd": ("cm²/(c/m)", CM2_PER_CYCLE_PER_M),
+                 "frequency": ("Hz", 1.0), "time": ("s", 1.0)})
+del _sys
+
+
+def _system(units: str) -> dict:
+    if units not in UNIT_SYSTEMS:
+        raise ValueError(f"units must be one of {list(UNIT_SYSTEMS)}, got {units!r}")
+    return UNIT_SYSTEMS[units]
+
+
+def unit_label(quantity: str, units: str) -> str:
+    """Display unit of a quantity, e.g. ``unit_label("speed", "US") == "mph"``.
+
+    Parameters
+    ----------
+    quantity : str
+        A key of :data:`UNIT_SYSTEMS` (``"length"``, ``"speed"``, ``"force"``, ...).
+    units : {"US", "SI"}
+        Unit system.
+    """
+    return _system(units)[quantity][0]
+
+
+def to_display(value, quantity: str, units: str):
+    """SI value(s) -> display units (``to_display(24.5872, "speed", "US") == 55.0``).
+
+    Parameters
+    ----------
+    value : float or array_like
+        Value(s) in SI.
+    quantity : str
+        A key of :data:`UNIT_SYSTEMS`.
+    units : {"US", "SI"}
+        Unit system to display in.
+    """
+    factor = _system(units)[quantity][1]
+    if np.ndim(value):
+        return np.asarray(value, dtype=float) / factor
+    return float(value) / factor
+
+
+def to_si(value, quantity: str, units: str):
+    """Display value(s) -> SI (``to_si(55, "speed", "US") == 24.5872`` m/s).
+
+    Parameters
+    ----------
+    value : float or array_like
+        Value(s) in the display unit.
+    quantity : str
+        A key of :data:`UNIT_SYSTEMS`.
+    units : {"US", "SI"}
+        Unit system of ``value``.
+    """
+    factor = _system(units)[quantity][1]
+    if np.ndim(value):
+        return np.asarray(value, dtype=float) * factor
+    return float(value) * factor
+
+
+# =============================================================================== scenario
+_ROUGHNESS = ("psd", "iso", "smooth")
+
+
+def time_step(bridge: Bridge, vehicle=None) -> float:
+    """The paper's 0.001 s, shortened when the top bridge mode or the truck needs it [s].
+
+    Parameters
+    ----------
+    bridge : Bridge
+        The bridge (its highest mode kept sets one limit).
+    vehicle : vehicle model, optional
+        The vehicle (its highest frequency with leaf springs locked up sets the other).
+    """
+    limits = [DEFAULT_DT, 0.9 * MAX_BRIDGE_OMEGA_DT / bridge.angular_frequencies[-1]]
+    f_v = vehicle.natural_frequencies("lockup") if vehicle is not None else np.zeros(0)
+    if f_v.size:
+        limits.append(0.9 * MAX_VEHICLE_OMEGA_DT / (2 * np.pi * f_v[-1]))
+    return float(min(limits))
+
+
+@dataclass(frozen=True)
+class CrossingSettings:
+    """Every input of one truck crossing, in SI, with the paper's defaults.
+
+    Values are coerced (papermill injects ``55`` as an int, a widget gives floats).
+
+    Parameters
+    ----------
+    truck : {"S2", "S3", "T4", "T5"}
+        Paper truck type. Default "T5".
+    gross_weight : float
+        Gross weight [N]. Default 44.41 kips (Table 2's T5 mean).
+    speed : float
+        Speed [m/s]. Default 55 mph [A].
+    span : float
+        Span [m]; the bridge's f1 follows Cantieni's Eq 22 with the paper's mass per length.
+        Default 100 ft.
+    damping_ratio : float
+        Modal damping of every bridge mode [-]. Default 0.02 [P].
+    n_modes : int
+        Bridge modes kept. Default 5.
+    roughness : {"psd", "iso", "smooth"}
+        Road: ``a gamma^-n`` (Eq 17), an ISO 8608 class, or a smooth deck. Default "psd".
+    a : float
+        PSD coefficient [m^3]. Default 0.0098 cm^2/(c/m) (Table 4's mean).
+    n : float
+        PSD exponent [-]. Default 1.92 (Table 4's mean).
+    iso_class : str
+        ISO 8608 class "A" ... "H" (with ``roughness="iso"``). Default "B".
+    convention : {"paper", "one-sided"}
+        Amplitudes ``sqrt(4 S dg)`` (Eq 15) or ``sqrt(2 S dg)`` (``roughness="psd"`` only).
+    psd_frequency : {"radians", "cycles"}
+        Unit of the spatial frequency in ``a gamma^-n`` (``roughness="psd"`` only): "radians"
+        reads Eqs 15-17 per rad/m, i.e. ``a (2 pi)^(1 - n) gamma^-n`` per cycle/m (the
+        calibrated default of :class:`dlfkit.montecarlo.SpectrumOptions`, docs/calibration.md);
+        "cycles" reads Table 4 as printed [A].
+    gamma_range : (float, float)
+        PSD band [cycles/m]. Default (0.05, 3.0) [A].
+    seed : int
+        Seed of the road profile(s). Default 1.
+    suspension : {"leaf", "linear"}
+        Suspension type. Default "leaf" [P].
+    friction_ratio, decay_length, suspension_damping_ratio : float
+        Leaf friction half-band over static load [-], leaf ``beta`` [m], linear damper fraction
+        of critical [-] (see :class:`~dlfkit.paper_trucks.TruckAssumptions`).
+    spring_rate_front, spring_rate_drive, spring_rate_trailer : float
+        Suspension rate per axle [N/m].
+    approach_length : float
+        Front axle start before the bridge [m]. Default 50 [A].
+    fade_in_length : float
+        The random profile rises from flat over its first metres (raised cosine,
+        :meth:`RoadProfile.faded_in`) so the truck, started in static equilibrium, is not kicked
+        by the slope under it [m]. Default 10, as :class:`~dlfkit.montecarlo.SpectrumOptions`.
+    mass_per_length : float
+        Bridge mass per length [kg/m]. Default the paper's (2579 kg/m).
+    extra_assumptions : dict
+        Further :class:`~dlfkit.paper_trucks.TruckAssumptions` fields, e.g.
+        ``{"initial_friction": 1.0}`` or ``{"t4_axles": (1, 2, 1)}``.
+    """
+
+    truck: str = "T5"
+    gross_weight: float = 44.41 * KIP
+    speed: float = 55.0 * MPH
+    span: float = PAPER_SPAN
+    damping_ratio: float = 0.02
+    n_modes: int = 5
+    roughness: str = "psd"
+    a: float = 0.0098 * CM2_PER_CYCLE_PER_M
+    n: float = 1.92
+    iso_class: str = "B"
+    convention: str = "paper"
+    psd_frequency: str = "radians"
+    gamma_range: tuple = (0.05, 3.0)
+    seed: int = 1
+    suspension: str = "leaf"
+    friction_ratio: float = TruckAssumptions.friction_ratio
+    decay_length: float = TruckAssumptions.decay_length
+    suspension_damping_ratio: float = TruckAssumptions.damping_ratio
+    spring_rate_front: float = TruckAssumptions.spring_rate_front
+    spring_rate_drive: float = TruckAssumptions.spring_rate_drive
+    spring_rate_trailer: float = TruckAssumptions.spring_rate_trailer
+    approach_length: float = DEFAULT_APPROACH_LENGTH
+    fade_in_length: float = 10.0
+    mass_per_length: float = PAPER_MASS_PER_LENGTH
+    extra_assumptions: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.truck not in PAPER_TRUCKS:
+            raise ValueError(f"truck must be one of {PAPER_TRUCKS}, got {self.truck!r}")
+        if self.roughness not in _ROUGHNESS:
+            raise ValueError(f"roughness must be one of {_ROUGHNESS}, got {self.roughness!r}")
+        if self.psd_frequency not in ("radians", "cycles"):
+            raise ValueError(f"psd_frequency must be 'radians' or 'cycles', "
+                             f"got {self.psd_frequency!r}")
+        if str(self.iso_class).upper() not in ISO8608_CLASSES:
+            raise ValueError(f"iso_class must be one of {list(ISO8608_CLASSES)}, "
+                             f"got {self.iso_class!r}")
+        object.__setattr__(self, "iso_class", str(self.iso_class).upper())
+        for name in ("gross_weight", "speed", "span", "damping_ratio", "a", "n",
+                     "friction_ratio", "decay_length", "suspension_damping_ratio",
+                     "spring_rate_front", "spring_rate_drive", "spring_rate_trailer",
+                     "approach_length", "fade_in_length", "mass_per_length"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        object.__setattr__(self, "n_modes", int(self.n_modes))
+        object.__setattr__(self, "seed", int(self.seed))
+        object.__setattr__(self, "gamma_range", tuple(float(g) for g in self.gamma_range))
+        object.__setattr__(self, "extra_assumptions", dict(self.extra_assumptions))
+        self.assumptions()          # fail early on a bad assumption
+
+    def replace(self, **changes) -> "CrossingSettings":
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Fields and their new values (SI).
+        """
+        return dataclasses.replace(self, **changes)
+
+    # ------------------------------------------------------------------ the model parts
+    def bridge(self) -> Bridge:
+        """The bridge: span, Cantieni frequency (Eq 22), damping and modes."""
+        return Bridge.from_span(self.span, self.mass_per_length, damping_ratio=self.damping_ratio,
+                                n_modes=self.n_modes)
+
+    def assumptions(self) -> TruckAssumptions:
+        """The truck assumptions these settings override."""
+        return TruckAssumptions(
+            suspension=self.suspension, friction_ratio=self.friction_ratio,
+            decay_length=self.decay_length, damping_ratio=self.suspension_damping_ratio,
+            spring_rate_front=self.spring_rate_front, spring_rate_drive=self.spring_rate_drive,
+            spring_rate_trailer=self.spring_rate_trailer, **self.extra_assumptions)
+
+    def vehicle(self, gross_weight: float | None = None):
+        """The paper truck of these settings.
+
+        Parameters
+        ----------
+        gross_weight : float, optional
+            Gross weight [N]; default the settings' ``gross_weight``.
+        """
+        return paper_truck(self.truck, self.gross_weight if gross_weight is None
+                           else gross_weight, self.assumptions())
+
+    def profile_range(self, vehicle=None) -> tuple[float, float]:
+        """The stretch of road [m] the crossing drives over.
+
+        Parameters
+        ----------
+        vehicle : vehicle model, optional
+            Default :meth:`vehicle`.
+        """
+        v = vehicle or self.vehicle()
+        return required_profile_range(v.length, self.span, self.speed, self.approach_length)
+
+    def psd_coefficient(self) -> float:
+        """The coefficient of ``S(gamma) = a' gamma^-n`` with gamma in cycles/m [m^3].
+
+        ``a`` itself for ``psd_frequency="cycles"``; ``a (2 pi)^(1 - n)`` for "radians"
+        (``S_gamma(gamma) = 2 pi S_Omega(2 pi gamma)``).
+        """
+        if self.psd_frequency == "radians":
+            return self.a * (2.0 * np.pi) ** (1.0 - self.n)
+        return self.a
+
+    def profiles(self, n_profiles: int = 1, seed: int | None = None, *, start=None, end=None):
+        """Road profile(s) of these settings over the crossing's stretch (None if smooth).
+
+        Faded in from flat over ``fade_in_length`` at the start of the stretch.
+
+        Parameters
+        ----------
+        n_profiles : int
+            Number of independent profiles.
+        seed : int, optional
+            Seed of the phases; default the settings' ``seed``.
+        start, end : float, optional
+            First and last x [m]; default the crossing's stretch with 1 m to spare.
+        """
+        if self.roughness == "smooth":
+            return None
+        lo, hi = self.profile_range()
+        start = lo - 1.0 if start is None else start
+        end = hi + 1.0 if end is None else end
+        seed = self.seed if seed is None else int(seed)
+        if self.roughness == "iso":
+            prof = RoadProfile.iso8608(self.iso_class, start=start, end=end,
+                                       n_profiles=n_profiles, seed=seed)
+        else:
+            prof = RoadProfile.from_psd(self.psd_coefficient(), self.n, start=start, end=end,
+                                        gamma_range=self.gamma_range,
+                                        convention=self.convention, method="fft",
+                                        n_profiles=n_profiles, seed=seed)
+        return prof.faded_in(self.fade_in_length)
+
+    def time_step(self, bridge=None, vehicle=None) -> float:
+        """The paper's 0.001 s, shortened if the bridge's top mode or the truck needs it [s].
+
+        Parameters
+        ----------
+        bridge : Bridge, optional
+            Default :meth:`bridge`.
+        vehicle : vehicle model, optional
+            Default :meth:`vehicle`.
+        """
+        return time_step(bridge or self.bridge(), vehicle or self.vehicle())
+
+    def simulate(self, *, history: bool = True):
+        """One crossing with these settings (:func:`dlfkit.simulate`).
+
+        Parameters
+        ----------
+        history : bool
+            Keep the time histories (default True).
+        """
+        b, v = self.bridge(), self.vehicle()
+        return simulate(v, b, self.speed, self.profiles(), approach_length=self.approach_length,
+                        dt=self.time_step(b, v), history=history)
+
+    def run_batch(self, n_samples: int, seed: int | None = None):
+        """``n_samples`` crossings at the settings' weight on independent profiles.
+
+        The profiles come from one seed, phase set by phase set, so two settings with the same
+        seed, spectrum and road stretch cross the same decks (common random numbers).
+
+        Parameters
+        ----------
+        n_samples : int
+            Number of crossings, >= 1.
+        seed : int, optional
+            Seed of the profiles; default the settings' ``seed``.
+        """
+        n_samples = int(n_samples)
+        if n_samples < 1:
+            raise ValueError(f"n_samples must be >= 1, got {n_samples}")
+        b, v = self.bridge(), self.vehicle()
+        prof = self.profiles(n_samples, seed)
+        trucks = v if prof is None or n_samples == 1 else [v] * n_samples
+        return simulate(trucks, b, self.speed, prof, approach_length=self.approach_length,
+                        dt=self.time_step(b, v), history=False)
+
+
+def sweep(settings: CrossingSettings, name: str, values, n_samples: int = 10,
+          seed: int | None = None) -> pd.DataFrame:
+    """DLF statistics as one setting varies, on common random numbers (notebook 05).
+
+    Parameters
+    ----------
+    settings : CrossingSettings
+        The base case.
+    name : str
+        Field of :class:`CrossingSettings` to vary (SI values), e.g. ``"speed"``, ``"span"``,
+        ``"iso_class"``, ``"suspension"``; or ``"overrides"`` with ``values`` a dict
+        label -> dict of field changes (several fields at once).
+    values : sequence or dict
+        The values (or labelled overrides).
+    n_samples : int
+        Crossings per value (independent profiles at the base weight).
+    seed : int, optional
+        Profile seed (default ``settings.seed``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per value: ``value``, ``mean``, ``sd``, ``min``, ``max``, ``p95``,
+        ``lift_off_fraction``, ``n`` and ``dlf`` (the array of the crossings' DLFs, in profile
+        order, for paired comparisons).
+    """
+    if name == "overrides":
+        cases = [(label, settings.replace(**changes)) for label, changes in dict(values).items()]
+    else:
+        if name not in {f.name for f in dataclasses.fields(CrossingSettings)}:
+            raise ValueError(f"name must be a CrossingSettings field or 'overrides', got {name!r}")
+        cases = [(v, settings.replace(**{name: v})) for v in values]
+    rows = []
+    for label, s in cases:
+        res = s.run_batch(n_samples, seed)
+        d = np.atleast_1d(res.dlf_all)
+        rows.append({"value": label, "mean": d.mean(),
+                     "sd": d.std(ddof=1) if d.size > 1 else 0.0, "min": d.min(),
+                     "max": d.max(), "p95": np.percentile(d, 95),
+                     "lift_off_fraction": float(np.mean(np.atleast_1d(res.lifted_off))),
+                     "n": d.size, "dlf": d})
+    return pd.DataFrame(rows)
+
+
+def truck_properties(name: str, gross_weight: float, **assumptions) -> pd.Series:
+    """Model properties of a paper truck (notebook 01): loads, masses, inertias, frequencies.
+
+    Parameters
+    ----------
+    name : {"S2", "S3", "T4", "T5"}
+        Truck type.
+    gross_weight : float
+        Gross weight [N].
+    **assumptions
+        :class:`~dlfkit.paper_trucks.TruckAssumptions` overrides.
+
+    Returns
+    -------
+    pandas.Series
+        SI values: axle-group loads [N], body masses [kg], pitch inertias [kg m^2], body mass
+        centre fractions [-], wheelbases [m], the lowest three frequencies with leaf springs at
+        their envelope rate and locked up [Hz], and the axle-hop frequencies [Hz].
+    """
+    v = paper_truck(name, gross_weight, **assumptions)
+    out = {"gross_weight_n": v.gross_weight}
+    for k, w in enumerate(v.static_axle_loads):
+        out[f"axle_load_{k}_n"] = w
+    if hasattr(v, "body_mass"):
+        out.update(body_mass_kg=v.body_mass, pitch_inertia_kg_m2=v.pitch_inertia,
+                   cg_fraction=v.cg_fraction, wheelbase_m=v.axle_spacing)
+    else:
+        out.update(tractor_mass_kg=v.tractor_mass, trailer_mass_kg=v.trailer_mass,
+                   tractor_inertia_kg_m2=v.tractor_inertia,
+                   trailer_inertia_kg_m2=v.trailer_inertia,
+                   tractor_cg_fraction=v.tractor_cg_fraction,
+                   trailer_cg_fraction=v.trailer_cg_fraction,
+                   tractor_wheelbase_m=v.tractor_wheelbase,
+                   trailer_wheelbase_m=v.trailer_wheelbase)
+    n_body = 2 if hasattr(v, "body_mass") else 3
+    f_env, f_lock = v.natural_frequencies("envelope"), v.natural_frequencies("lockup")
+    for i in range(n_body):
+        out[f"body_mode_{i + 1}_hz"] = f_env[i]
+        out[f"body_mode_{i + 1}_locked_hz"] = f_lock[i]
+    for i in range(n_body, f_env.size):
+        out[f"axle_hop_{i - n_body + 1}_hz"] = f_env[i]
+    return pd.Series(out, name=name)
+
+
+# =============================================================================== panels
+#: Control specs: key -> (label, quantity, {"US": (min, max, step), "SI": (min, max, step)}).
+_SLIDERS = {
+    "gross_weight": ("gross weight", "force", {"US": (10.0, 90.0, 0.1), "SI": (45.0, 400.0, 0.5)}),
+    "speed": ("speed", "speed", {"US": (5.0, 80.0, 0.5), "SI": (10.0, 130.0, 1.0)}),
+    "span": ("span", "length", {"US": (30.0, 250.0, 1.0), "SI": (10.0, 76.0, 0.5)}),
+    "damping_ratio": ("bridge damping", "percent", {"US": (0.0, 10.0, 0.1),
+                                                    "SI": (0.0, 10.0, 0.1)}),
+    "a": ("roughness a", "roughness", {"US": (0.0, 0.06, 0.0002), "SI": (0.0, 0.06, 0.0002)}),
+    "n": ("roughness n", "exponent", {"US": (1.3, 2.5, 0.01), "SI": (1.3, 2.5, 0.01)}),
+    "friction_ratio": ("leaf friction F_c/W", "ratio", {"US": (0.0, 0.3, 0.005),
+                                                        "SI": (0.0, 0.3, 0.005)}),
+    "decay_length": ("leaf decay β", "short", {"US": (0.02, 0.5, 0.005), "SI": (0.5, 12.5, 0.1)}),
+    "suspension_damping_ratio": ("linear damper ζ", "ratio", {"US": (0.0, 0.5, 0.01),
+                                                              "SI": (0.0, 0.5, 0.01)}),
+    "spring_rate_front": ("spring rate front", "stiffness",
+                          {"US": (1000.0, 20000.0, 100.0), "SI": (175.0, 3500.0, 25.0)}),
+    "spring_rate_drive": ("spring rate drive", "stiffness",
+                          {"US": (1000.0, 20000.0, 100.0), "SI": (175.0, 3500.0, 25.0)}),
+    "spring_rate_trailer": ("spring rate trailer", "stiffness",
+                            {"US": (1000.0, 20000.0, 100.0), "SI": (175.0, 3500.0, 25.0)}),
+    "force": ("moving force", "force", {"US": (2.0, 110.0, 0.5), "SI": (10.0, 500.0, 1.0)}),
+    "length": ("profile length", "length", {"US": (200.0, 6000.0, 50.0),
+                                            "SI": (50.0, 2000.0, 10.0)}),
+    "gamma_a": ("γa (band start)", "spatial_frequency", {"US": (0.01, 0.5, 0.01),
+                                                         "SI": (0.01, 0.5, 0.01)}),
+    "gamma_b": ("γb (band end)", "spatial_frequency", {"US": (1.0, 10.0, 0.1),
+                                                       "SI": (1.0, 10.0, 0.1)}),
+    "bump_height": ("bump height", "short", {"US": (0.1, 4.0, 0.05), "SI": (2.0, 100.0, 1.0)}),
+    "amplitude": ("loop amplitude", "short", {"US": (0.01, 2.0, 0.01), "SI": (0.25, 50.0, 0.25)}),
+}
+#: Choice controls: key -> (label, options as (text, value) pairs, style).
+_CHOICES = {
+    "truck": ("truck", [(t, t) for t in PAPER_TRUCKS], "dropdown"),
+    "roughness": ("road", [("a·γ^-n (Table 4)", "psd"), ("ISO 8608", "iso"),
+                           ("smooth", "smooth")], "toggle"),
+    "iso_class": ("ISO class", [(c, c) for c in ISO8608_CLASSES], "dropdown"),
+    "convention": ("amplitudes", [("√(4SΔγ) paper", "paper"), ("√(2SΔγ) one-sided", "one-sided")],
+                   "toggle"),
+    "psd_frequency": ("γ of Table 4 in", [("rad/m (calibrated)", "radians"),
+                                          ("c/m (as printed)", "cycles")], "toggle"),
+    "suspension": ("suspension", [("leaf (Fancher)", "leaf"), ("linear", "linear")], "toggle"),
+    "group": ("spring", [("front", 0), ("drive", 1), ("trailer", 2)], "dropdown"),
+}
+_INTS = {"n_modes": ("bridge modes", 1, 10), "seed": ("seed", 0, 999_999),
+         "n_profiles": ("profiles", 1, 40)}
+
+
+def _decimate(n: int, most: int = 4000) -> slice:
+    return slice(None, None, max(1, math.ceil(n / most)))
+
+
+class Panel:
+    """Base of the workbench panels (see the module docstring for the interface).
+
+    Parameters
+    ----------
+    units : {"US", "SI"}
+        Display units. Default "US" (the paper's).
+    **settings
+        Initial settings in SI (fields of the panel's settings).
+    """
+
+    #: Keys of the panel's controls, grouped into tabs: tab title -> keys.
+    _TABS: dict = {}
+    #: Default settings (SI) beyond CrossingSettings'.
+    _EXTRA: dict = {}
+    _TITLE = ""
+    #: Choice to fall back on when a setting's value is not allowed (e.g. no trailer spring).
+    _FALLBACK: dict = {}
+
+    def __init__(self, units: str = "US", **settings):
+        _system(units)
+        self._units = units
+        base = {f.name: getattr(CrossingSettings(), f.name)
+                for f in dataclasses.fields(CrossingSettings)}
+        base.update(self._EXTRA)
+        unknown = set(settings) - set(base)
+        if unknown:
+            raise TypeError(f"{type(self).__name__} got unknown settings {sorted(unknown)}; "
+                            f"known: {sorted(base)}")
+        base.update(settings)
+        self._state = base
+        self._controls = None
+        self._widget = None
+        self._syncing = False
+        self.error: str | None = None
+        self.summary: dict = {}
+        self.figures: dict = {}
+        self.sources: dict = {}
+        self._build_figures()
+        from bokeh.models import Div
+        self._div = Div(text="", width=P.FIG_WIDTH)
+        self.update()
+
+    # ------------------------------------------------------------------ settings
+    @property
+    def units(self) -> str:
+        """Current display unit system ("US" or "SI")."""
+        return self._units
+
+    @property
+    def state(self) -> dict:
+        """All settings in SI (a copy)."""
+        return dict(self._state)
+
+    @property
+    def settings(self) -> CrossingSettings:
+        """The crossing settings (SI) behind the panel."""
+        names = {f.name for f in dataclasses.fields(CrossingSettings)}
+        return CrossingSettings(**{k: v for k, v in self._state.items() if k in names})
+
+    def set(self, **settings) -> None:
+        """Change settings (SI values), sync the controls, recompute and redraw.
+
+        Parameters
+        ----------
+        **settings
+            Setting names (see :attr:`state`) and SI values.
+        """
+        unknown = set(settings) - set(self._state)
+        if unknown:
+            raise TypeError(f"unknown settings {sorted(unknown)}")
+        self._state.update(settings)
+        self._sync_controls()
+        self.update()
+
+    def set_units(self, units: str) -> None:
+        """Switch the display units; the SI settings and results do not change.
+
+        Parameters
+        ----------
+        units : {"US", "SI"}
+            The new unit system.
+        """
+        _system(units)
+        self._units = units
+        self._sync_controls()
+        self._render()
+
+    def _u(self, quantity):
+        return unit_label(quantity, self._units)
+
+    def _d(self, value, quantity):
+        return to_display(value, quantity, self._units)
+
+    # ------------------------------------------------------------------ compute and draw
+    def update(self) -> None:
+        """Recompute from the settings and assign the figures' data."""
+        try:
+            self._compute()
+            self.error = None
+        except (ValueError, TypeError) as exc:
+            self.error = str(exc)
+        self._render()
+
+    def _compute(self):  # pragma: no cover - every panel overrides it
+        raise NotImplementedError
+
+    def _build_figures(self):  # pragma: no cover
+        raise NotImplementedError
+
+    def _draw(self):  # pragma: no cover
+        raise NotImplementedError
+
+    def _summary_lines(self) -> list[str]:
+        return []
+
+    def _render(self) -> None:
+        if not self.error:
+            self._draw()
+        lines = self._summary_lines() if not self.error else []
+        text = "<br>".join(lines)
+        if self.error:
+            text = (f"<span style='color:#b00'>cannot compute: {html.escape(self.error)}</span>"
+                    + ("<br>" + text if text else ""))
+        self._div.text = f"<b>{self._TITLE}</b><br>{text}"
+
+    @property
+    def layout(self):
+        """The bokeh layout (figures and the summary), without ipywidgets."""
+        from bokeh.layouts import column, row
+        figs = list(self.figures.values())
+        rows = [row(*figs[i:i + 2]) for i in range(0, len(figs), 2)]
+        return column(self._div, *rows)
+
+    # ------------------------------------------------------------------ widgets (lazy)
+    @property
+    def controls(self) -> dict:
+        """The ipywidgets controls, keyed by setting name (plus ``"units"``)."""
+        if self._controls is None:
+            self._controls = self._make_controls()
+        return self._controls
+
+    def _make_controls(self) -> dict:
+        import ipywidgets as W
+        c = {"units": W.ToggleButtons(options=[("US: ft, kips, mph", "US"),
+                                               ("SI: m, kN, km/h", "SI")],
+                                      value=self._units, description="units")}
+        c["units"].observe(lambda ch: self.set_units(ch["new"]), names="value")
+        style = {"description_width": "140px"}
+        lay = W.Layout(width="430px")
+        for keys in self._TABS.values():
+            for key in keys:
+                if key in _SLIDERS:
+                    w = W.FloatSlider(continuous_update=False, style=style, layout=lay,
+                                      readout_format=".4g")
+                elif key in _CHOICES:
+                    label, options, kind = _CHOICES[key]
+                    opts = [o for o in options if self._choice_allowed(key, o[1])]
+                    cls = W.Dropdown if kind == "dropdown" else W.ToggleButtons
+                    w = cls(options=opts, value=self._state[key], description=label, style=style)
+                elif key in _INTS:
+                    label, lo, hi = _INTS[key]
+                    if key == "seed":
+                        w = W.BoundedIntText(min=lo, max=hi, value=self._state[key],
+                                             description=label, style=style)
+                    else:
+                        w = W.IntSlider(min=lo, max=hi, value=self._state[key],
+                                        description=label, continuous_update=False,
+                                        style=style, layout=lay)
+                else:  # pragma: no cover - a panel lists a key nobody defined
+                    raise KeyError(key)
+                w.observe(lambda ch, key=key: self._on_control(key, ch["new"]), names="value")
+                c[key] = w
+        self._controls = c
+        self._sync_controls()
+        return c
+
+    def _choice_allowed(self, key, value) -> bool:
+        return True
+
+    def _slider_range(self, key):
+        return _SLIDERS[key][2][self._units]
+
+    def _sync_controls(self) -> None:
+        """Show the SI settings in the controls (current units) without triggering updates."""
+        if self._controls is None:
+            return
+        self._syncing = True
+        try:
+            c = self._controls
+            c["units"].value = self._units
+            for key, w in c.items():
+                if key in _SLIDERS:
+                    label, q, _ = _SLIDERS[key]
+                    lo, hi, step = self._slider_range(key)
+                    value = min(max(self._d(self._state[key], q), lo), hi)
+                    if lo > w.max:        # keep min <= max at every step
+                        w.max, w.min = hi, lo
+                    else:
+                        w.min, w.max = lo, hi
+                    w.step, w.value = step, value
+                    u = self._u(q)
+                    w.description = f"{label} [{u}]" if u not in ("-", "") else label
+                elif key in _CHOICES:
+                    opts = [o for o in _CHOICES[key][1] if self._choice_allowed(key, o[1])]
+                    if self._state[key] not in [v for _, v in opts]:
+                        self._state[key] = self._FALLBACK.get(key, opts[0][1])
+                    if list(w.options) != opts:
+                        w.options = opts
+                    if w.value != self._state[key]:
+                        w.value = self._state[key]
+                elif key in _INTS:
+                    if w.value != self._state[key]:
+                        w.value = self._state[key]
+        finally:
+            self._syncing = False
+
+    def _on_control(self, key, value) -> None:
+        if self._syncing:
+            return
+        if key in _SLIDERS:
+            value = to_si(value, _SLIDERS[key][1], self._units)
+        self._state[key] = value
+        self._on_change(key)
+        self.update()
+
+    def _on_change(self, key) -> None:
+        """Hook: adjust dependent settings before recomputing (e.g. weight range per truck)."""
+
+    @property
+    def widget(self):
+        """The ``ipywidgets.VBox``: units toggle, tabs of controls, the bokeh figures."""
+        if self._widget is None:
+            import ipywidgets as W
+            from jupyter_bokeh import BokehModel
+            c = self.controls
+            tabs = W.Tab(children=[W.VBox([c[k] for k in keys]) for keys in self._TABS.values()],
+                         titles=list(self._TABS))
+            self._widget = W.VBox([c["units"], tabs, BokehModel(self.layout)])
+        return self._widget
+
+    def show(self, static: bool = False) -> None:
+        """Display in a notebook: the live widget, or (``static=True``) plain bokeh figures.
+
+        Static figures need no widget JavaScript, so they show in an offline HTML report.
+
+        Parameters
+        ----------
+        static : bool
+            Show static bokeh figures (report mode) instead of the live widget.
+        """
+        if static:
+            from bokeh.io import show
+            from bokeh.io.state import curstate
+            if not curstate().notebook:
+                P.notebook_output()
+            show(self.layout)
+        else:
+            from IPython.display import display
+            display(self.widget)
+
+
+# ------------------------------------------------------------------------------- crossing
+class _TruckWeight(Panel):
+    """Gross-weight slider spanning Table 2's range of the chosen truck."""
+
+    def _slider_range(self, key):
+        if key == "gross_weight":
+            row = load_table("gross_weight").loc[self._state["truck"]]
+            lo, hi = row.min_kips * KIP, row.max_kips * KIP
+            step = 0.1 if self._units == "US" else 0.5
+            return self._d(lo, "force"), self._d(hi, "force"), step
+        return super()._slider_range(key)
+
+    def _on_change(self, key):
+        if key == "truck":   # a new truck starts at its Table 2 mean weight
+            self._state["gross_weight"] = load_table("gross_weight").loc[
+                self._state["truck"], "mean_kips"] * KIP
+            self._sync_controls()
+
+
+class _CrossingPanel(_TruckWeight):
+    _TITLE = "Truck crossing (Figs 6-7)"
+    _TABS = {
+        "vehicle": ["truck", "gross_weight", "speed"],
+        "bridge": ["span", "damping_ratio", "n_modes"],
+        "road": ["roughness", "a", "n", "iso_class", "convention", "psd_frequency", "seed"],
+        "suspension": ["suspension", "friction_ratio", "decay_length",
+                       "suspension_damping_ratio", "spring_rate_front", "spring_rate_drive",
+                       "spring_rate_trailer"],
+    }
+
+    def _build_figures(self):
+        self.figures["deflection"] = P.deflection_figure([], [], [])
+        self.figures["contact"] = P.multi_line_figure(
+            [], [], [], title="Axle-group loads on road and deck", x_label="time", x_unit="s",
+            y_label="contact force", name="contact")
+        self.figures["profile"] = P.line_figure(
+            [], {"elevation": []}, title="Road profile under the truck", x_label="position",
+            y_label="elevation", name="profile")
+        self.sources = {"deflection": P.source_of(self.figures["deflection"]),
+                        "contact": P.source_of(self.figures["contact"]),
+                        "profile": P.source_of(self.figures["profile"])}
+
+    def _compute(self):
+        s = self.settings
+        self.bridge = s.bridge()
+        self.vehicle = s.vehicle()
+        self.profile = s.profiles()
+        self.result = simulate(self.vehicle, self.bridge, s.speed, self.profile,
+                               approach_length=s.approach_length,
+                               dt=s.time_step(self.bridge, self.vehicle))
+        r = self.result
+        f1 = float(self.bridge.natural_frequencies[0])
+        self.summary = {"dlf": r.dlf, "max_dynamic": float(r.max_dynamic[0]),
+                        "max_static": float(r.max_static[0]), "lifted_off": r.lifted_off,
+                        "f1": f1, "alpha": s.speed / (2 * f1 * s.span),
+                        "vehicle_frequencies": self.vehicle.natural_frequencies()}
+
+    def _draw(self):
+        r = self.result
+        self.sources["deflection"].data = {
+            "x": self._d(r.front_axle_position, "length"),
+            "dynamic": self._d(r.midspan_deflection, "deflection"),
+            "static": self._d(r.midspan_static, "deflection")}
+        P.set_units(self.figures["deflection"], x_unit=self._u("length"),
+                    y_unit=self._u("deflection"))
+        names = ["front", "drive", "trailer"] if r.contact_force.shape[1] == 3 else \
+            ["front", "rear"]
+        self.sources["contact"].data = P.multi_line_data(
+            [r.t] * len(names),
+            [self._d(r.contact_force[:, k], "force") for k in range(len(names))],
+            names)
+        P.set_units(self.figures["contact"], y_unit=self._u("force"))
+        if self.profile is None:
+            x = np.array([r.front_axle_position[0], self.settings.span])
+            z = np.zeros(2)
+        else:
+            x, z = self.profile.x, self.profile.elevation
+        k = _decimate(x.size)
+        self.sources["profile"].data = {"x": self._d(x[k], "length"),
+                                        "elevation": self._d(z[k], "elevation")}
+        P.set_units(self.figures["profile"], x_unit=self._u("length"),
+                    y_unit=self._u("elevation"))
+
+    def _summary_lines(self):
+        s, m = self.summary, self._state
+        fv = ", ".join(f"{f:.2f}" for f in s["vehicle_frequencies"][:3])
+        return [f"{m['truck']}, {self._d(m['gross_weight'], 'force'):.1f} {self._u('force')} at "
+                f"{self._d(m['speed'], 'speed'):.1f} {self._u('speed')} on a "
+                f"{self._d(m['span'], 'length'):.1f} {self._u('length')} span "
+                f"(f1 = {s['f1']:.3f} Hz, α = v/(2 f1 L) = {s['alpha']:.3f})",
+                f"<b>DLF = {s['dlf']:.3f}</b> &nbsp; max dynamic "
+                f"{self._d(s['max_dynamic'], 'deflection'):.3f} {self._u('deflection')}, "
+                f"max static {self._d(s['max_static'], 'deflection'):.3f} "
+                f"{self._u('deflection')}; wheel lift-off: {'yes' if s['lifted_off'] else 'no'}",
+                f"truck body frequencies (leaf envelope): {fv} Hz"]
+
+
+def crossing_panel(units: str = "US", **settings) -> Panel:
+    """A truck crossing the bridge: midspan deflection vs front-axle position (Fig 7).
+
+    Controls: truck type, gross weight, speed, span, bridge damping and modes, roughness
+    (a and n, ISO class or smooth; amplitude convention; seed), suspension type and constants.
+    Sources: ``"deflection"`` (x, dynamic, static), ``"contact"`` (axle-group loads against
+    time, multi-line), ``"profile"`` (x, elevation).
+
+    Parameters
+    ----------
+    units : {"US", "SI"}
+        Display units.
+    **settings
+        Initial :class:`CrossingSettings` fields (SI).
+    """
+    return _CrossingPanel(units, **settings)
+
+
+# ------------------------------------------------------------------------------- road
+class _RoadPanel(Panel):
+    _TITLE = "Road profile and its PSD (Eqs 8-17)"
+    _TABS = {"spectrum": ["roughness", "a", "n", "iso_class", "convention", "psd_frequency"],
+             "sampling": ["length", "n_profiles", "gamma_a", "gamma_b", "seed"]}
+    _EXTRA = {"length": 400.0, "n_profiles": 4, "gamma_a": 0.05, "gamma_b": 3.0}
+
+    def _choice_allowed(self, key, value):
+        return not (key == "roughness" and value == "smooth")
+
+    def _build_figures(self):
+        self.figures["profile"] = P.line_figure([], {"elevation": []}, title="Profile (first)",
+                                                x_label="position", y_label="elevation",
+                                                name="profile")
+        self.figures["psd"] = P.psd_figure([], [], psd_unit="cm²/(c/m)")
+        self.sources = {"profile": P.source_of(self.figures["profile"]),
+                        "estimate": P.source_of(self.figures["psd"], "estimate"),
+                        "target": P.source_of(self.figures["psd"], "target")}
+
+    def _spectrum(self):
+        """(a [m^3], n, convention, band) of the current settings."""
+        m = self._state
+        if m["roughness"] == "iso":
+            gd = ISO8608_CLASSES[str(m["iso_class"]).upper()][1]
+            return gd * 0.1**2, 2.0, "one-sided", (0.011, 2.83)
+        a = self.settings.replace(a=m["a"], n=m["n"]).psd_coefficient()
+        return a, m["n"], m["convention"], (m["gamma_a"], m["gamma_b"])
+
+    def _compute(self):
+        m = self._state
+        if m["roughness"] == "smooth":
+            raise ValueError("a smooth road has no spectrum; choose a·γ^-n or ISO 8608")
+        a, n, conv, band = self._spectrum()
+        seed, count = int(m["seed"]), int(m["n_profiles"])
+        length = float(m["length"])
+        if m["roughness"] == "iso":
+            self.profile = RoadProfile.iso8608(m["iso_class"], start=0.0, end=length,
+                                               n_profiles=count, seed=seed)
+        else:
+            self.profile = RoadProfile.from_psd(a, n, start=0.0, end=length, gamma_range=band,
+                                                convention=conv, method="fft",
+                                                n_profiles=count, seed=seed)
+        self.gamma, self.psd = psd_estimate(self.profile, convention=conv)
+        self.target_gamma = np.geomspace(band[0], band[1], 200)
+        self.target_psd = a * self.target_gamma ** (-n)
+        in_band = (self.gamma >= band[0]) & (self.gamma <= band[1]) & (self.gamma > 0)
+        ratio = self.psd[in_band] / (a * self.gamma[in_band] ** (-n)) if a > 0 else np.nan
+        rms = float(np.sqrt(np.mean(np.var(self.profile.as_batch(), axis=1))))
+        factor = 2.0 if conv == "paper" else 1.0          # one-sided G = 2 S for the paper
+        gd_n0 = factor * a * 0.1 ** (-n)
+        iso = next((k for k, (lo, _, hi) in ISO8608_CLASSES.items() if lo <= gd_n0 < hi),
+                   "A" if gd_n0 < ISO8608_CLASSES["A"][0] else "H")
+        self.summary = {"rms": rms, "rms_theory": float(np.sqrt(profile_variance(
+            a, n, band, conv))), "iri": float(np.mean(self.profile.iri())),
+            "psd_ratio_median": float(np.median(ratio)), "gd_n0": gd_n0, "iso_class": iso,
+            "a": a, "n": n, "convention": conv}
+
+    def _draw(self):
+        x, z = self.profile.x, self.profile.as_batch()[0]
+        k = _decimate(x.size)
+        self.sources["profile"].data = {"x": self._d(x[k], "length"),
+                                        "elevation": self._d(z[k], "elevation")}
+        P.set_units(self.figures["profile"], x_unit=self._u("length"),
+                    y_unit=self._u("elevation"))
+        self.sources["estimate"].data = P.psd_data(self.gamma, self._d(self.psd, "psd"))
+        self.sources["target"].data = P.psd_data(self.target_gamma,
+                                                 self._d(self.target_psd, "psd"))
+
+    def _summary_lines(self):
+        s = self.summary
+        m = self._state
+        per = ("Table 4's a read per rad/m" if m["psd_frequency"] == "radians"
+               and m["roughness"] == "psd" else "per cycle/m")
+        return [f"a' = {s['a'] / CM2_PER_CYCLE_PER_M:.4g} cm²/(c/m) ({per}), n = {s['n']:.3g}, "
+                f"{s['convention']} amplitudes",
+                f"rms elevation {self._d(s['rms'], 'elevation'):.3f} {self._u('elevation')} "
+                f"(theory {self._d(s['rms_theory'], 'elevation'):.3f}); median PSD "
+                f"estimate/target {s['psd_ratio_median']:.3f}",
+                f"IRI {s['iri']:.2f} m/km; one-sided G_d(0.1 c/m) = {s['gd_n0'] * 1e6:.0f}e-6 m³ "
+                f"(ISO 8608 class {s['iso_class']})"]
+
+
+def road_panel(units: str = "US", **settings) -> Panel:
+    """Road profile generation (Eqs 8-16) and its PSD against the target (Eq 17), with IRI.
+
+    Controls: roughness model (a and n or ISO class), amplitude convention, profile length,
+    number of profiles, PSD band and seed. Sources: ``"profile"`` (x, elevation of the first
+    profile), ``"estimate"`` (Welch PSD, batch average) and ``"target"`` (a γ^-n), the PSD in
+    cm²/(c/m).
+
+    Parameters
+    ----------
+    units : {"US", "SI"}
+        Display units.
+    **settings
+        Initial settings (SI): :class:`CrossingSettings` fields and ``length`` [m],
+        ``n_profiles``, ``gamma_a``, ``gamma_b`` [c/m].
+    """
+    return _RoadPanel(units, **settings)
+
+
+# ------------------------------------------------------------------------------- truck
+def _bump_profile(height, length, x_bump, start, end, dx=0.02) -> RoadProfile:
+    x = np.arange(start, end + 0.5 * dx, dx)
+    u = (x - x_bump) / length
+    z = np.where((u >= 0) & (u <= 1), 0.5 * height * (1 - np.cos(2 * np.pi * u)), 0.0)
+    return RoadProfile(x, z)
+
+
+class _TruckPanel(_TruckWeight):
+    _TITLE = "Truck model (Eqs 2-7): frequencies, leaf springs, free vibration"
+    _TABS = {"truck": ["truck", "gross_weight", "suspension", "group", "amplitude"],
+             "suspension": ["friction_ratio", "decay_length", "suspension_damping_ratio",
+                            "spring_rate_front", "spring_rate_drive", "spring_rate_trailer"],
+             "bump test": ["bump_height", "speed"]}
+    _EXTRA = {"group": 0, "amplitude": 0.5 * INCH, "bump_height": 20e-3, "bump_length": 1.0,
+              "window": 4.0}
+
+    def __init__(self, units="US", **settings):
+        settings.setdefault("speed", 10.0 * MPH)
+        super().__init__(units, **settings)
+
+    def _choice_allowed(self, key, value):
+        # A single unit has no trailer spring.
+        return not (key == "group" and self._state["truck"].startswith("S") and value == 2)
+
+    _FALLBACK = {"group": 1}
+
+    def _build_figures(self):
+        self.figures["frequencies"] = P.line_figure(
+            [], {"envelope": [], "lockup": []}, legend={"envelope": "leaf at envelope rate K",
+                                                       "lockup": "leaf locked, K + F_c/β"},
+            markers=True, title="Natural frequencies on a rigid road", x_label="mode",
+            y_label="frequency", y_unit="Hz", width=420, name="frequencies")
+        self.figures["hysteresis"] = P.hysteresis_figure([], [], [])
+        self.figures["free_vibration"] = P.multi_line_figure(
+            [], [], [], title="Free vibration after a bump", x_label="time", x_unit="s",
+            y_label="displacement (up)", name="free_vibration", width=P.FIG_WIDTH)
+        self.sources = {k: P.source_of(f) for k, f in self.figures.items()}
+
+    def _compute(self):
+        m = self._state
+        s = self.settings
+        self.vehicle = s.vehicle()
+        f_env = self.vehicle.natural_frequencies("envelope")
+        f_lock = self.vehicle.natural_frequencies("lockup")
+        # Hysteresis: two cycles of compression A sin, for A/10, A/3 and A; show the second.
+        susp = self.vehicle.suspensions
+        group = min(int(m["group"]), len(susp) - 1)
+        spring = susp[group]
+        A = float(m["amplitude"])
+        phase = np.linspace(0.0, 4.0 * np.pi, 801)
+        loops = []
+        for amp in (A / 10, A / 3, A):
+            d = amp * np.sin(phase)
+            if isinstance(spring, LeafSpring):
+                f = leaf_spring_loop(spring, d)
+            else:  # linear spring and damper at 2 Hz
+                w = 2 * np.pi * 2.0
+                f = spring.stiffness * d + spring.damping * w * amp * np.cos(phase)
+            loops.append((d[400:], f[400:], f"±{self._d(amp, 'short'):.3g}"))
+        # Bump test on the approach: the response before the front axle reaches the bridge.
+        length = self.vehicle.length
+        v = s.speed
+        approach = 2.0 + length + v * float(m["window"]) + m["bump_length"]
+        lo, hi = required_profile_range(length, s.span, v, approach)
+        prof = _bump_profile(float(m["bump_height"]), m["bump_length"], -approach + 2.0,
+                             lo - 1.0, hi + 1.0)
+        b = s.bridge()
+        res = simulate(self.vehicle, b, v, prof, approach_length=approach,
+                       dt=s.time_step(b, self.vehicle))
+        keep = res.front_axle_position <= 0.0
+        self.bump = {"t": res.t[keep], "q": res.vehicle_displacement[keep],
+                     "names": res.dof_names, "lifted_off": bool(np.any(
+                         np.isfinite(res.lift_off_time)))}
+        # Dominant frequency of the body after the last axle has passed the bump.
+        t_last = (2.0 + m["bump_length"] + length) / v
+        after = self.bump["t"] >= t_last
+        body = self.bump["q"][after, 0]
+        f_dom = np.nan
+        if body.size > 64:
+            dt = res.dt
+            n_fft = 1 << (int(body.size * 8) - 1).bit_length()
+            spec = np.abs(np.fft.rfft((body - body.mean()) * np.hanning(body.size), n_fft))
+            freq = np.fft.rfftfreq(n_fft, dt)
+            band = (freq > 0.3) & (freq < 30)
+            f_dom = float(freq[band][np.argmax(spec[band])])
+        self.loops, self.f_env, self.f_lock = loops, f_env, f_lock
+        self.spring = spring
+        self.summary = {"f_envelope": f_env, "f_lockup": f_lock, "free_vibration_frequency": f_dom,
+                        "spring": spring, "lifted_off": self.bump["lifted_off"],
+                        "gross_weight": self.vehicle.gross_weight,
+                        "axle_loads": self.vehicle.static_axle_loads}
+
+    def _draw(self):
+        modes = np.arange(1, self.f_env.size + 1)
+        self.sources["frequencies"].data = {"x": modes.astype(float), "envelope": self.f_env,
+                                            "lockup": self.f_lock}
+        self.sources["hysteresis"].data = P.multi_line_data(
+            [self._d(d, "short") for d, _, _ in self.loops],
+            [self._d(f, "force") for _, f, _ in self.loops],
+            [lab.replace("±", "±") + f" {self._u('short')}" for _, _, lab in self.loops])
+        P.set_units(self.figures["hysteresis"], x_unit=self._u("short"),
+                    y_unit=self._u("force"))
+        q, names = self.bump["q"], self.bump["names"]
+        self.sources["free_vibration"].data = P.multi_line_data(
+            [self.bump["t"]] * len(names), [self._d(q[:, j], "short") for j in range(len(names))],
+            list(names))
+        P.set_units(self.figures["free_vibration"], y_unit=self._u("short"))
+
+    def _summary_lines(self):
+        s = self.summary
+        fe = ", ".join(f"{f:.2f}" for f in s["f_envelope"])
+        fl = ", ".join(f"{f:.2f}" for f in s["f_lockup"])
+        loads = ", ".join(f"{self._d(w, 'force'):.2f}" for w in s["axle_loads"])
+        return [f"axle-group loads {loads} {self._u('force')}",
+                f"frequencies [Hz], envelope: {fe}", f"frequencies [Hz], locked leaves: {fl}",
+                f"bump test: dominant body frequency {s['free_vibration_frequency']:.2f} Hz; "
+                f"wheel lift-off: {'yes' if s['lifted_off'] else 'no'}"]
+
+
+def truck_panel(units: str = "US", **settings) -> Panel:
+    """A paper truck: natural frequencies, a leaf-spring hysteresis loop, free vibration.
+
+    Controls: truck type, gross weight, suspension type and constants, the spring whose loop is
+    drawn and its amplitude, a bump's height and the speed over it. Sources: ``"frequencies"``
+    (x = mode, envelope and lock-up frequencies), ``"hysteresis"`` (loops at A/10, A/3, A),
+    ``"free_vibration"`` (every vehicle DOF against time after a half-cosine bump of 1 m length
+    on the approach, until the front axle reaches the bridge).
+
+    Parameters
+    ----------
+    units : {"US", "SI"}
+        Display units.
+    **settings
+        Initial settings (SI): :class:`CrossingSettings` fields and ``group`` (0 front,
+        1 drive, 2 trailer), ``amplitude`` [m], ``bump_height`` [m], ``bump_length`` [m],
+        ``window`` [s]. The speed defaults to 10 mph.
+    """
+    return _TruckPanel(units, **settings)
+
+
+# ------------------------------------------------------------------------------- bridge
+class _BridgePanel(Panel):
+    _TITLE = "Bridge (Eqs 18-22): modes, influence line, moving force vs Frýba"
+    _TABS = {"bridge": ["span", "damping_ratio", "n_modes"], "moving force": ["force", "speed"]}
+    _EXTRA = {"force": 20.0 * KIP, "n_speeds": 40}
+
+    def _build_figures(self):
+        self.figures["modes"] = P.mode_shape_figure([], np.zeros((0, 0)), [])
+        self.figures["influence"] = P.line_figure(
+            [], {"exact": [], "modal": []}, legend={"exact": "exact (beam formula)",
+                                                    "modal": "modal series (n modes)"},
+            dashes={"modal": "dashed"}, title="Midspan deflection under the force at x",
+            x_label="force position", y_label="midspan deflection (down)", name="influence")
+        self.figures["moving_force"] = P.line_figure(
+            [], {"engine": [], "fryba": [], "static": []},
+            legend={"engine": "dlfkit.simulate", "fryba": "Frýba closed form",
+                    "static": "static"}, dashes={"fryba": "dashed", "static": "dotted"},
+            title="Moving constant force: midspan deflection", x_label="force position",
+            y_label="midspan deflection (down)", name="moving_force")
+        self.figures["daf"] = P.line_figure(
+            [], {"engine": [], "fryba": []}, legend={"engine": "dlfkit.simulate",
+                                                     "fryba": "Frýba closed form"},
+            dashes={"fryba": "dashed"}, title="Moving-force amplification vs speed",
+            x_label="speed", y_label="max dynamic / max static", name="daf")
+        self.sources = {k: P.source_of(f) for k, f in self.figures.items()}
+        self._daf_key = None
+
+    def _moving_force(self, bridge, force, speed):
+        f1 = bridge.natural_frequencies[0]
+        load = MovingForce([force])
+        res = simulate(load, bridge, speed, approach_length=0.0, free_vibration=2.0 / f1,
+                       dt=time_step(bridge, load))
+        return res, fryba_midspan_deflection(res.t, force, speed, bridge)
+
+    def _compute(self):
+        m = self._state
+        b = self.settings.bridge()
+        force, speed = float(m["force"]), float(m["speed"])
+        self.bridge = b
+        self.x = np.linspace(0.0, b.span, 201)
+        self.shapes = b.mode_shapes(self.x)
+        self.infl_exact = b.midspan_influence(self.x) * force
+        self.infl_modal = b.modal_static_midspan_deflection(self.x[:, None], force)
+        self.mf, self.mf_ref = self._moving_force(b, force, speed)
+        f1 = float(b.natural_frequencies[0])
+        key = (b.span, b.damping_ratio, b.n_modes)
+        if key != self._daf_key:      # the amplification curve depends on the bridge only
+            v_cr = 2 * f1 * b.span
+            speeds = np.linspace(0.02, 1.2, int(m["n_speeds"])) * v_cr
+            eng, ref = [], []
+            for v in speeds:
+                r, y = self._moving_force(b, 1.0, v)
+                eng.append(r.dlf)
+                ref.append(y.max() / r.max_static[0])
+            self.daf = (speeds, np.array(eng), np.array(ref))
+            self._daf_key = key
+        err = np.max(np.abs(self.mf.midspan_deflection - self.mf_ref)) / self.mf_ref.max()
+        self.summary = {"f1": f1, "frequencies": b.natural_frequencies, "ei": b.flexural_rigidity,
+                        "alpha": speed / (2 * f1 * b.span), "critical_speed": 2 * f1 * b.span,
+                        "dlf": self.mf.dlf, "dlf_fryba": float(self.mf_ref.max()
+                                                               / self.mf.max_static[0]),
+                        "max_relative_error": float(err)}
+
+    def _draw(self):
+        L = self._d(self.x, "length")
+        self.sources["modes"].data = P.multi_line_data(*P.mode_shape_data(
+            L, self.shapes, self.bridge.natural_frequencies))
+        P.set_units(self.figures["modes"], x_unit=self._u("length"))
+        self.sources["influence"].data = {"x": L,
+                                          "exact": self._d(self.infl_exact, "deflection"),
+                                          "modal": self._d(self.infl_modal, "deflection")}
+        r = self.mf
+        self.sources["moving_force"].data = {
+            "x": self._d(r.front_axle_position, "length"),
+            "engine": self._d(r.midspan_deflection, "deflection"),
+            "fryba": self._d(self.mf_ref, "deflection"),
+            "static": self._d(r.midspan_static, "deflection")}
+        speeds, eng, ref = self.daf
+        self.sources["daf"].data = {"x": self._d(speeds, "speed"), "engine": eng, "fryba": ref}
+        for k in ("influence", "moving_force"):
+            P.set_units(self.figures[k], x_unit=self._u("length"), y_unit=self._u("deflection"))
+        P.set_units(self.figures["daf"], x_unit=self._u("speed"))
+
+    def _summary_lines(self):
+        s = self.summary
+        fs = ", ".join(f"{f:.2f}" for f in s["frequencies"])
+        return [f"f_n = {fs} Hz (f1 from Cantieni's Eq 22); EI = {s['ei']:.4g} N m²",
+                f"speed parameter α = v/(2 f1 L) = {s['alpha']:.3f}; α = 1 at "
+                f"{self._d(s['critical_speed'], 'speed'):.0f} {self._u('speed')}",
+                f"moving force: DAF {s['dlf']:.4f} (Frýba {s['dlf_fryba']:.4f}), largest "
+                f"difference {100 * s['max_relative_error']:.3f} % of the peak"]
+
+
+def bridge_panel(units: str = "US", **settings) -> Panel:
+    """The bridge: mode shapes, midspan influence line, a moving force against Frýba.
+
+    Controls: span, damping, number of modes, the force and its speed. Sources: ``"modes"``
+    (multi-line), ``"influence"`` (x, exact, modal), ``"moving_force"`` (x = force position,
+    engine, fryba, static) and ``"daf"`` (x = speed, engine, fryba amplification up to
+    α = 1.2).
+
+    Parameters
+    ----------
+    units : {"US", "SI"}
+        Display units.
+    **settings
+        Initial settings (SI): :class:`CrossingSettings` fields and ``force`` [N],
+        ``n_speeds`` (points of the amplification curve).
+    """
+    return _BridgePanel(units, **settings)

@@ -1,0 +1,205 @@
+"""The workbench notebooks: committed clean, parameters documented, executed with papermill
+(small parameters, report mode), and the ``dlfkit report`` command.
+
+Kernels are this interpreter (``dlfkit.report.current_env_kernel_manager``), never whatever
+``python3`` kernelspec a user has installed, and they import this checkout's dlfkit.
+"""
+
+import argparse
+import json
+import os
+import re
+import sys
+from pathlib import Path
+
+import nbformat
+import papermill as pm
+import pytest
+
+from dlfkit import report
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = ROOT / "notebooks"
+
+#: The parameters each notebook documents in its first (``parameters``-tagged) cell.
+DOCUMENTED = {
+    "00_index": {"report_mode"},
+    "01_truck_models": {"truck", "gross_weight_kips", "suspension", "bump_height_in",
+                        "bump_speed_mph", "report_mode"},
+    "02_road_roughness": {"a_cm2", "n_index", "convention", "psd_frequency", "length_m",
+                          "n_profiles", "seed", "iri_length_m", "psd_tolerance", "report_mode"},
+    "03_bridge_dynamics": {"span_ft", "damping_ratio", "n_modes", "alphas", "force_kips",
+                           "n_speeds", "fryba_tolerance", "report_mode"},
+    "04_dynamic_load_factor": {"n_weights", "n_profiles", "profile_counts", "study_truck",
+                               "speed_mph", "seed", "report_mode"},
+    "05_parameter_studies": {"truck", "n_samples", "speeds_mph", "spans_ft", "iso_classes",
+                             "seed", "report_mode"},
+}
+
+#: Small, fast parameters that still exercise every code path (and some non-defaults).
+SMALL = {
+    "00_index": {},
+    "01_truck_models": {"truck": "S2", "gross_weight_kips": 15.26, "bump_height_in": 0.3},
+    "02_road_roughness": {"length_m": 200.0, "n_profiles": 2, "iri_length_m": 150.0,
+                          "psd_tolerance": 0.3, "convention": "one-sided"},
+    "03_bridge_dynamics": {"span_ft": 60.0, "n_modes": 3, "alphas": [0.2], "n_speeds": 5},
+    "04_dynamic_load_factor": {"n_weights": 2, "n_profiles": 2, "profile_counts": [1, 2],
+                               "study_truck": "S2"},
+    "05_parameter_studies": {"truck": "S3", "n_samples": 2, "speeds_mph": [40, 60],
+                             "spans_ft": [80, 100], "iso_classes": ["A", "C"]},
+}
+
+BOOKS = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
+
+
+def _read(path):
+    return nbformat.read(path, as_version=4)
+
+
+@pytest.fixture(scope="session")
+def kernel_env():
+    """Kernels of this Python that import this checkout's dlfkit (absolute PYTHONPATH)."""
+    km = report.current_env_kernel_manager()(kernel_name="python3")
+    assert km.kernel_spec.argv[0] == sys.executable, km.kernel_spec.argv
+    saved = os.environ.get("PYTHONPATH")
+    paths = [str(Path(p).resolve()) for p in (saved or "").split(os.pathsep) if p]
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + paths)
+    yield
+    if saved is None:
+        os.environ.pop("PYTHONPATH", None)
+    else:
+        os.environ["PYTHONPATH"] = saved
+
+
+def _run(book, out, parameters):
+    return pm.execute_notebook(str(book), str(out), parameters=parameters,
+                               kernel_name="python3", cwd=str(NOTEBOOKS), progress_bar=False,
+                               execution_timeout=600,
+                               kernel_manager_class=report.current_env_kernel_manager())
+
+
+# ----------------------------------------------------------------------------- structure
+def test_every_notebook_is_listed():
+    assert [b.stem for b in BOOKS] == sorted(DOCUMENTED)
+
+
+@pytest.mark.parametrize("book", BOOKS, ids=lambda p: p.stem)
+def test_committed_clean_with_python3_kernel(book):
+    nb = _read(book)
+    nbformat.validate(nb)
+    assert nb.metadata["kernelspec"]["name"] == "python3"
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            assert cell.outputs == [] and cell.execution_count is None, \
+                f"{book.name} has outputs; commit notebooks without them"
+    assert "widgets" not in nb.metadata
+
+
+@pytest.mark.parametrize("book", BOOKS, ids=lambda p: p.stem)
+def test_structure_theory_parameters_assertions_exercises(book):
+    nb = _read(book)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert code[0].metadata.get("tags") == ["parameters"], "first code cell must be 'parameters'"
+    for line in code[0].source.splitlines():
+        if line.strip():
+            assert re.match(r"^\w+: \w+ = .+  # .+", line), f"annotate and explain: {line!r}"
+    text = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    src = "\n".join(c.source for c in code)
+    assert re.search(r"## Exercises", text)
+    if book.stem != "00_index":
+        assert re.search(r"\bEqs? \d+", text), "state the theory with the paper's equation numbers"
+        assert re.search(r"## Checks", text)
+    assert "assert " in src
+    # Data through the package, never relative paths; no physics defined in the notebook.
+    assert "read_csv" not in src and "../data" not in src and "open(" not in src
+    assert not re.search(r"^class ", src, re.M)
+
+
+@pytest.mark.parametrize("book", BOOKS, ids=lambda p: p.stem)
+def test_inspect_notebook_lists_the_documented_parameters(book):
+    params = pm.inspect_notebook(str(book))
+    assert set(params) == DOCUMENTED[book.stem]
+    for name, p in params.items():
+        assert p["inferred_type_name"] not in ("None", ""), f"{name} needs a type annotation"
+        assert p["help"].strip(), f"{name} needs a comment saying what it is"
+    assert set(SMALL[book.stem]) <= set(params)
+    assert set(report.PAPER_PARAMETERS.get(book.stem, {})) <= set(params)
+
+
+def test_paper_sizes_of_the_report():
+    p = report.PAPER_PARAMETERS["04_dynamic_load_factor"]
+    assert (p["n_weights"], p["n_profiles"], p["profile_counts"]) == (50, 20, [10, 20, 40])
+
+
+# ----------------------------------------------------------------------------- execution
+@pytest.mark.parametrize("book", BOOKS, ids=lambda p: p.stem)
+def test_runs_with_small_parameters_in_report_mode(book, tmp_path, kernel_env):
+    params = dict(SMALL[book.stem], report_mode=True)
+    nb = _run(book, tmp_path / book.name, params)
+    injected = [c for c in nb.cells if "injected-parameters" in c.metadata.get("tags", [])]
+    assert len(injected) == 1
+    for k in params:
+        assert re.search(rf"^{k} = ", injected[0].source, re.M), k
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    # Report mode shows static figures: no widget views, bokeh embedded.
+    assert not [o for o in outputs if "application/vnd.jupyter.widget-view+json"
+                in o.get("data", {})]
+    assert any("application/vnd.bokehjs_exec.v0+json" in o.get("data", {}) for o in outputs)
+
+
+# ----------------------------------------------------------------------------- report
+def _parser():
+    p = argparse.ArgumentParser(prog="dlfkit")
+    report.add_report_parser(p.add_subparsers(dest="command"))
+    return p
+
+
+def test_report_parser_documents_units_and_options():
+    p = _parser()
+    args = p.parse_args(["report", "--out", "x", "-p", "speed_mph", "60", "-p", "seed", "2",
+                         "--quick"])
+    assert args.parameter == [["speed_mph", "60"], ["seed", "2"]] and args.quick
+    assert args.func is report.run_report
+    sub = [a for a in p._actions if isinstance(a, argparse._SubParsersAction)][0]
+    help_text = sub.choices["report"].format_help()
+    assert "[s]" in help_text and "--quick" in help_text and "NAME VALUE" in help_text
+
+
+def test_parse_value():
+    assert report.parse_value("60") == 60 and report.parse_value("0.5") == 0.5
+    assert report.parse_value("[10, 20]") == [10, 20] and report.parse_value("T5") == "T5"
+    assert report.parse_value("True") is True
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["-p", "no_such_parameter", "1"], "no notebook has a parameter 'no_such_parameter'"),
+    (["-p", "n_weights", "2.5"], "parameter n_weights of 04_dynamic_load_factor is int"),
+    (["--notebooks", "99"], "matches none of"),
+    (["--timeout", "0"], "--timeout must be > 0"),
+])
+def test_report_rejects_bad_options(tmp_path, argv, message):
+    args = _parser().parse_args(["report", "--out", str(tmp_path / "r")] + argv)
+    with pytest.raises(ValueError, match=re.escape(message)):
+        report.run_report(args)
+
+
+def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
+    out = tmp_path / "report"
+    args = _parser().parse_args(["report", "--out", str(out), "--quick", "--notebooks", "00",
+                                 "01", "-p", "bump_height_in", "0.4"])
+    assert report.run_report(args) == 0
+    for stem in ("00_index", "01_truck_models"):
+        page = (out / f"{stem}.html").read_text()
+        assert "cdn.bokeh.org" not in page and "unpkg.com" not in page
+        assert "application/vnd.jupyter.widget-state+json" not in page
+        assert "Bokeh" in page and "embed_items_notebook" in page      # figures, inline
+        assert (out / f"{stem}.ipynb").is_file()
+    index = (out / "index.html").read_text()
+    assert "00_index.html" in index and "01_truck_models.html" in index
+    assert "bump_height_in = 0.4" in index
+    meta = json.loads((out / "report.json").read_text())
+    assert [r["name"] for r in meta["notebooks"]] == ["00_index", "01_truck_models"]
+    assert all(r["ok"] for r in meta["notebooks"])
+    assert meta["notebooks"][1]["parameters"] == {"bump_height_in": 0.4, "report_mode": True}
+    assert "2/2 notebooks ok" in capsys.readouterr().out

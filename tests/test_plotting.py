@@ -1,0 +1,192 @@
+"""dlfkit.plotting: the data in each figure's ColumnDataSource equal the inputs, probability paper
+is a proper normal-quantile axis, log axes are log, units reach axis labels and hover tooltips."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from bokeh.embed import file_html
+from bokeh.layouts import column
+from bokeh.models import FactorRange, FixedTicker, HoverTool, LinearScale, LogAxis, LogScale
+from bokeh.resources import INLINE
+from scipy import stats
+
+from dlfkit import plotting as P
+
+
+def _tooltips(fig):
+    return [t for t in fig.tools if isinstance(t, HoverTool)][0].tooltips
+
+
+def test_line_figure_source_equals_inputs_and_labels_carry_units():
+    x = np.linspace(0.0, 3.0, 7)
+    fig = P.line_figure(x, {"a": x**2, "b": -x}, legend={"a": "square"}, x_label="time",
+                        x_unit="s", y_label="force", y_unit="kN", title="t")
+    src = P.source_of(fig)
+    np.testing.assert_array_equal(src.data["x"], x)
+    np.testing.assert_array_equal(src.data["a"], x**2)
+    np.testing.assert_array_equal(src.data["b"], -x)
+    assert fig.xaxis.axis_label == "time [s]" and fig.yaxis.axis_label == "force [kN]"
+    tips = dict(_tooltips(fig))
+    assert tips["time [s]"] == "@x{0.000}" and tips["square [kN]"] == "@{a}{0.000}"
+    assert fig.width == P.FIG_WIDTH and fig.height == P.FIG_HEIGHT
+    assert isinstance(fig.x_scale, LinearScale) and isinstance(fig.y_scale, LinearScale)
+
+
+def test_set_units_relabels_axes_and_tooltips():
+    fig = P.deflection_figure([0.0, 1.0], [0.1, 0.2], [0.1, 0.1], length_unit="ft",
+                              deflection_unit="in")
+    P.set_units(fig, x_unit="m", y_unit="mm")
+    assert fig.xaxis.axis_label == "front axle position [m]"
+    assert fig.yaxis.axis_label == "midspan deflection (down) [mm]"
+    names = [n for n, _ in _tooltips(fig)]
+    assert "front axle position [m]" in names and "dynamic [mm]" in names
+    assert len([t for t in fig.tools if isinstance(t, HoverTool)]) == 1
+
+
+def test_deflection_figure_columns():
+    pos, dyn, sta = np.arange(5.0), np.arange(5.0) * 2, np.arange(5.0) * 1.5
+    src = P.source_of(P.deflection_figure(pos, dyn, sta))
+    assert src.name == "deflection"
+    for k, v in {"x": pos, "dynamic": dyn, "static": sta}.items():
+        np.testing.assert_array_equal(src.data[k], v)
+
+
+def test_line_figure_rejects_mismatched_series():
+    with pytest.raises(ValueError, match="series 'a' has 2 points"):
+        P.line_figure([1, 2, 3], {"a": [1, 2]})
+    with pytest.raises(ValueError, match="may not be called 'x'"):
+        P.line_figure([1, 2], {"x": [1, 2]})
+
+
+def test_multi_line_figure_and_errors():
+    xs = [np.arange(3.0), np.arange(4.0)]
+    ys = [np.ones(3), np.zeros(4)]
+    fig = P.multi_line_figure(xs, ys, ["one", "two"], x_unit="s", y_unit="kN")
+    src = P.source_of(fig)
+    assert src.data["label"] == ["one", "two"]
+    for a, b in zip(src.data["ys"], ys):
+        np.testing.assert_array_equal(a, b)
+    assert src.data["color"] == list(P.PALETTE[:2])
+    with pytest.raises(ValueError, match="equal lengths"):
+        P.multi_line_data(xs, ys, ["one"])
+    with pytest.raises(ValueError, match="curve 1"):
+        P.multi_line_data(xs, [np.ones(3), np.ones(3)], ["a", "b"])
+
+
+def test_psd_figure_is_log_log_and_keeps_positive_points():
+    g = np.array([0.0, 0.05, 0.1, 1.0, 2.0])
+    s = np.array([1.0, 2e-3, 1e-3, 0.0, 1e-6])
+    fig = P.psd_figure(g, s, [0.05, 3.0], [1e-3, 1e-7])
+    assert isinstance(fig.x_scale, LogScale) and isinstance(fig.y_scale, LogScale)
+    assert isinstance(fig.xaxis[0], LogAxis) and isinstance(fig.yaxis[0], LogAxis)
+    est = P.source_of(fig, "estimate")
+    np.testing.assert_array_equal(est.data["x"], [0.05, 0.1, 2.0])
+    np.testing.assert_array_equal(est.data["psd"], [2e-3, 1e-3, 1e-6])
+    tgt = P.source_of(fig, "target")
+    np.testing.assert_array_equal(tgt.data["psd"], [1e-3, 1e-7])
+    with pytest.raises(KeyError):
+        P.source_of(fig, "nothing")
+
+
+def test_plotting_positions():
+    np.testing.assert_allclose(P.plotting_positions(4), [0.125, 0.375, 0.625, 0.875])
+    np.testing.assert_allclose(P.plotting_positions(3, "weibull"), [0.25, 0.5, 0.75])
+    with pytest.raises(ValueError):
+        P.plotting_positions(0)
+    with pytest.raises(ValueError):
+        P.plotting_positions(3, "gringorten")
+
+
+def test_probability_paper_z_is_normal_quantile_of_plotting_positions():
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(1.2, 0.1, 50), rng.normal(1.3, 0.2, 20)
+    fig = P.probability_paper_figure({"S2": a, "T5": b})
+    d = P.source_of(fig, "points").data
+    np.testing.assert_array_equal(d["value"][:50], np.sort(a))
+    np.testing.assert_array_equal(d["value"][50:], np.sort(b))
+    np.testing.assert_allclose(d["z"][:50], stats.norm.ppf((np.arange(1, 51) - 0.5) / 50),
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(d["z"][50:], stats.norm.ppf(P.plotting_positions(20)),
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(d["probability"][50:], P.plotting_positions(20))
+    assert d["series"][:50] == ["S2"] * 50 and d["series"][50:] == ["T5"] * 20
+    # A proper probability axis: ticks at z = Phi^-1(p), labelled with p in percent.
+    ticker = fig.yaxis[0].ticker
+    assert isinstance(ticker, FixedTicker)
+    expected = stats.norm.ppf(np.array(P.PROBABILITY_TICKS_PERCENT) / 100)
+    np.testing.assert_allclose(ticker.ticks, expected)
+    labels = fig.yaxis[0].major_label_overrides
+    assert [labels[z] for z in ticker.ticks] == ["0.1", "1", "5", "10", "25", "50", "75", "90",
+                                                 "95", "99", "99.9"]
+    assert fig.y_range.start < expected[0] and fig.y_range.end > expected[-1]
+
+
+def test_probability_paper_matches_montecarlo_and_takes_frames():
+    mc = pytest.importorskip("dlfkit.montecarlo")
+    values = np.random.default_rng(1).normal(1.2, 0.15, 30)
+    ref = mc.probability_paper(values)
+    d = P.probability_paper_data({"x": values})
+    np.testing.assert_allclose(d["z"], ref["z"])
+    np.testing.assert_allclose(d["probability"], ref["probability"])
+    # A frame with its own positions (a traffic mixture) is plotted as given.
+    frame = pd.DataFrame({"dlf": [1.3, 1.1], "probability": [0.9, 0.2]})
+    frame["z"] = stats.norm.ppf(frame["probability"])
+    d = P.probability_paper_data({"mix": frame})
+    np.testing.assert_array_equal(d["value"], [1.1, 1.3])
+    np.testing.assert_allclose(d["z"], stats.norm.ppf([0.2, 0.9]))
+    with pytest.raises(ValueError, match="empty"):
+        P.probability_paper_data({"e": []})
+    with pytest.raises(ValueError, match="NaN"):
+        P.probability_paper_data({"e": [1.0, np.nan]})
+
+
+def test_mode_shape_figure():
+    x = np.linspace(0, 10, 11)
+    shapes = np.sin(np.outer([1, 2], np.pi * x / 10))
+    fig = P.mode_shape_figure(x, shapes, [3.9, 15.7], length_unit="ft")
+    d = P.source_of(fig, "modes").data
+    np.testing.assert_array_equal(d["ys"][1], shapes[1])
+    np.testing.assert_array_equal(d["xs"][0], x)
+    assert d["label"] == ["mode 1: 3.90 Hz", "mode 2: 15.70 Hz"]
+    assert fig.xaxis.axis_label == "position [ft]"
+    with pytest.raises(ValueError, match="shapes must have shape"):
+        P.mode_shape_figure(x, shapes[:, :5], [1, 2])
+
+
+def test_hysteresis_figure():
+    d = np.sin(np.linspace(0, 2 * np.pi, 50))
+    fig = P.hysteresis_figure([d], [3 * d], ["loop"], compression_unit="in", force_unit="kips")
+    src = P.source_of(fig, "hysteresis")
+    np.testing.assert_array_equal(src.data["xs"][0], d)
+    np.testing.assert_array_equal(src.data["ys"][0], 3 * d)
+    assert fig.xaxis.axis_label == "compression [in]"
+    assert fig.yaxis.axis_label == "spring force increment [kips]"
+
+
+def test_band_and_category_figures():
+    fig = P.band_figure([30, 50], [1.2, 1.3], [0.1, 0.2], x_label="speed", x_unit="mph")
+    d = P.source_of(fig, "band").data
+    np.testing.assert_allclose(d["lower"], [1.1, 1.1])
+    np.testing.assert_allclose(d["upper"], [1.3, 1.5])
+    np.testing.assert_array_equal(d["x"], [30, 50])
+    fig = P.category_figure(["A", "B", "C"], [1.0, 1.1, 1.4], [0.0, 0.1, 0.2])
+    assert isinstance(fig.x_range, FactorRange) and list(fig.x_range.factors) == ["A", "B", "C"]
+    d = P.source_of(fig, "categories").data
+    assert d["x"] == ["A", "B", "C"]
+    np.testing.assert_allclose(d["upper"], [1.0, 1.2, 1.6])
+
+
+def test_add_points():
+    fig = P.line_figure([1.0, 2.0], {"y": [0.2, 0.4]})
+    P.add_points(fig, 3.935, 0.27, "simulated", name="sim")
+    src = P.source_of(fig, "sim")
+    np.testing.assert_array_equal(src.data["x"], [3.935])
+    np.testing.assert_array_equal(src.data["y"], [0.27])
+
+
+def test_figures_render_to_standalone_html_offline():
+    figs = [P.line_figure([0, 1], {"y": [0, 1]}), P.psd_figure([0.1, 1], [1, 0.1]),
+            P.probability_paper_figure({"a": [1.0, 1.1, 1.3]}),
+            P.band_figure([1, 2], [1, 2], [0, 0]), P.category_figure(["a"], [1], [0])]
+    html = file_html(column(*figs), INLINE, "test")
+    assert "cdn.bokeh.org" not in html and "Bokeh" in html

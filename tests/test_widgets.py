@@ -1,0 +1,345 @@
+"""dlfkit.widgets: every control moved across its range changes the plotted data as it should.
+
+No kernel or browser is needed: setting ``control.value`` fires the observers synchronously,
+the panel recomputes and assigns its ColumnDataSources (which a BokehModel would push)."""
+
+import numpy as np
+import pytest
+from bokeh.embed import file_html
+from bokeh.resources import INLINE
+
+import dlfkit
+from dlfkit import widgets as Wd
+from dlfkit.units import FT, INCH, KIP, MPH
+from dlfkit.vehicles import MovingForce
+
+PANELS = {"crossing": Wd.crossing_panel, "road": Wd.road_panel, "truck": Wd.truck_panel,
+          "bridge": Wd.bridge_panel}
+
+
+@pytest.fixture(scope="module")
+def panels():
+    # Short profiles keep the road panel quick; everything else at its defaults.
+    return {"crossing": Wd.crossing_panel(), "road": Wd.road_panel(length=200.0, n_profiles=2),
+            "truck": Wd.truck_panel(), "bridge": Wd.bridge_panel(n_speeds=8)}
+
+
+def _snapshot(panel):
+    out = {}
+    for name, src in panel.sources.items():
+        out[name] = {k: [np.array(x, dtype=float) for x in v] if k in ("xs", "ys")
+                     else np.array(v) for k, v in src.data.items()}
+    return out
+
+
+def _changed(before, after) -> list:
+    names = []
+    for name in before:
+        b, a = before[name], after[name]
+        if b.keys() != a.keys():
+            names.append(name)
+            continue
+        for k in b:
+            bv, av = b[k], a[k]
+            if isinstance(bv, list):
+                same = len(bv) == len(av) and all(x.shape == y.shape and np.allclose(x, y)
+                                                  for x, y in zip(bv, av))
+            else:
+                same = bv.shape == av.shape and (bv.dtype.kind not in "fc" or np.allclose(bv, av))
+                same = same and (bv.dtype.kind in "fc" or np.array_equal(bv, av))
+            if not same:
+                names.append(name)
+                break
+    return names
+
+
+# Controls whose effect needs a context (e.g. a damper only matters with linear springs), and
+# the sources each control must change.
+CONTEXT = {
+    ("crossing", "suspension_damping_ratio"): {"suspension": "linear"},
+    ("crossing", "iso_class"): {"roughness": "iso"},
+    ("truck", "suspension_damping_ratio"): {"suspension": "linear"},
+    ("truck", "spring_rate_trailer"): {"group": 2},
+    ("truck", "friction_ratio"): {"group": 0},
+    ("road", "iso_class"): {"roughness": "iso"},
+}
+EXPECT = {
+    "crossing": {"*": {"deflection"}, "span": {"deflection", "profile"},
+                 "seed": {"deflection", "profile"}, "roughness": {"deflection", "profile"},
+                 "a": {"deflection", "profile"}, "n": {"deflection", "profile"},
+                 "iso_class": {"deflection", "profile"}, "convention": {"deflection", "profile"},
+                 "psd_frequency": {"deflection", "profile"},
+                 "truck": {"deflection", "contact"}, "gross_weight": {"deflection", "contact"},
+                 "speed": {"deflection", "contact"}},
+    "road": {"*": {"profile", "estimate"}, "gamma_a": {"target"}, "gamma_b": {"target"},
+             "n": {"target", "profile"}, "a": {"target", "profile"},
+             "roughness": {"target", "profile"}, "iso_class": {"target", "profile"},
+             # Eq 15's sqrt(4 S dg) vs sqrt(2 S dg): the profile scales by sqrt 2 while its PSD,
+             # estimated in the same convention, still matches the target; more profiles change
+             # the batch average only (the first profile is the same phase set).
+             "convention": {"profile"}, "n_profiles": {"estimate"},
+             "psd_frequency": {"profile", "estimate", "target"}},
+    "truck": {"*": {"free_vibration"}, "truck": {"frequencies", "hysteresis", "free_vibration"},
+              "gross_weight": {"frequencies", "free_vibration"},
+              "group": {"hysteresis"}, "amplitude": {"hysteresis"},
+              "friction_ratio": {"hysteresis", "frequencies"},
+              "decay_length": {"hysteresis", "frequencies"},
+              "suspension": {"hysteresis", "frequencies"},
+              "spring_rate_front": {"frequencies", "hysteresis"},
+              "spring_rate_drive": {"frequencies"},
+              "spring_rate_trailer": {"frequencies", "hysteresis"},
+              "suspension_damping_ratio": {"hysteresis"}},
+    "bridge": {"*": {"moving_force"}, "span": {"modes", "influence", "moving_force", "daf"},
+               "n_modes": {"modes", "influence", "moving_force", "daf"},
+               "damping_ratio": {"moving_force", "daf"}, "force": {"influence", "moving_force"}},
+}
+
+
+CLASSES = {"crossing": Wd._CrossingPanel, "road": Wd._RoadPanel, "truck": Wd._TruckPanel,
+           "bridge": Wd._BridgePanel}
+
+
+def _cases():
+    return [(name, key) for name, cls in CLASSES.items()
+            for keys in cls._TABS.values() for key in keys]
+
+
+def _values(w):
+    if hasattr(w, "options") and not hasattr(w, "step"):
+        return [v for _, v in w.options] if isinstance(w.options[0], tuple) else list(w.options)
+    if type(w).__name__ == "BoundedIntText":
+        return [w.value + 1, w.value + 2]
+    return [w.min, w.max]
+
+
+@pytest.mark.parametrize("panel_name, key", _cases())
+def test_each_control_across_its_range_changes_its_plots(panels, panel_name, key):
+    panel = panels[panel_name]
+    initial = panel.state
+    try:
+        if (panel_name, key) in CONTEXT:
+            panel.set(**CONTEXT[panel_name, key])
+        w = panel.controls[key]
+        expect = EXPECT[panel_name].get(key, EXPECT[panel_name]["*"])
+        for value in _values(w):
+            if value == w.value:
+                continue
+            before = _snapshot(panel)
+            w.value = value
+            assert panel.error is None, f"{key}={value}: {panel.error}"
+            changed = set(_changed(before, _snapshot(panel)))
+            assert expect <= changed, f"{key}={value} changed {changed}, expected {expect}"
+            for src in panel.sources.values():
+                for col, v in src.data.items():
+                    if col in ("xs", "ys"):
+                        assert all(np.all(np.isfinite(np.asarray(a, float))) for a in v)
+                    elif np.asarray(v).dtype.kind == "f":
+                        assert np.all(np.isfinite(v)), f"{key}={value}: {col} not finite"
+    finally:
+        panel.set(**initial)
+
+
+def test_speed_changes_the_midspan_deflection_and_the_dlf():
+    p = Wd.crossing_panel()
+    before = p.sources["deflection"].data["dynamic"].copy()
+    dlf = p.summary["dlf"]
+    p.controls["speed"].value = 30.0          # mph
+    assert p.state["speed"] == pytest.approx(30.0 * MPH)
+    after = p.sources["deflection"].data["dynamic"]
+    assert after.shape != before.shape or not np.allclose(after, before)
+    assert p.summary["dlf"] != dlf
+    # The static curve is the influence line: the same peak at any speed (to the sampling).
+    assert p.sources["deflection"].data["static"].max() == pytest.approx(
+        p.summary["max_static"] / INCH, rel=1e-3)
+
+
+def test_unit_toggle_converts_the_display_not_the_si_result():
+    p = Wd.crossing_panel(units="US")
+    c = p.controls
+    x_us = p.sources["deflection"].data["x"].copy()
+    y_us = p.sources["deflection"].data["dynamic"].copy()
+    f_us = p.sources["contact"].data["ys"][0].copy()
+    dlf, state, speed_mph = p.summary["dlf"], p.state, c["speed"].value
+    c["units"].value = "SI"
+    assert p.summary["dlf"] == dlf and p.state == state     # nothing recomputed in SI
+    np.testing.assert_allclose(p.sources["deflection"].data["x"], x_us * FT)
+    np.testing.assert_allclose(p.sources["deflection"].data["dynamic"], y_us * INCH * 1e3)
+    np.testing.assert_allclose(p.sources["contact"].data["ys"][0], f_us * KIP / 1e3)
+    assert c["speed"].value == pytest.approx(speed_mph * MPH * 3.6)
+    assert c["speed"].description == "speed [km/h]"
+    assert c["gross_weight"].description == "gross weight [kN]"
+    assert p.figures["deflection"].xaxis.axis_label == "front axle position [m]"
+    tips = [t for t in p.figures["deflection"].tools if type(t).__name__ == "HoverTool"][0]
+    assert "dynamic [mm]" in [n for n, _ in tips.tooltips]
+    c["units"].value = "US"
+    np.testing.assert_allclose(p.sources["deflection"].data["x"], x_us)
+    assert c["speed"].value == pytest.approx(speed_mph)
+    # A control moved in SI units still means the same SI setting.
+    c["units"].value = "SI"
+    c["speed"].value = 100.0                                # km/h
+    assert p.state["speed"] == pytest.approx(100.0 / 3.6)
+
+
+def test_truck_change_resets_weight_to_table2_mean_and_range():
+    p = Wd.crossing_panel()
+    c = p.controls
+    c["truck"].value = "S2"
+    assert p.state["gross_weight"] == pytest.approx(15.26 * KIP)
+    assert (c["gross_weight"].min, c["gross_weight"].max) == pytest.approx((10.0, 30.0))
+    assert c["gross_weight"].value == pytest.approx(15.26)
+    assert len(p.sources["contact"].data["ys"]) == 2
+    c["truck"].value = "T4"
+    assert len(p.sources["contact"].data["ys"]) == 3
+
+
+def test_crossing_physics_through_the_panel():
+    p = Wd.crossing_panel(roughness="smooth", speed=5.0)
+    assert p.summary["dlf"] == pytest.approx(1.0, abs=0.01)       # creeping on a smooth deck
+    p.set(roughness="psd", speed=55 * MPH)
+    assert 1.0 < p.summary["dlf"] < 5.0 and np.isfinite(p.summary["dlf"])
+    assert p.summary["alpha"] == pytest.approx(55 * MPH / (2 * 3.9352 * 30.48), rel=1e-3)
+
+
+def test_bridge_panel_agrees_with_fryba_and_cantieni(panels):
+    p = Wd.bridge_panel(n_speeds=6)
+    assert p.summary["max_relative_error"] < 5e-3
+    assert p.summary["f1"] == pytest.approx(dlfkit.cantieni_frequency(100 * FT))
+    d = p.sources["daf"].data
+    np.testing.assert_allclose(d["engine"], d["fryba"], rtol=5e-3)
+    p.controls["n_modes"].value = 3
+    assert len(p.sources["modes"].data["ys"]) == 3
+    np.testing.assert_allclose(p.sources["influence"].data["modal"],
+                               p.sources["influence"].data["exact"], rtol=0.02, atol=1e-9)
+
+
+def test_road_panel_psd_tracks_target():
+    p = Wd.road_panel(length=400.0, n_profiles=4)
+    assert p.summary["psd_ratio_median"] == pytest.approx(1.0, abs=0.15)
+    assert p.summary["rms"] == pytest.approx(p.summary["rms_theory"], rel=0.15)
+    rms = p.summary["rms"]
+    p.controls["convention"].value = "one-sided"
+    assert p.summary["rms"] == pytest.approx(rms / np.sqrt(2), rel=1e-9)
+    assert p.summary["psd_ratio_median"] == pytest.approx(1.0, abs=0.15)
+    p.controls["units"].value = "SI"
+    assert p.controls["length"].value == pytest.approx(400.0)
+    p.set(roughness="iso", iso_class="C")
+    assert p.summary["iso_class"] == "C"
+    assert p.summary["psd_ratio_median"] == pytest.approx(1.0, abs=0.15)
+
+
+def test_truck_panel_loops_and_frequencies():
+    p = Wd.truck_panel(truck="S2", gross_weight=15.26 * KIP)
+    s = p.summary
+    assert np.all(s["f_lockup"] >= s["f_envelope"] - 1e-9)
+    loops = p.sources["hysteresis"].data
+    big = np.asarray(loops["ys"][-1])
+    fc = p.spring.friction
+    # A large stroke (>> beta) nearly reaches the Coulomb band: loop height ~ 2 F_c + 2 K A.
+    height_kips = big.max() - big.min()
+    assert height_kips * KIP == pytest.approx(2 * fc + 2 * p.spring.rate * 0.5 * INCH, rel=0.05)
+    p.set(suspension="linear")
+    np.testing.assert_allclose(p.summary["f_lockup"], p.summary["f_envelope"])
+    f = p.summary["free_vibration_frequency"]
+    assert np.min(np.abs(p.summary["f_envelope"] - f)) < 0.25 * f
+
+
+def test_bad_settings_report_an_error_not_an_exception():
+    p = Wd.crossing_panel()
+    p.set(gross_weight=1000.0)     # lighter than the axles themselves
+    assert p.error and "gross_weight" in p.error
+    assert "cannot compute" in p._div.text
+    p.set(gross_weight=44.41 * KIP)
+    assert p.error is None
+    with pytest.raises(TypeError, match="unknown settings"):
+        p.set(nonsense=1)
+    with pytest.raises(TypeError, match="unknown settings"):
+        Wd.crossing_panel(nonsense=1)
+    with pytest.raises(ValueError, match="units"):
+        Wd.crossing_panel(units="imperial")
+
+
+def test_widget_is_a_vbox_with_a_bokeh_model_over_the_same_sources():
+    import ipywidgets
+    from jupyter_bokeh import BokehModel
+    p = Wd.road_panel(length=100.0, n_profiles=1)
+    w = p.widget
+    assert isinstance(w, ipywidgets.VBox)
+    bokeh = [c for c in w.children if isinstance(c, BokehModel)]
+    assert len(bokeh) == 1
+    doc_sources = {m.id for m in bokeh[0]._document.models}
+    assert all(src.id in doc_sources for src in p.sources.values())
+    for f in p.figures.values():
+        assert f.width and f.height and f.sizing_mode in (None, "fixed")
+    sent = []
+    bokeh[0].send = lambda msg, buffers=None: sent.append(msg)   # capture the patches
+    p.controls["seed"].value = p.controls["seed"].value + 1
+    assert sent, "changing a control must push a document patch to the browser"
+
+
+def test_static_layout_needs_no_widgets():
+    p = Wd.truck_panel()
+    assert p._controls is None and p._widget is None
+    html = file_html(p.layout, INLINE, "truck")
+    assert "cdn.bokeh.org" not in html and "unpkg" not in html
+
+
+def test_psd_frequency_reading_and_fade_in():
+    s = Wd.CrossingSettings()
+    assert s.psd_frequency == "radians"                 # as dlfkit.montecarlo's default
+    assert s.psd_coefficient() == pytest.approx(s.a * (2 * np.pi) ** (1 - s.n))
+    assert s.replace(psd_frequency="cycles").psd_coefficient() == s.a
+    prof = s.profiles()
+    assert prof.elevation[0] == 0.0 and np.all(np.abs(prof.elevation[:5]) < 1e-6)   # faded in
+    assert np.any(np.abs(s.replace(fade_in_length=0.0).profiles().elevation[:5]) > 1e-5)
+    from dlfkit.montecarlo import SpectrumOptions
+    o = SpectrumOptions()
+    assert (o.psd_frequency, o.fade_in_length, o.convention, o.gamma_range) == (
+        s.psd_frequency, s.fade_in_length, s.convention, s.gamma_range)
+
+
+def test_crossing_settings_coerce_and_run():
+    s = Wd.CrossingSettings(speed=25, n_modes=5.0, seed="3", iso_class="c")
+    assert isinstance(s.speed, float) and s.n_modes == 5 and s.seed == 3 and s.iso_class == "C"
+    with pytest.raises(ValueError, match="truck"):
+        Wd.CrossingSettings(truck="T9")
+    with pytest.raises(ValueError, match="roughness"):
+        Wd.CrossingSettings(roughness="bumpy")
+    res = s.run_batch(3)
+    assert res.dlf_all.shape == (3,) and np.all(res.dlf_all > 1.0)
+    assert s.replace(span=10.0).time_step() < 1e-3       # stiff short span: dt shrinks
+
+
+def test_sweep_uses_common_random_numbers():
+    base = Wd.CrossingSettings(roughness="iso", iso_class="C")
+    df = Wd.sweep(base, "speed", [20.0, 20.0, 30.0], n_samples=3)
+    assert list(df.columns) == ["value", "mean", "sd", "min", "max", "p95",
+                                "lift_off_fraction", "n", "dlf"]
+    assert df.loc[0, "mean"] == df.loc[1, "mean"]          # same decks, same answer
+    np.testing.assert_array_equal(df.loc[0, "dlf"], df.loc[1, "dlf"])
+    assert df.loc[2, "dlf"].shape == (3,)
+    assert df.loc[2, "mean"] != df.loc[0, "mean"]
+    df = Wd.sweep(base, "overrides", {"leaf": {}, "linear": {"suspension": "linear"}},
+                  n_samples=2)
+    assert list(df["value"]) == ["leaf", "linear"] and (df["n"] == 2).all()
+    with pytest.raises(ValueError, match="CrossingSettings field"):
+        Wd.sweep(base, "colour", [1])
+
+
+def test_unit_helpers():
+    assert Wd.to_display(55 * MPH, "speed", "US") == pytest.approx(55.0)
+    assert Wd.to_si(100.0, "speed", "SI") == pytest.approx(100 / 3.6)
+    np.testing.assert_allclose(Wd.to_display([FT, 2 * FT], "length", "US"), [1.0, 2.0])
+    assert Wd.unit_label("force", "SI") == "kN" and Wd.unit_label("force", "US") == "kips"
+    with pytest.raises(ValueError):
+        Wd.unit_label("force", "cgs")
+
+
+def test_truck_panel_offers_only_existing_springs():
+    p = Wd.truck_panel()
+    c = p.controls
+    c["group"].value = 2                       # the T5's trailer spring
+    c["truck"].value = "S3"
+    assert [v for _, v in c["group"].options] == [0, 1]
+    assert p.state["group"] == 1 and c["group"].value == 1 and p.error is None
+    p.set(truck="T4")
+    assert [v for _, v in c["group"].options] == [0, 1, 2]
