@@ -35,9 +35,11 @@ def _crossing(args) -> int:
     if args.roughness > 0:
         from dlfkit.simulation import required_profile_range
         lo, hi = required_profile_range(trucks[0].length, bridge.span, speed, args.approach)
+        from dlfkit.road import coefficient_per_cycle
+        a = coefficient_per_cycle(args.roughness * 1e-4, args.index, args.psd_frequency)
         profile = dlfkit.RoadProfile.from_psd(
-            args.roughness * 1e-4, args.index, start=lo - 1, end=hi + 1, n_profiles=args.batch,
-            convention=args.convention, method="fft", seed=args.seed)
+            a, args.index, start=lo - 1, end=hi + 1, n_profiles=args.batch,
+            convention=args.convention, method="fft", seed=args.seed).faded_in(args.fade_in)
     dlfkit.simulate(trucks[0], bridge, speed, None if profile is None else profile[0],
                     approach_length=args.approach, history=False)   # compile outside the timing
     t0 = time.perf_counter()
@@ -46,8 +48,9 @@ def _crossing(args) -> int:
     wall = time.perf_counter() - t0
     dlf = np.atleast_1d(res.dlf)
     print(f"truck {args.truck}, {args.gross_weight_kips:g} kips, {args.speed_mph:g} mph, "
-          f"{args.suspension} springs, a = {args.roughness:g} cm^2/(c/m), n = {args.index:g}, "
-          f"{args.convention} amplitudes, {bridge.n_modes} modes, dt = {res.dt:g} s")
+          f"{args.suspension} springs, a = {args.roughness:g} cm^2/(c/m) per "
+          f"{args.psd_frequency[:-1]}/m, n = {args.index:g}, {args.convention} amplitudes, "
+          f"{bridge.n_modes} modes, dt = {res.dt:g} s")
     print(f"crossings: {dlf.size}   DLF mean {dlf.mean():.4f}  sd {dlf.std(ddof=min(1, dlf.size - 1)):.4f}"
           f"   lift-off in {np.mean(np.atleast_1d(res.lifted_off)):.0%}")
     print(f"wall time {wall:.3f} s   per crossing {wall / dlf.size * 1e3:.2f} ms")
@@ -123,10 +126,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="PSD exponent n [-] (default 1.92, Table 4's mean)")
     c.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
                    help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
+    c.add_argument("--psd-frequency", choices=["cycles", "radians"], default="radians",
+                   help="read the spectrum per rad/m (default, docs/calibration.md) or per "
+                        "cycle/m as printed")
     c.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
                    help="leaf springs (default) or linear springs with dampers")
     c.add_argument("--approach", type=float, default=50.0,
                    help="approach length before the bridge [m] (default 50)")
+    c.add_argument("--fade-in", type=float, default=10.0,
+                   help="the profile rises from flat over this length at its start [m] "
+                        "(default 10)")
     c.add_argument("--modes", type=int, default=5, help="bridge modes kept (default 5)")
     c.add_argument("--batch", type=int, default=1, help="number of crossings (default 1)")
     c.add_argument("--seed", type=int, default=1, help="random seed of the profiles (default 1)")

@@ -33,7 +33,7 @@ from . import _validate as V
 from .bridge import Bridge
 from .data import load_table
 from .paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
-from .road import RoadProfile
+from .road import RoadProfile, coefficient_per_cycle
 from .simulation import DEFAULT_APPROACH_LENGTH, DEFAULT_DT, required_profile_range, simulate
 from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
 
@@ -371,9 +371,7 @@ def _draws(truck, n_weights, n_profiles, seed, opt):
     if opt.roughness_per == "weight":
         a, idx = np.repeat(a, n_profiles), np.repeat(idx, n_profiles)
     wi, pj = np.divmod(np.arange(n_weights * n_profiles), n_profiles)
-    a_used = a * opt.roughness_scale
-    if opt.psd_frequency == "radians":
-        a_used = a_used * (2.0 * np.pi) ** (1.0 - idx)   # S_gamma = 2 pi S_Omega(2 pi gamma)
+    a_used = coefficient_per_cycle(a * opt.roughness_scale, idx, opt.psd_frequency)
     return pd.DataFrame({
         "truck": truck, "weight_index": wi, "profile_index": pj,
         "gross_weight_n": weights[wi], "a_m3": a_used, "n": idx,

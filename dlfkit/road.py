@@ -62,7 +62,7 @@ import scipy.signal
 
 from dlfkit._validate import as_float, finite_array, in_range, nonnegative, positive
 
-__all__ = ["RoadProfile", "iri", "psd_estimate", "profile_variance", "ISO8608_CLASSES"]
+__all__ = ["coefficient_per_cycle", "RoadProfile", "iri", "psd_estimate", "profile_variance", "ISO8608_CLASSES"]
 
 #: ISO 8608 road classes: class letter -> (lower bound, geometric mean, upper bound) of the
 #: one-sided displacement PSD ``G_d(n0)`` at ``n0 = 0.1`` cycles/m [m^3]
@@ -184,6 +184,33 @@ def _grid(start, end, dx) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 # spectrum
 # --------------------------------------------------------------------------------------------
+
+def coefficient_per_cycle(a, n, psd_frequency="cycles"):
+    """PSD coefficient per cycle/m of a spectrum ``a x^-n`` given per cycle/m or per rad/m.
+
+    A spectrum ``S_Omega = a Omega^-n`` in rad/m holds the same variance as
+    ``S_gamma = 2 pi S_Omega(2 pi gamma) = a (2 pi)^(1 - n) gamma^-n`` in cycles/m [D].
+
+    Parameters
+    ----------
+    a : float or array_like
+        PSD coefficient as given [m^3 in the given frequency unit].
+    n : float or array_like
+        PSD exponent [-].
+    psd_frequency : {"cycles", "radians"}
+        The frequency unit the coefficient refers to.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The coefficient per cycle/m, for :meth:`RoadProfile.from_psd` [m^3].
+    """
+    if psd_frequency not in ("cycles", "radians"):
+        raise ValueError(f"psd_frequency must be 'cycles' or 'radians', got {psd_frequency!r}")
+    a, n = np.asarray(a, dtype=float), np.asarray(n, dtype=float)
+    out = a if psd_frequency == "cycles" else a * (2.0 * np.pi) ** (1.0 - n)
+    return float(out) if out.ndim == 0 else out
+
 
 def profile_variance(a, n, gamma_range=(0.05, 3.0), convention="paper"):
     """Theoretical variance of a profile generated from ``S = a gamma^-n`` [m^2].

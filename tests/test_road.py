@@ -428,3 +428,20 @@ BAD = [
 def test_bad_input_names_the_parameter(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+def test_coefficient_per_cycle_preserves_variance():
+    # A spectrum a Omega^-n per rad/m over [2 pi g_a, 2 pi g_b] holds the same variance as
+    # the converted a (2 pi)^(1 - n) gamma^-n per cycle/m over [g_a, g_b].
+    from scipy.integrate import quad
+    from dlfkit.road import coefficient_per_cycle
+    a, n, (ga, gb) = 1e-6, 1.92, (0.05, 3.0)
+    var_rad = quad(lambda w: a * w**-n, 2 * np.pi * ga, 2 * np.pi * gb)[0]
+    ac = coefficient_per_cycle(a, n, "radians")
+    var_cyc = quad(lambda g: ac * g**-n, ga, gb)[0]
+    assert var_cyc == pytest.approx(var_rad, rel=1e-10)
+    assert coefficient_per_cycle(a, n, "cycles") == a
+    np.testing.assert_allclose(coefficient_per_cycle([a, a], [1.5, 2.0], "radians"),
+                               a * (2 * np.pi) ** np.array([-0.5, -1.0]))
+    with pytest.raises(ValueError, match="psd_frequency"):
+        coefficient_per_cycle(a, n, "hertz")
