@@ -233,12 +233,13 @@ def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
     """The road profiles of some crossings, each from its own seed, faded in at the start."""
     lo, hi = required_profile_range(vehicle_length, bridge.span, opt.speed, opt.approach_length)
     # Each profile from its own seed: the draws do not depend on how crossings are batched.
-    rows = [RoadProfile.from_psd(a, n, start=lo - 1.0, end=hi + 1.0, dx=opt.dx,
-                                 gamma_range=opt.gamma_range, convention=opt.convention,
-                                 method="fft", seed=int(s)).as_batch()[0]
-            for a, n, s in zip(part["a_m3"], part["n"], part["profile_seed"])]
-    x = np.linspace(lo - 1.0, hi + 1.0, rows[0].size)
-    return RoadProfile(x, np.stack(rows)).faded_in(opt.fade_in_length)
+    prof = RoadProfile.from_psd(part["a_m3"].to_numpy(), part["n"].to_numpy(), start=lo - 1.0,
+                                end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
+                                convention=opt.convention, method="fft", n_profiles=len(part),
+                                seed=[int(s) for s in part["profile_seed"]])
+    if prof.n_profiles == 1:
+        prof = RoadProfile(prof.x, prof.as_batch())
+    return prof.faded_in(opt.fade_in_length)
 
 
 def _run_batch(task: dict) -> dict:

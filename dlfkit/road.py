@@ -612,9 +612,10 @@ class RoadProfile:
             ``1 / d_gamma``, which then is not shorter than the profile.
         n_profiles : int
             Number of independent profiles (rows).
-        seed : None, int, numpy.random.SeedSequence or numpy.random.Generator
+        seed : None, int, numpy.random.SeedSequence, numpy.random.Generator or sequence
             Randomness of the phases ``theta ~ U(0, 2 pi)`` (Eq 10).  A Generator is used as-is
-            and advanced; the same int gives the same profiles.  Phases are drawn profile by
+            and advanced; the same int gives the same profiles.  A sequence of ``n_profiles``
+            seeds gives profile ``i`` the phases of ``seed[i]`` alone (one call, same rows).  Phases are drawn profile by
             profile, so with the same seed and spectrum a larger batch starts with the profiles
             of a smaller one (common random numbers; equal to rounding).
 
@@ -641,7 +642,11 @@ class RoadProfile:
             n_freq = _default_frequency_count(gamma_a, gamma_b, length)
         else:
             n_freq = _count("n_frequencies", n_frequencies)
-        rng = _rng(seed)
+        per_profile_seeds = isinstance(seed, (list, tuple, np.ndarray))
+        if per_profile_seeds and len(seed) != n_profiles:
+            raise ValueError(f"seed must be one seed or n_profiles={n_profiles} seeds, got "
+                             f"{len(seed)}")
+        rng = None if per_profile_seeds else _rng(seed)
         xr = x - x[0]        # phase origin at the start keeps the cosine arguments small
         step = length / (x.size - 1)
         if method == "cosine":
@@ -656,7 +661,11 @@ class RoadProfile:
             index, width, xi = _fft_bins(gamma_a, gamma_b, n_fft, step)
         psd = a_arr[:, None] * xi[None, :] ** (-n_arr[:, None])
         amplitude = np.sqrt(c * psd * width[None, :])                       # Eq 15
-        phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)        # Eq 10
+        if per_profile_seeds:   # row i is what seed[i] alone would give: batching changes nothing
+            phase = np.stack([_rng(s).uniform(0.0, 2.0 * np.pi, size=amplitude.shape[1])
+                              for s in seed])
+        else:
+            phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)    # Eq 10
         if method == "cosine":
             z = _synthesize_cosine(xr, gamma, amplitude, phase)
         else:

@@ -445,3 +445,13 @@ def test_coefficient_per_cycle_preserves_variance():
                                a * (2 * np.pi) ** np.array([-0.5, -1.0]))
     with pytest.raises(ValueError, match="psd_frequency"):
         coefficient_per_cycle(a, n, "hertz")
+
+
+def test_per_profile_seeds_give_the_rows_of_single_calls():
+    kw = dict(start=-10.0, end=40.0, dx=0.02, method="fft")
+    batch = RoadProfile.from_psd([1e-6, 2e-6], [1.9, 2.1], n_profiles=2, seed=[5, 9], **kw)
+    for i, (a, n, s) in enumerate([(1e-6, 1.9, 5), (2e-6, 2.1, 9)]):
+        np.testing.assert_array_equal(batch.as_batch()[i],
+                                      RoadProfile.from_psd(a, n, seed=s, **kw).elevation)
+    with pytest.raises(ValueError, match="seed"):
+        RoadProfile.from_psd(1e-6, 1.9, n_profiles=2, seed=[1, 2, 3], **kw)
