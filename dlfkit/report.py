@@ -23,6 +23,7 @@ import datetime as _dt
 import html
 import json
 import os
+import re
 import sys
 import time
 from functools import lru_cache
@@ -188,11 +189,40 @@ def execute_notebook(source: Path, output: Path, parameters: dict, *, timeout: f
         os.environ.update(saved)
 
 
+_MATH = re.compile(r"(`+)(?:.|\n)*?\1|\$\$(.+?)\$\$|\$([^$\n]+?)\$", re.S)
+
+
+def math_to_mathml(markdown: str) -> str:
+    """Replace ``$...$`` and ``$$...$$`` TeX in Markdown by MathML (latex2mathml).
+
+    Code spans are left alone. Browsers draw MathML natively, so the report needs no MathJax
+    from a CDN to show its equations offline.
+
+    Parameters
+    ----------
+    markdown : str
+        A Markdown cell's source.
+    """
+    from latex2mathml.converter import convert
+
+    def sub(m):
+        if m.group(1):                       # a code span: keep as written
+            return m.group(0)
+        tex, display = (m.group(2), "block") if m.group(2) is not None else (m.group(3), "inline")
+        try:
+            return convert(tex.strip(), display=display)
+        except Exception:                    # latex2mathml lacks a macro: keep the TeX
+            return m.group(0)
+    return _MATH.sub(sub, markdown)
+
+
 def to_html(notebook, path: Path) -> Path:
-    """Write an executed notebook as a standalone HTML page (nbconvert, lab template).
+    """Write an executed notebook as a standalone HTML page that opens offline.
 
     Bokeh's JavaScript is already inline in the notebook's outputs; widget state is dropped so
-    the page does not try to fetch the widget manager from unpkg.
+    the page does not try to fetch the widget manager from unpkg; the math is turned into MathML
+    (:func:`math_to_mathml`) and the page template (``dlfkit/templates/dlfkit_offline``, nbconvert's
+    lab template) loads neither MathJax nor require.js from a CDN.
 
     Parameters
     ----------
@@ -205,7 +235,11 @@ def to_html(notebook, path: Path) -> Path:
     from nbconvert import HTMLExporter
     nb = nbformat.from_dict(json.loads(json.dumps(notebook)))
     nb.metadata.pop("widgets", None)
-    exporter = HTMLExporter(template_name="lab")
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            cell.source = math_to_mathml(cell.source)
+    exporter = HTMLExporter(template_name="dlfkit_offline",
+                            extra_template_basedirs=[str(Path(__file__).parent / "templates")])
     body, _ = exporter.from_notebook_node(nb)
     Path(path).write_text(body, encoding="utf-8")
     return Path(path)

@@ -38,7 +38,8 @@ from . import plotting as P
 from .bridge import PAPER_SPAN, Bridge, fryba_midspan_deflection
 from .data import load_table
 from .paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
-from .road import ISO8608_CLASSES, RoadProfile, profile_variance, psd_estimate
+from .road import (ISO8608_CLASSES, RoadProfile, coefficient_per_cycle, profile_variance,
+                   psd_estimate)
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, MAX_BRIDGE_OMEGA_DT,
                          MAX_VEHICLE_OMEGA_DT, required_profile_range, simulate)
 from .suspension import LeafSpring, leaf_spring_loop
@@ -310,9 +311,7 @@ class CrossingSettings:
         ``a`` itself for ``psd_frequency="cycles"``; ``a (2 pi)^(1 - n)`` for "radians"
         (``S_gamma(gamma) = 2 pi S_Omega(2 pi gamma)``).
         """
-        if self.psd_frequency == "radians":
-            return self.a * (2.0 * np.pi) ** (1.0 - self.n)
-        return self.a
+        return coefficient_per_cycle(self.a, self.n, self.psd_frequency)
 
     def profiles(self, n_profiles: int = 1, seed: int | None = None, *, start=None, end=None):
         """Road profile(s) of these settings over the crossing's stretch (None if smooth).

@@ -38,14 +38,8 @@ PAGES = sorted(p.stem for p in NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
 DLF_NOTEBOOK = NOTEBOOKS / "04_dynamic_load_factor.ipynb"
 
 #: Outside requests a report page may make and still pass, each with why it is tolerated.
-#: The page must render all its figures and tables with them blocked (that is what is tested);
-#: delete an entry once the report serves the file itself.
-REPORT_OUTSIDE_ALLOWED = {
-    "/ajax/libs/mathjax/": "nbconvert's lab template loads MathJax 2.7.7 from a CDN; offline, "
-                           "TeX in the markdown shows as source",
-    "/ajax/libs/require.js/": "nbconvert's lab template loads require.js from a CDN; no "
-                              "output of the report needs it (bokeh embeds without AMD)",
-}
+#: None: the report's template loads neither MathJax nor require.js, and its math is MathML.
+REPORT_OUTSIDE_ALLOWED = {}
 #: Outside requests Voilà's own page template makes (Font Awesome CSS from a CDN): not ours.
 VOILA_OUTSIDE_ALLOWED = ("/npm/@fortawesome/fontawesome-free",)
 
@@ -273,6 +267,13 @@ def test_report_page_offline(browser, report_dir, name):
     checked = []
     TABLE_CHECKS.get(name, lambda t, c: None)(tabs, checked)
     assert checked or name not in TABLE_CHECKS
+
+    # the equations are drawn (MathML, no MathJax): each has a size, no TeX source is left
+    math = page.evaluate("""() => [...document.querySelectorAll('math')].map(
+        m => { const r = m.getBoundingClientRect(); return [r.width, r.height]; })""")
+    assert math, f"{name}: no equation rendered"
+    assert all(w > 0 and h > 0 for w, h in math), f"{name}: an equation has no size"
+    assert "$$" not in page.inner_text(".jp-Notebook"), f"{name}: TeX left unrendered"
 
     # no error in the console, no Python traceback in the page, nothing needed from outside
     text = page.inner_text("body")
