@@ -44,7 +44,7 @@ def _crossing(args) -> int:
                     approach_length=args.approach, history=False)   # compile outside the timing
     t0 = time.perf_counter()
     res = dlfkit.simulate(trucks if args.batch > 1 else trucks[0], bridge, speed, profile,
-                          approach_length=args.approach, history=False)
+                          approach_length=args.approach, fade_in_length=args.fade_in, history=False)
     wall = time.perf_counter() - t0
     dlf = np.atleast_1d(res.dlf)
     print(f"truck {args.truck}, {args.gross_weight_kips:g} kips, {args.speed_mph:g} mph, "
@@ -105,6 +105,23 @@ def _positive_int(text):
     return v
 
 
+def _add_scenario_options(p):
+    """Options shared by ``crossing`` and ``spectrum``: speed, road reading, suspension."""
+    p.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
+    p.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
+                   help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
+    p.add_argument("--psd-frequency", choices=["cycles", "radians"], default="radians",
+                   help="read Table 4's spectrum per rad/m (default, docs/calibration.md) or "
+                        "per cycle/m as printed")
+    p.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
+                   help="leaf springs (default) or linear springs with dampers")
+    p.add_argument("--approach", type=float, default=50.0,
+                   help="approach length before the bridge [m] (default 50)")
+    p.add_argument("--fade-in", type=float, default=10.0,
+                   help="the profile rises from flat over this length at its start [m] "
+                        "(default 10)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``dlfkit`` command."""
     p = _Parser(prog="dlfkit", description="Dynamic load factors of girder bridges "
@@ -118,24 +135,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="paper truck type (default T5)")
     c.add_argument("--gross-weight-kips", type=float, default=44.41,
                    help="gross weight [kips] (default 44.41, Table 2's T5 mean)")
-    c.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
+    _add_scenario_options(c)
     c.add_argument("--roughness", type=float, default=0.0098,
                    help="PSD coefficient a [cm^2/(c/m)] (default 0.0098, Table 4's mean; 0 for a "
                         "smooth deck)")
     c.add_argument("--index", type=float, default=1.92,
                    help="PSD exponent n [-] (default 1.92, Table 4's mean)")
-    c.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
-                   help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
-    c.add_argument("--psd-frequency", choices=["cycles", "radians"], default="radians",
-                   help="read the spectrum per rad/m (default, docs/calibration.md) or per "
-                        "cycle/m as printed")
-    c.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
-                   help="leaf springs (default) or linear springs with dampers")
-    c.add_argument("--approach", type=float, default=50.0,
-                   help="approach length before the bridge [m] (default 50)")
-    c.add_argument("--fade-in", type=float, default=10.0,
-                   help="the profile rises from flat over this length at its start [m] "
-                        "(default 10)")
     c.add_argument("--modes", type=int, default=5, help="bridge modes kept (default 5)")
     c.add_argument("--batch", type=int, default=1, help="number of crossings (default 1)")
     c.add_argument("--seed", type=int, default=1, help="random seed of the profiles (default 1)")
@@ -153,18 +158,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="road profiles per weight (default 20)")
     m.add_argument("--seed", type=int, default=0, help="root random seed, >= 0 (default 0)")
     m.add_argument("--out", help="write the crossings to this .parquet or .csv file")
-    m.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
-    m.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
-                   help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
-    m.add_argument("--psd-frequency", choices=["cycles", "radians"], default="radians",
-                   help="read Table 4's spectrum per rad/m (default, docs/calibration.md) or "
-                        "per cycle/m as printed")
+    _add_scenario_options(m)
     m.add_argument("--roughness-per", choices=["weight", "profile"], default="weight",
                    help="draw a, n once per weight (default) or per profile")
-    m.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
-                   help="leaf springs (default) or linear springs with dampers")
-    m.add_argument("--approach", type=float, default=50.0,
-                   help="approach length before the bridge [m] (default 50)")
     m.add_argument("--batch-size", type=_positive_int, default=250,
                    help="crossings per batch (default 250; memory, not results)")
     m.add_argument("--workers", type=_positive_int, default=1,
