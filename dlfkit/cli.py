@@ -44,7 +44,7 @@ def _crossing(args) -> int:
                     approach_length=args.approach, history=False)   # compile outside the timing
     t0 = time.perf_counter()
     res = dlfkit.simulate(trucks if args.batch > 1 else trucks[0], bridge, speed, profile,
-                          approach_length=args.approach, fade_in_length=args.fade_in, history=False)
+                          approach_length=args.approach, history=False)
     wall = time.perf_counter() - t0
     dlf = np.atleast_1d(res.dlf)
     print(f"truck {args.truck}, {args.gross_weight_kips:g} kips, {args.speed_mph:g} mph, "
@@ -68,7 +68,7 @@ def _spectrum(args) -> int:
 
     opt = SpectrumOptions(speed=args.speed_mph * MPH, convention=args.convention,
                           psd_frequency=args.psd_frequency, roughness_per=args.roughness_per,
-                          approach_length=args.approach,
+                          approach_length=args.approach, fade_in_length=args.fade_in,
                           assumptions=dataclasses.replace(TruckAssumptions(),
                                                           suspension=args.suspension))
     with ExitStack() as stack:

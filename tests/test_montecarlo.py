@@ -173,3 +173,9 @@ def test_cli_bad_options_exit_2_without_traceback(args, message):
 def test_cli_help_names_units():
     r = _cli("spectrum", "--help")
     assert r.returncode == 0 and "[mph]" in r.stdout and "[m]" in r.stdout
+
+
+def test_cli_crossing_runs():
+    r = _cli("crossing", "--truck", "S2", "--gross-weight-kips", "15.26", "--batch", "2")
+    assert r.returncode == 0, r.stderr
+    assert "crossings: 2" in r.stdout and "DLF mean" in r.stdout
