@@ -5,7 +5,8 @@ on each axle group and the axle distances (Table 3), the unsprung weight per axl
 springs (Fancher) and 10,000 lb/in per tire. Everything else is an assumption; each one is a
 field of :class:`TruckAssumptions` with its default and its tag ([P] paper, [A] assumption,
 [R] recalled; model.md §2 and §8). ``paper_truck(name, W, friction_ratio=0.05)`` overrides one.
-The defaults are the set chosen against Table 5 in ``docs/calibration.md`` (its §4, "C9").
+The defaults are the set chosen against Table 5 in ``docs/calibration.md`` (§4's "C9" plus the
+shock absorbers of §7).
 """
 
 from __future__ import annotations
@@ -53,6 +54,11 @@ class TruckAssumptions:
     damping_ratio : float
         With ``suspension="linear"``: damper as a fraction of critical for the sprung load on
         that spring, ``c = 2 zeta sqrt(k m)`` [-]. Default 0.10 [A].
+    shock_damping_ratio : float
+        With ``suspension="leaf"``: a shock absorber in parallel with the leaves, as a fraction
+        of critical for the sprung load on that spring, ``c = 2 zeta sqrt(K m)`` [-].
+        Default 0.3 [A] (docs/calibration.md §7: it damps the axle hop that otherwise lifts
+        wheels on good decks; 0 gives the paper's leaf springs alone).
     tire_rate : float
         Stiffness per tire [N/m]. Default 10,000 lb/in [P].
     tire_damping_ratio : float
@@ -90,6 +96,7 @@ class TruckAssumptions:
     decay_length: float = 0.25 * INCH
     initial_friction: float = 0.0
     damping_ratio: float = 0.10
+    shock_damping_ratio: float = 0.3
     tire_rate: float = 10_000.0 * LB_PER_IN
     tire_damping_ratio: float = 0.03
     tires_front_axle: int = 2
@@ -115,6 +122,7 @@ class TruckAssumptions:
             V.positive(name, getattr(self, name))
         V.nonnegative("friction_ratio", self.friction_ratio)
         V.nonnegative("damping_ratio", self.damping_ratio)
+        V.nonnegative("shock_damping_ratio", self.shock_damping_ratio)
         V.in_range("tire_damping_ratio", self.tire_damping_ratio, 0.0, 1.0, hi_open=True)
         V.nonnegative("overhang_ratio", self.overhang_ratio)
         V.in_range("initial_friction", self.initial_friction, -1.0, 1.0)
@@ -189,7 +197,9 @@ def _suspensions(A: TruckAssumptions, positions, axles, sprung_loads):
     for pos, n, s in zip(positions, axles, sprung_loads):
         k = rates[pos] * n
         if A.suspension == "leaf":
-            out.append(LeafSpring(k, A.friction_ratio * s, A.decay_length, A.initial_friction))
+            shock = 2.0 * A.shock_damping_ratio * np.sqrt(k * s / G)
+            out.append(LeafSpring(k, A.friction_ratio * s, A.decay_length, A.initial_friction,
+                                  shock))
         else:
             out.append(LinearSuspension(k, 2.0 * A.damping_ratio * np.sqrt(k * s / G)))
     return tuple(out)

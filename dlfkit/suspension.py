@@ -69,15 +69,21 @@ class LeafSpring:
     initial_friction : float
         Start state ``h0 / F_c`` in [-1, 1]: 0 starts on the mid-line between the envelopes
         (model.md §2.2 [A]), +1 on the loading envelope, -1 on the unloading one. Default 0.
+    shock_damping : float
+        A viscous shock absorber in parallel with the leaves [N s/m], >= 0. Default 0 (the
+        paper's suspensions are leaf springs alone).
     """
 
     rate: float
     friction: float
     decay_length: float
     initial_friction: float = 0.0
+    shock_damping: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "rate", V.positive("rate", self.rate, "N/m"))
+        object.__setattr__(self, "shock_damping",
+                           V.nonnegative("shock_damping", self.shock_damping, "N s/m"))
         object.__setattr__(self, "friction", V.nonnegative("friction", self.friction, "N"))
         object.__setattr__(self, "decay_length",
                            V.positive("decay_length", self.decay_length, "m"))
@@ -91,8 +97,8 @@ class LeafSpring:
 
     @property
     def damping(self) -> float:
-        """Viscous damping [N s/m]: none, the leaves dissipate by friction."""
-        return 0.0
+        """Viscous damping [N s/m]: the shock absorber, if any (the leaves dissipate by friction)."""
+        return self.shock_damping
 
     @property
     def small_amplitude_stiffness(self) -> float:

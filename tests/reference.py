@@ -127,7 +127,7 @@ def _susp(s):
         return float(s.stiffness), float(s.damping), 0.0, 1.0, 0.0
     if name == "LeafSpring":
         fc = float(s.friction)
-        return (float(s.rate), 0.0, fc, float(s.decay_length),
+        return (float(s.rate), float(s.shock_damping), fc, float(s.decay_length),
                 float(s.initial_friction) * fc)
     raise TypeError(f"unknown suspension {name}")
 

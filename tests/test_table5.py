@@ -1,10 +1,11 @@
 """The calibrated defaults against the paper's Table 5, at the tolerance the calibration reached.
 
-docs/calibration.md (§4) ran the defaults at 150 weights x 10 profiles per truck (seed 2024):
-means S2 1.240, S3 1.270, T4 1.335, T5 1.244 against the paper's 1.288, 1.249, 1.179, 1.271 -
-gaps of -0.048, +0.021, +0.156, -0.027 - and SDs 0.21-0.34 against 0.10-0.18. The ±0.03 target
-is not met for S2's mean, T4, or the SDs of S3, T4 and T5; this test holds the defaults to what
-was reached, so that a change that moves them away from the paper fails. A smaller run is used
+docs/calibration.md (§7) ran the defaults at 150 weights x 10 profiles per truck (seed 2024):
+means S2 1.232, S3 1.208, T4 1.160, T5 1.151 against the paper's 1.288, 1.249, 1.179, 1.271 -
+gaps of -0.056, -0.041, -0.019, -0.120 - and SDs 0.186, 0.177, 0.123, 0.124 against 0.184,
+0.168, 0.096, 0.171. The ±0.03 target is not met for the means of S2, S3 and T5 nor T5's SD;
+this test holds the defaults to what was reached, so that a change that moves them away from
+the paper fails. A smaller run is used
 here, and its own sampling error (clustered by weight: a and n are drawn per weight) widens the
 tolerance.
 """
@@ -16,9 +17,13 @@ import dlfkit
 from dlfkit.data import load_table
 
 # truck: (gap of the mean reached, gap of the SD reached) in docs/calibration.md §4
-REACHED = {"S2": (0.048, 0.021), "S3": (0.021, 0.127), "T4": (0.156, 0.240),
-           "T5": (0.027, 0.113)}
-N_WEIGHTS, N_PROFILES, SEED = 40, 5, 31
+REACHED = {"S2": (0.056, 0.002), "S3": (0.041, 0.009), "T4": (0.019, 0.027),
+           "T5": (0.120, 0.047)}
+N_WEIGHTS, N_PROFILES, SEED = 100, 4, 31
+#: The SD of a heavy-tailed sample is biased low in a smaller run, beyond what a bootstrap over
+#: that run sees: T5's SD came out 0.103-0.106 at 100 x 4 (seeds 31, 32) against 0.124 at
+#: 150 x 10. This allowance covers that bias.
+SD_SMALL_SAMPLE_BIAS = 0.03
 
 
 @pytest.fixture(scope="module")
@@ -47,13 +52,16 @@ def test_mean_and_sd_within_the_reached_tolerance(spectra, truck):
     gap_mean, gap_sd = REACHED[truck]
     se = _clustered_se(spectra[truck])
     assert abs(s["mean"] - paper["mean"]) <= gap_mean + 3 * se
-    assert abs(s["sd"] - paper["sd"]) <= gap_sd + 3 * _bootstrap_se_sd(spectra[truck])
-    # Plausibility: with the defaults, most crossings keep every wheel on the deck except the
-    # T4 (57 % in the calibration run); the literal reading lifts a wheel in 91-100 %.
-    assert s["lift_off_fraction"] < (0.8 if truck == "T4" else 0.6)
+    assert abs(s["sd"] - paper["sd"]) <= (gap_sd + 3 * _bootstrap_se_sd(spectra[truck])
+                                          + SD_SMALL_SAMPLE_BIAS)
+    # Plausibility: with the defaults most crossings keep every wheel on the deck (9-22 % lift
+    # a wheel in the calibration run); the literal reading lifts a wheel in 91-100 %.
+    assert s["lift_off_fraction"] < (0.45 if truck == "T4" else 0.3)
 
 
 @pytest.mark.slow
-def test_every_mean_is_above_one(spectra):
+def test_every_mean_is_above_one_and_s2_is_highest(spectra):
     means = {t: s.summary()["mean"] for t, s in spectra.items()}
     assert all(m > 1.0 for m in means.values())
+    # The paper's S2 is the highest; the defaults reproduce that (T4 lowest they do not).
+    assert means["S2"] == max(means.values())
