@@ -263,11 +263,11 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
         return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
                           axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires,
                           tire_damping=tire_c)
-    return _tractor_trailer(name, W, A, sprung, axle_mass, susp, (tires, tire_c),
+    return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c,
                             lay["distances"])
 
 
-def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, distances):
+def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c, distances):
     s1, span2 = distances
     a1, a3 = A.tractor_cg_fraction, A.fifth_wheel_fraction
     sF, sM, sR = sprung
@@ -288,4 +288,4 @@ def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, distances):
         tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1, trailer_inertia=i2,
         tractor_wheelbase=s1, trailer_wheelbase=s2, tractor_cg_fraction=a1,
         fifth_wheel_fraction=a3, trailer_cg_fraction=a5, axle_masses=axle_mass,
-        suspensions=susp, tire_stiffness=tires[0], tire_damping=tires[1])
+        suspensions=susp, tire_stiffness=tires, tire_damping=tire_c)

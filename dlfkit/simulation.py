@@ -32,7 +32,7 @@ from .road import RoadProfile
 from .vehicles import VehicleSystem
 
 __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEGA_DT",
-           "MAX_VEHICLE_OMEGA_DT", "required_profile_range"]
+           "MAX_VEHICLE_OMEGA_DT", "required_profile_range", "largest_time_step"]
 
 #: Default time step [s] [P: "the time step used is 0.001 sec"].
 DEFAULT_DT = 0.001
@@ -145,21 +145,47 @@ def _uniform_profiles(profile, lo, hi):
             np.full(n, float(x[1] - x[0])))
 
 
+def _bridge_dt_limit(bridge: Bridge) -> float:
+    return MAX_BRIDGE_OMEGA_DT / bridge.angular_frequencies[-1]
+
+
+def _vehicle_dt_limit(system: VehicleSystem) -> float:
+    if system.n_dof == 0:
+        return np.inf
+    return MAX_VEHICLE_OMEGA_DT / (2 * np.pi * system.natural_frequencies("lockup")[-1])
+
+
+def largest_time_step(bridge: Bridge, vehicle=None) -> float:
+    """The largest ``dt`` :func:`simulate` accepts for this bridge and vehicle [s].
+
+    Parameters
+    ----------
+    bridge : Bridge
+        Its highest mode kept sets one limit (``MAX_BRIDGE_OMEGA_DT``).
+    vehicle : vehicle model, optional
+        Its highest frequency with leaf springs locked up sets the other
+        (``MAX_VEHICLE_OMEGA_DT``).
+    """
+    limit = _bridge_dt_limit(bridge)
+    if vehicle is not None:
+        limit = min(limit, _vehicle_dt_limit(vehicle.system()))
+    return float(limit)
+
+
 def _check_time_step(dt, bridge: Bridge, systems, where):
-    w_b = bridge.angular_frequencies[-1]
-    if w_b * dt > MAX_BRIDGE_OMEGA_DT:
+    limit = _bridge_dt_limit(bridge)
+    if dt > limit:
         raise ValueError(
             f"dt={dt:g} s is too coarse for n_modes={bridge.n_modes} (highest mode "
-            f"{w_b / 2 / np.pi:.1f} Hz): need dt <= {MAX_BRIDGE_OMEGA_DT / w_b:.3g} s, or fewer "
+            f"{bridge.natural_frequencies[-1]:.1f} Hz): need dt <= {limit:.3g} s, or fewer "
             "modes")
     for i, s in zip(where, systems):
-        if s.n_dof == 0:
-            continue
-        w_v = 2 * np.pi * s.natural_frequencies("lockup")[-1]
-        if w_v * dt > MAX_VEHICLE_OMEGA_DT:
+        limit = _vehicle_dt_limit(s)
+        if dt > limit:
             raise ValueError(
-                f"dt={dt:g} s is too coarse for vehicle[{i}] (highest mode {w_v / 2 / np.pi:.1f} "
-                f"Hz with leaf springs locked): need dt <= {MAX_VEHICLE_OMEGA_DT / w_v:.3g} s")
+                f"dt={dt:g} s is too coarse for vehicle[{i}] (highest mode "
+                f"{s.natural_frequencies('lockup')[-1]:.1f} Hz with leaf springs locked): need "
+                f"dt <= {limit:.3g} s")
 
 
 def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):

@@ -40,8 +40,8 @@ from .data import load_table
 from .paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 from .road import (ISO8608_CLASSES, RoadProfile, coefficient_per_cycle, profile_variance,
                    psd_estimate)
-from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, MAX_BRIDGE_OMEGA_DT,
-                         MAX_VEHICLE_OMEGA_DT, required_profile_range, simulate)
+from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
+                         required_profile_range, simulate)
 from .suspension import LeafSpring, leaf_spring_loop
 from .units import CM2_PER_CYCLE_PER_M, FT, INCH, KIP, KMH, LB_PER_IN, MPH
 from .vehicles import MovingForce
@@ -143,11 +143,8 @@ def time_step(bridge: Bridge, vehicle=None) -> float:
     vehicle : vehicle model, optional
         The vehicle (its highest frequency with leaf springs locked up sets the other).
     """
-    limits = [DEFAULT_DT, 0.9 * MAX_BRIDGE_OMEGA_DT / bridge.angular_frequencies[-1]]
-    f_v = vehicle.natural_frequencies("lockup") if vehicle is not None else np.zeros(0)
-    if f_v.size:
-        limits.append(0.9 * MAX_VEHICLE_OMEGA_DT / (2 * np.pi * f_v[-1]))
-    return float(min(limits))
+    # 0.9: stay clear of the limit, which the check compares with no margin
+    return float(min(DEFAULT_DT, 0.9 * largest_time_step(bridge, vehicle)))
 
 
 @dataclass(frozen=True)

@@ -211,3 +211,16 @@ def test_time_step_too_coarse_for_vehicle(paper_bridge):
     stiff = SprungMass(100.0, 1e9)          # 503 Hz: RK4 needs dt <= 0.16 ms
     with pytest.raises(ValueError, match=r"too coarse for vehicle\[1\]"):
         simulate([SprungMass(5750.0, 1.6e6), stiff], paper_bridge, speed=20.0)
+
+
+def test_largest_time_step_is_the_checks_boundary():
+    from dlfkit.simulation import largest_time_step
+    b = Bridge.paper_example(n_modes=10)
+    dt = largest_time_step(b, MovingForce([1e5]))
+    assert dt == pytest.approx(np.pi / 2 / b.angular_frequencies[-1], rel=1e-12)
+    simulate(MovingForce([1e5]), b, speed=20.0, dt=dt)
+    with pytest.raises(ValueError, match="too coarse"):
+        simulate(MovingForce([1e5]), b, speed=20.0, dt=dt * 1.001)
+    stiff = SprungMass(100.0, 1e9)
+    assert largest_time_step(Bridge.paper_example(), stiff) == pytest.approx(
+        0.5 / np.sqrt(1e9 / 100.0), rel=1e-9)
