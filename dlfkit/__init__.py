@@ -3,19 +3,20 @@
 SI units throughout (N, m, kg, s); see :mod:`dlfkit.units` for conversions at the edges.
 
 >>> import dlfkit
->>> from dlfkit.vehicles import paper_truck
->>> res = dlfkit.simulate(paper_truck("T5", 200e3), dlfkit.Bridge.paper_example(), speed=24.6)
+>>> res = dlfkit.simulate(dlfkit.paper_truck("T5", 200e3), dlfkit.Bridge.paper_example(), speed=24.6)
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
-from . import codes, units, vehicles
-from .bridge import Bridge, cantieni_frequency
-from .montecarlo import SpectrumResult, dlf_spectrum, mixture_summary, traffic_mix
+from . import bridges, codes, responses, units, vehicles
+from .bridges import Bridge, cantieni_frequency
+from .montecarlo import SpectrumOptions, SpectrumResult, dlf_spectrum, mixture_summary, traffic_mix
 from .results import SimulationResult
 from .road import RoadProfile
 from .simulation import simulate
+from .vehicles import TruckAssumptions, paper_truck
 
 __all__ = ["Bridge", "RoadProfile", "simulate", "SimulationResult", "cantieni_frequency",
-           "dlf_spectrum", "SpectrumResult", "traffic_mix", "mixture_summary",
-           "vehicles", "codes", "units", "__version__"]
+           "dlf_spectrum", "SpectrumResult", "SpectrumOptions", "traffic_mix", "mixture_summary",
+           "paper_truck", "TruckAssumptions", "bridges", "responses", "vehicles", "codes",
+           "units", "__version__"]

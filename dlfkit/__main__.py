@@ -1,6 +1,6 @@
 """``python -m dlfkit`` runs the command line (see :mod:`dlfkit.cli`)."""
 import sys
 
-from .cli import main
+from .app.cli import main
 
 sys.exit(main())

@@ -30,9 +30,9 @@ import pandas as pd
 from scipy import stats
 
 from . import _validate as V
-from .bridge import Bridge
+from .bridges import Bridge
 from .data import load_table
-from .paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
+from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 from .road import RoadProfile, coefficient_per_cycle
 from .simulation import DEFAULT_APPROACH_LENGTH, DEFAULT_DT, required_profile_range, simulate
 from .units import CM2_PER_CYCLE_PER_M, KIP, MPH

@@ -12,9 +12,9 @@ import dataclasses
 
 import pandas as pd
 
-from .bridge import Bridge
+from .bridges import Bridge
 from .montecarlo import SpectrumOptions, dlf_spectrum
-from .paper_trucks import TruckAssumptions
+from .vehicles.paper_trucks import TruckAssumptions
 
 __all__ = ["sensitivity", "parameter_kind"]
 

@@ -26,10 +26,10 @@ import numpy as np
 
 from . import _validate as V
 from ._kernel import run_batch
-from .bridge import Bridge
+from .bridges import Bridge
 from .results import SimulationResult
 from .road import RoadProfile
-from .vehicles import VehicleSystem
+from .vehicles.system import VehicleSystem
 
 __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEGA_DT",
            "MAX_VEHICLE_OMEGA_DT", "required_profile_range", "largest_time_step"]

@@ -5,7 +5,7 @@ import pytest
 import scipy.linalg
 
 from dlfkit import Bridge, cantieni_frequency
-from dlfkit.bridge import PAPER_FLEXURAL_RIGIDITY
+from dlfkit.bridges.simple import PAPER_FLEXURAL_RIGIDITY
 from dlfkit.units import KIPS_PER_FT
 
 
@@ -119,7 +119,7 @@ def test_damping_per_mode_and_to_frame():
     (dict(flexural_rigidity=-1.0), "flexural_rigidity"),
     (dict(flexural_rigidity=np.inf), "flexural_rigidity"),
     (dict(mass_per_length=0.0), "mass_per_length"),
-    (dict(damping_ratio=1.2), "damping_ratio"), (dict(damping_ratio=-0.1), "damping_ratio"),
+    (dict(damping_ratio=-0.1), "damping_ratio"), (dict(damping_ratio=float("nan")), "damping_ratio"),
     (dict(damping_ratio=[0.02, 0.02]), "damping_ratio"),
     (dict(n_modes=0), "n_modes"), (dict(n_modes=2.5), "n_modes"),
 ])

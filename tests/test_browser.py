@@ -66,7 +66,7 @@ def report_dir(tmp_path_factory, browser):
     if reuse:
         return Path(reuse)
     bs.require_module("papermill", "pip install -e '.[notebooks]'")
-    from dlfkit.report import add_report_parser
+    from dlfkit.app.report import add_report_parser
     out = tmp_path_factory.mktemp("report")
     parser = argparse.ArgumentParser(prog="dlfkit")
     add_report_parser(parser.add_subparsers())

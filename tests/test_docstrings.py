@@ -2,14 +2,18 @@
 
 import importlib
 import inspect
+import pkgutil
 
 import pytest
 
+import dlfkit
+
 numpydoc = pytest.importorskip("numpydoc.docscrape")
 
-MODULES = ["bridge", "road", "vehicles", "suspension", "paper_trucks", "simulation", "results",
-           "codes", "data", "units", "montecarlo", "sensitivity", "bench", "widgets", "plotting",
-           "report"]
+# Every module of the package, found by walking it (so a new module is covered too).
+MODULES = sorted(m.name.removeprefix("dlfkit.") for m in
+                 pkgutil.walk_packages(dlfkit.__path__, prefix="dlfkit.")
+                 if not m.name.rsplit(".", 1)[-1].startswith("_"))
 
 
 def _public_callables():

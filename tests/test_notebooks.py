@@ -1,7 +1,7 @@
 """The workbench notebooks: committed clean, parameters documented, executed with papermill
 (small parameters, report mode), and the ``dlfkit report`` command.
 
-Kernels are this interpreter (``dlfkit.report.current_env_kernel_manager``), never whatever
+Kernels are this interpreter (``dlfkit.app.report.current_env_kernel_manager``), never whatever
 ``python3`` kernelspec a user has installed, and they import this checkout's dlfkit.
 """
 
@@ -16,7 +16,7 @@ import nbformat
 import papermill as pm
 import pytest
 
-from dlfkit import report
+from dlfkit.app import report
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"

@@ -1,4 +1,4 @@
-"""dlfkit.plotting: the data in each figure's ColumnDataSource equal the inputs, probability paper
+"""dlfkit.ui.plotting: the data in each figure's ColumnDataSource equal the inputs, probability paper
 is a proper normal-quantile axis, log axes are log, units reach axis labels and hover tooltips."""
 
 import numpy as np
@@ -10,7 +10,7 @@ from bokeh.models import FactorRange, FixedTicker, HoverTool, LinearScale, LogAx
 from bokeh.resources import INLINE
 from scipy import stats
 
-from dlfkit import plotting as P
+from dlfkit.ui import plotting as P
 
 
 def _tooltips(fig):

@@ -5,7 +5,7 @@ import pytest
 
 import dlfkit
 from dlfkit import Bridge, RoadProfile, simulate
-from dlfkit.bridge import fryba_midspan_deflection
+from dlfkit.bridges.simple import fryba_midspan_deflection
 from dlfkit.units import INCH
 from dlfkit.vehicles import MovingForce, SprungMass
 from dlfkit.vehicles import paper_truck as calibrated_truck

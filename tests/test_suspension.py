@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dlfkit.suspension import LeafSpring, LinearSuspension, leaf_spring_loop
+from dlfkit.vehicles.suspension import LeafSpring, LinearSuspension, leaf_spring_loop
 
 SPRING = LeafSpring(rate=8.8e5, friction=3.5e3, decay_length=2.5e-3)   # ~5000 lb/in, 800 lb
 

@@ -1,4 +1,4 @@
-"""dlfkit.widgets: every control moved across its range changes the plotted data as it should.
+"""dlfkit.ui.panels: every control moved across its range changes the plotted data as it should.
 
 No kernel or browser is needed: setting ``control.value`` fires the observers synchronously,
 the panel recomputes and assigns its ColumnDataSources (which a BokehModel would push)."""
@@ -9,7 +9,9 @@ from bokeh.embed import file_html
 from bokeh.resources import INLINE
 
 import dlfkit
-from dlfkit import widgets as Wd
+from dlfkit import scenario as Sc
+from dlfkit import units as U
+from dlfkit.ui import panels as Wd
 from dlfkit.units import FT, INCH, KIP, MPH
 from dlfkit.vehicles import MovingForce
 
@@ -284,7 +286,7 @@ def test_static_layout_needs_no_widgets():
 
 
 def test_psd_frequency_reading_and_fade_in():
-    s = Wd.CrossingSettings()
+    s = Sc.CrossingSettings()
     assert s.psd_frequency == "radians"                 # as dlfkit.montecarlo's default
     assert s.psd_coefficient() == pytest.approx(s.a * (2 * np.pi) ** (1 - s.n))
     assert s.replace(psd_frequency="cycles").psd_coefficient() == s.a
@@ -298,40 +300,40 @@ def test_psd_frequency_reading_and_fade_in():
 
 
 def test_crossing_settings_coerce_and_run():
-    s = Wd.CrossingSettings(speed=25, n_modes=5.0, seed="3", iso_class="c")
+    s = Sc.CrossingSettings(speed=25, n_modes=5.0, seed="3", iso_class="c")
     assert isinstance(s.speed, float) and s.n_modes == 5 and s.seed == 3 and s.iso_class == "C"
     with pytest.raises(ValueError, match="truck"):
-        Wd.CrossingSettings(truck="T9")
+        Sc.CrossingSettings(truck="T9")
     with pytest.raises(ValueError, match="roughness"):
-        Wd.CrossingSettings(roughness="bumpy")
+        Sc.CrossingSettings(roughness="bumpy")
     res = s.run_batch(3)
     assert res.dlf_all.shape == (3,) and np.all(res.dlf_all > 1.0)
     assert s.replace(span=10.0).time_step() < 1e-3       # stiff short span: dt shrinks
 
 
 def test_sweep_uses_common_random_numbers():
-    base = Wd.CrossingSettings(roughness="iso", iso_class="C")
-    df = Wd.sweep(base, "speed", [20.0, 20.0, 30.0], n_samples=3)
+    base = Sc.CrossingSettings(roughness="iso", iso_class="C")
+    df = Sc.sweep(base, "speed", [20.0, 20.0, 30.0], n_samples=3)
     assert list(df.columns) == ["value", "mean", "sd", "min", "max", "p95",
                                 "lift_off_fraction", "n", "dlf"]
     assert df.loc[0, "mean"] == df.loc[1, "mean"]          # same decks, same answer
     np.testing.assert_array_equal(df.loc[0, "dlf"], df.loc[1, "dlf"])
     assert df.loc[2, "dlf"].shape == (3,)
     assert df.loc[2, "mean"] != df.loc[0, "mean"]
-    df = Wd.sweep(base, "overrides", {"leaf": {}, "linear": {"suspension": "linear"}},
+    df = Sc.sweep(base, "overrides", {"leaf": {}, "linear": {"suspension": "linear"}},
                   n_samples=2)
     assert list(df["value"]) == ["leaf", "linear"] and (df["n"] == 2).all()
     with pytest.raises(ValueError, match="CrossingSettings field"):
-        Wd.sweep(base, "colour", [1])
+        Sc.sweep(base, "colour", [1])
 
 
 def test_unit_helpers():
-    assert Wd.to_display(55 * MPH, "speed", "US") == pytest.approx(55.0)
-    assert Wd.to_si(100.0, "speed", "SI") == pytest.approx(100 / 3.6)
-    np.testing.assert_allclose(Wd.to_display([FT, 2 * FT], "length", "US"), [1.0, 2.0])
-    assert Wd.unit_label("force", "SI") == "kN" and Wd.unit_label("force", "US") == "kips"
+    assert U.to_display(55 * MPH, "speed", "US") == pytest.approx(55.0)
+    assert U.to_si(100.0, "speed", "SI") == pytest.approx(100 / 3.6)
+    np.testing.assert_allclose(U.to_display([FT, 2 * FT], "length", "US"), [1.0, 2.0])
+    assert U.unit_label("force", "SI") == "kN" and U.unit_label("force", "US") == "kips"
     with pytest.raises(ValueError):
-        Wd.unit_label("force", "cgs")
+        U.unit_label("force", "cgs")
 
 
 def test_truck_panel_offers_only_existing_springs():

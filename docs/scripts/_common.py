@@ -25,9 +25,9 @@ import numpy as np
 import pandas as pd
 
 import dlfkit
-from dlfkit.bridge import Bridge
+from dlfkit.bridges.simple import Bridge
 from dlfkit.montecarlo import SpectrumOptions, _draws, _sample_profiles, dlf_spectrum
-from dlfkit.paper_trucks import TruckAssumptions, paper_truck
+from dlfkit.vehicles.paper_trucks import TruckAssumptions, paper_truck
 from dlfkit.simulation import simulate
 from dlfkit.units import INCH, KIP, LB_PER_IN, MPH
 

@@ -11,8 +11,8 @@ import sys
 import numpy as np
 sys.path.insert(0, "docs/scripts")
 import dlfkit
-from dlfkit.bridge import Bridge
-from dlfkit.paper_trucks import paper_truck, TruckAssumptions
+from dlfkit.bridges.simple import Bridge
+from dlfkit.vehicles.paper_trucks import paper_truck, TruckAssumptions
 from dlfkit.simulation import simulate, required_profile_range
 from dlfkit.units import KIP, MPH
 from _common import TRUCKS, MEAN_WEIGHT_KIPS, tire_damping_ratio

@@ -5,7 +5,7 @@ Usage: PYTHONPATH=. python docs/scripts/shock_absorbers.py 0.0 0.2 0.3  (zeta va
 import sys
 import numpy as np, dlfkit
 from dlfkit.montecarlo import table5, SpectrumOptions
-from dlfkit.paper_trucks import TruckAssumptions
+from dlfkit.vehicles.paper_trucks import TruckAssumptions
 for z in [float(a) for a in sys.argv[1:]]:
     opt = SpectrumOptions(assumptions=TruckAssumptions(shock_damping_ratio=z))
     sp = {t: dlfkit.dlf_spectrum(t, 150, 10, seed=2024, options=opt, progress=False) for t in ["S2","S3","T4","T5"]}

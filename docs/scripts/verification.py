@@ -1,7 +1,7 @@
 """The engine verification numbers quoted in the issue note: PYTHONPATH=. python docs/scripts/verification.py"""
 import numpy as np, dlfkit
 from dlfkit import Bridge, simulate
-from dlfkit.bridge import fryba_midspan_deflection
+from dlfkit.bridges.simple import fryba_midspan_deflection
 from dlfkit.vehicles import MovingForce, SprungMass, paper_truck
 b = Bridge.paper_example()
 for alpha in (0.1, 0.5, 1.0):

@@ -63,7 +63,7 @@ def _spectrum(args) -> int:
 
     import dlfkit
     from dlfkit.montecarlo import SpectrumOptions
-    from dlfkit.paper_trucks import TruckAssumptions
+    from dlfkit.vehicles.paper_trucks import TruckAssumptions
     from dlfkit.units import MPH
 
     opt = SpectrumOptions(speed=args.speed_mph * MPH, convention=args.convention,
@@ -90,7 +90,7 @@ def _spectrum(args) -> int:
 
 
 def _bench(args) -> int:
-    from dlfkit.bench import run_bench
+    from dlfkit.app.bench import run_bench
     run_bench(args.weights, args.profiles, seed=args.seed, reference_samples=args.reference)
     return 0
 
@@ -183,13 +183,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="crossings per truck re-run with solve_ivp (default 2; 0 skips)")
     b.set_defaults(func=_bench)
 
-    from dlfkit.report import add_report_parser   # standard library only at import
+    from dlfkit.app.report import add_report_parser   # standard library only at import
     add_report_parser(sub)
     return p
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``dlfkit`` command; returns the exit status."""
+    """Entry point of the ``dlfkit`` command; returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments without the program name; default ``sys.argv[1:]``.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -23,7 +23,7 @@ __all__ = ["run_bench", "load_reference"]
 
 def load_reference():
     """The test suite's independent reference module, or None outside a source checkout."""
-    path = Path(__file__).resolve().parents[1] / "tests" / "reference.py"
+    path = Path(__file__).resolve().parents[2] / "tests" / "reference.py"
     if not path.is_file():
         return None
     spec = importlib.util.spec_from_file_location("dlfkit_tests_reference", path)
@@ -39,9 +39,9 @@ def _peak_rss_mb() -> float:
 
 def _reference_comparison(spectrum, n_samples: int, bridge, out: list):
     """Re-run the first ``n_samples`` crossings of a spectrum with the engine and the reference."""
-    from . import simulate
-    from .montecarlo import _sample_profiles
-    from .paper_trucks import paper_truck
+    from .. import simulate
+    from ..montecarlo import _sample_profiles
+    from ..vehicles.paper_trucks import paper_truck
 
     ref = load_reference()
     if ref is None or n_samples <= 0:
@@ -89,8 +89,8 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     """
     import numba
 
-    from . import Bridge, dlf_spectrum
-    from .montecarlo import table5
+    from .. import Bridge, dlf_spectrum
+    from ..montecarlo import table5
 
     bridge = Bridge.paper_example()
     dlf_spectrum("S2", 1, 2, seed=seed, progress=False)          # compile outside the timing

@@ -24,12 +24,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
 
-from . import _validate as V
-from .units import FT, LB_IN2
+from .. import _validate as V
+from ..responses import Deflection, Moment, Reaction, Response, Shear
+from ..units import FT, LB_IN2
+from .base import BeamBridge, damping_array
 
-__all__ = ["Bridge", "cantieni_frequency", "fryba_midspan_deflection", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
+__all__ = ["SimplySupported", "Bridge", "cantieni_frequency", "fryba_midspan_deflection", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
            "PAPER_SPAN", "PAPER_FREQUENCY", "PAPER_FLEXURAL_RIGIDITY"]
 
 #: Default number of modes kept (see the module docstring for why five suffice).
@@ -65,8 +66,8 @@ def cantieni_frequency(span):
 
 
 @dataclass(frozen=True)
-class Bridge:
-    """A simply supported prismatic beam analysed by modal superposition.
+class SimplySupported(BeamBridge):
+    """A simply supported prismatic beam analysed by modal superposition (``dlfkit.Bridge``).
 
     Parameters
     ----------
@@ -77,7 +78,8 @@ class Bridge:
     mass_per_length : float
         Mass per unit length ``m`` [kg/m], > 0.
     damping_ratio : float or sequence of float
-        Modal damping ratio [-] in [0, 1): one number for every mode or one per mode.
+        Modal damping ratio [-], >= 0: one number for every mode or one per mode (e.g. from
+        :func:`~dlfkit.bridges.rayleigh_damping`; overdamped modes, >= 1, are accepted).
         Default 0.02 [P].
     n_modes : int
         Number of modes kept, >= 1. Default :data:`DEFAULT_N_MODES`.
@@ -106,18 +108,9 @@ class Bridge:
                 or self.n_modes < 1:
             raise ValueError(f"n_modes must be an integer >= 1, got {self.n_modes!r}")
         object.__setattr__(self, "n_modes", int(self.n_modes))
-        xi = V.finite_array("damping_ratio", self.damping_ratio, ndim=(0, 1))
-        if xi.ndim == 1 and xi.size != self.n_modes:
-            raise ValueError(f"damping_ratio must be one number or n_modes={self.n_modes} "
-                             f"numbers, got {xi.size}")
-        if np.any(xi < 0) or np.any(xi >= 1):
-            raise ValueError("damping_ratio must be in [0, 1) (underdamped modes)")
-        if xi.ndim == 1:
-            object.__setattr__(self, "damping_ratio", tuple(float(v) for v in xi))
-        else:
-            object.__setattr__(self, "damping_ratio", float(xi))
-        xi = np.broadcast_to(xi, (self.n_modes,)).astype(float)
-        xi.flags.writeable = False
+        xi = damping_array(self.damping_ratio, self.n_modes)
+        object.__setattr__(self, "damping_ratio", float(xi[0]) if np.ndim(self.damping_ratio) == 0
+                           else tuple(float(v) for v in xi))
         object.__setattr__(self, "_xi", xi)
 
     # ---------------------------------------------------------------- constructors
@@ -176,20 +169,20 @@ class Bridge:
 
     # ---------------------------------------------------------------- modal data
     @property
-    def modes(self) -> np.ndarray:
-        """Mode numbers ``1 .. n_modes``."""
-        return np.arange(1, self.n_modes + 1)
+    def length(self) -> float:
+        """Deck length = span [m]."""
+        return self.span
+
+    @property
+    def supports(self) -> np.ndarray:
+        """The two supports, ``[0, L]`` [m]."""
+        return np.array([0.0, self.span])
 
     @property
     def angular_frequencies(self) -> np.ndarray:
         """Circular natural frequencies ``w_n`` [rad/s]."""
         c = np.sqrt(self.flexural_rigidity / (self.mass_per_length * self.span**4))
         return (self.modes * np.pi) ** 2 * c
-
-    @property
-    def natural_frequencies(self) -> np.ndarray:
-        """Natural frequencies ``f_n = n^2 f_1`` [Hz]."""
-        return self.angular_frequencies / (2.0 * np.pi)
 
     @property
     def damping_ratios(self) -> np.ndarray:
@@ -200,6 +193,11 @@ class Bridge:
     def modal_mass(self) -> float:
         """Modal mass ``M_n = m L / 2`` of every mode [kg]."""
         return 0.5 * self.mass_per_length * self.span
+
+    @property
+    def modal_masses(self) -> np.ndarray:
+        """Modal mass of each mode, all ``m L / 2`` [kg]."""
+        return np.full(self.n_modes, self.modal_mass)
 
     @property
     def total_mass(self) -> float:
@@ -224,31 +222,76 @@ class Bridge:
         phi = np.sin(np.multiply.outer(self.modes, np.pi * x / self.span))
         return np.where(on, phi, 0.0)
 
-    def modal_propagators(self, dt: float) -> np.ndarray:
-        """Exact one-step transition matrices of the free modal oscillators.
+    def mode_slopes(self, x) -> np.ndarray:
+        """Mode slopes ``(n pi / L) cos(n pi x / L)`` at ``x`` [1/m] (zero off the span).
 
         Parameters
         ----------
-        dt : float
-            Time step [s].
-
-        Returns
-        -------
-        numpy.ndarray
-            Shape ``(n_modes, 2, 2)``: ``[z, z'](t + dt) = E @ [z, z'](t)`` without load.
+        x : array_like
+            Positions from the left support [m].
         """
-        dt = V.positive("dt", dt, "s")
-        w, xi = self.angular_frequencies, self.damping_ratios
-        # Closed-form exponential of [[0, 1], [-w^2, -2 xi w]] dt (underdamped, xi < 1).
-        wd = w * np.sqrt(1.0 - xi**2)
-        e = np.exp(-xi * w * dt)
-        c, s = np.cos(wd * dt), np.sin(wd * dt)
-        E = np.empty((self.n_modes, 2, 2))
-        E[:, 0, 0] = e * (c + xi * w / wd * s)
-        E[:, 0, 1] = e * s / wd
-        E[:, 1, 0] = -e * w**2 * s / wd
-        E[:, 1, 1] = e * (c - xi * w / wd * s)
-        return E
+        x = V.finite_array("x", x)
+        on = (x >= 0.0) & (x <= self.span)
+        k = (self.modes * np.pi / self.span).reshape((-1,) + (1,) * x.ndim)
+        d = k * np.cos(np.multiply.outer(self.modes, np.pi * x / self.span))
+        return np.where(on, d, 0.0)
+
+    def modal_coefficients(self, response: Response) -> np.ndarray:
+        """Response of each sine mode at unit amplitude (closed forms).
+
+        Deflection ``sin(k x)``, moment ``EI k^2 sin(k x)``, shear ``EI k^3 cos(k x)``, reactions
+        ``EI k^3`` (left) and ``-EI k^3 cos(n pi)`` (right), with ``k = n pi / L``.
+
+        Parameters
+        ----------
+        response : Response
+            A :mod:`dlfkit.responses` response on this bridge.
+        """
+        (response,) = self.check_responses(response)
+        k = self.modes * np.pi / self.span
+        ei = self.flexural_rigidity
+        if isinstance(response, Deflection):
+            return np.sin(k * response.x)
+        if isinstance(response, Moment):
+            return ei * k**2 * np.sin(k * response.x)
+        if isinstance(response, Shear):
+            return ei * k**3 * np.cos(k * response.x)
+        if isinstance(response, Reaction):
+            sign = 1.0 if response.support == 0 else -np.cos(self.modes * np.pi)
+            return ei * k**3 * sign
+        raise TypeError(f"SimplySupported has no modal coefficients for {type(response).__name__}")
+
+    def influence(self, response: Response, positions) -> np.ndarray:
+        """Exact static influence line of ``response`` for a unit downward load [unit/N].
+
+        Parameters
+        ----------
+        response : Response
+            A :mod:`dlfkit.responses` response on this bridge.
+        positions : array_like
+            Load positions from the left support [m]; loads off the span carry nothing.
+        """
+        (response,) = self.check_responses(response)
+        a = V.finite_array("positions", positions)
+        L = self.span
+        on = (a >= 0) & (a <= L)
+        if isinstance(response, Deflection):
+            x = response.x
+            lo, hi = np.minimum(a, x), np.maximum(a, x)
+            b = L - hi
+            g = b * lo * (L**2 - b**2 - lo**2) / (6.0 * L * self.flexural_rigidity)
+        elif isinstance(response, Moment):
+            x = response.x
+            g = np.where(a <= x, a * (L - x), x * (L - a)) / L
+        elif isinstance(response, Shear):
+            x = response.x
+            right_of = (a > x) | ((a == x) & (response.side == "left"))
+            g = np.where(right_of, (L - a) / L, -a / L)
+        elif isinstance(response, Reaction):
+            g = (L - a) / L if response.support == 0 else a / L
+        else:
+            raise TypeError(f"SimplySupported has no influence line for {type(response).__name__}")
+        return np.where(on, g, 0.0)
 
     # ---------------------------------------------------------------- statics
     def static_deflection(self, x, positions, loads) -> np.ndarray:
@@ -333,16 +376,9 @@ class Bridge:
         phi_mid = np.sin(self.modes * np.pi / 2.0)
         return np.tensordot(phi_mid, z, axes=(0, 0))
 
-    # ---------------------------------------------------------------- reporting
-    def to_frame(self) -> pd.DataFrame:
-        """One row per mode: mode, frequency [Hz], angular frequency [rad/s], damping ratio."""
-        return pd.DataFrame({
-            "mode": self.modes,
-            "frequency_hz": self.natural_frequencies,
-            "angular_frequency_rad_s": self.angular_frequencies,
-            "damping_ratio": self.damping_ratios,
-            "modal_mass_kg": np.full(self.n_modes, self.modal_mass),
-        })
+
+#: The paper's bridge type under its historical name: ``dlfkit.Bridge is SimplySupported``.
+Bridge = SimplySupported
 
 
 def fryba_midspan_deflection(t, force: float, speed: float, bridge: Bridge) -> np.ndarray:

@@ -21,113 +21,17 @@ deck is ``P_k = W_k - TF_k`` with ``W_k`` the static axle-group load, never nega
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from . import _validate as V
+from .. import _validate as V
+from ..units import G
 from .suspension import LeafSpring, LinearSuspension
-from .units import G
+from .system import VehicleSystem
 
-__all__ = [
-    "VehicleSystem", "MovingForce", "SprungMass", "RigidTruck", "TractorTrailer",
-    "trapezoid_inertia", "body_pitch_inertia", "LinearSuspension", "LeafSpring",
-]
-
-
-# ---------------------------------------------------------------------------------------------
-# The compiled form every simulation consumes
-# ---------------------------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
-class VehicleSystem:
-    """Linear matrices about static equilibrium plus contact and leaf-friction elements.
-
-    Attributes
-    ----------
-    kind : str
-        Model class name; vehicles of one kind share the layout below and can run in one batch.
-    dof_names : tuple of str
-        Names of the ``n`` degrees of freedom (may be empty: a moving force has none).
-    mass, stiffness, damping : numpy.ndarray
-        ``(n, n)`` matrices [kg], [N/m], [N s/m]; stiffness includes the tires on rigid ground
-        and the leaf-spring envelope rates.
-    contact_dof : numpy.ndarray of int
-        DOF index carrying each tire, ``-1`` for a force without dynamics.
-    axle_offsets : numpy.ndarray
-        Distance of each axle group behind the front axle [m].
-    static_loads : numpy.ndarray
-        Static load ``W_k`` of each axle group on the road [N].
-    tire_stiffness, tire_damping : numpy.ndarray
-        Per axle group [N/m], [N s/m].
-    leaf_body_dof, leaf_axle_dof : numpy.ndarray of int
-        DOFs joined by each leaf spring (the friction element acts between them).
-    leaf_friction, leaf_decay_length, leaf_initial : numpy.ndarray
-        ``F_c`` [N], ``beta`` [m] and start state ``h0`` [N] of each leaf spring.
-    """
-
-    kind: str
-    dof_names: tuple
-    mass: np.ndarray
-    stiffness: np.ndarray
-    damping: np.ndarray
-    contact_dof: np.ndarray
-    axle_offsets: np.ndarray
-    static_loads: np.ndarray
-    tire_stiffness: np.ndarray
-    tire_damping: np.ndarray
-    leaf_body_dof: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
-    leaf_axle_dof: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
-    leaf_friction: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    leaf_decay_length: np.ndarray = field(default_factory=lambda: np.ones(0))
-    leaf_initial: np.ndarray = field(default_factory=lambda: np.zeros(0))
-
-    @property
-    def n_dof(self) -> int:
-        """Number of degrees of freedom."""
-        return len(self.dof_names)
-
-    @property
-    def n_contacts(self) -> int:
-        """Number of axle groups (contact points)."""
-        return self.static_loads.size
-
-    @property
-    def n_leaf(self) -> int:
-        """Number of leaf springs."""
-        return self.leaf_friction.size
-
-    def layout(self) -> tuple:
-        """What must agree for two systems to run in one batch."""
-        return (self.kind, self.dof_names, tuple(self.contact_dof), tuple(self.leaf_body_dof),
-                tuple(self.leaf_axle_dof))
-
-    def small_amplitude_stiffness(self) -> np.ndarray:
-        """Stiffness with every leaf spring locked up (``K + F_c / beta``) [N/m]."""
-        K = self.stiffness.copy()
-        for b, a, fc, beta in zip(self.leaf_body_dof, self.leaf_axle_dof, self.leaf_friction,
-                                  self.leaf_decay_length):
-            d = np.zeros(self.n_dof)
-            d[a], d[b] = 1.0, -1.0
-            K += (fc / beta) * np.outer(d, d)
-        return K
-
-    def natural_frequencies(self, leaf: str = "envelope") -> np.ndarray:
-        """Undamped natural frequencies of the vehicle on a rigid road [Hz], ascending.
-
-        Parameters
-        ----------
-        leaf : {"envelope", "lockup"}
-            Leaf springs at their envelope rate ``K`` (large strokes) or locked up at
-            ``K + F_c / beta`` (small strokes).
-        """
-        if self.n_dof == 0:
-            return np.zeros(0)
-        if leaf not in ("envelope", "lockup"):
-            raise ValueError(f"leaf must be 'envelope' or 'lockup', got {leaf!r}")
-        K = self.stiffness if leaf == "envelope" else self.small_amplitude_stiffness()
-        w2 = np.linalg.eigvals(np.linalg.solve(self.mass, K)).real
-        return np.sort(np.sqrt(np.maximum(w2, 0.0))) / (2.0 * np.pi)
+__all__ = ["MovingForce", "SprungMass", "RigidTruck", "TractorTrailer"]
 
 
 def _suspension_matrices(n, body, axle, suspensions, tire_k, tire_c):
@@ -474,84 +378,3 @@ class TractorTrailer(_Vehicle):
             static_loads=sprung + G * np.array(self.axle_masses),
             tire_stiffness=np.array(self.tire_stiffness),
             tire_damping=np.array(self.tire_damping), **_leaf_arrays(leaf))
-
-
-# ---------------------------------------------------------------------------------------------
-# Pitch inertia of a trapezoidal body (Eqs 2-3)
-# ---------------------------------------------------------------------------------------------
-def trapezoid_inertia(density, p, q, h) -> float:
-    """Pitch inertia of a trapezoidal mass strip about its centroid (paper Eq 2).
-
-    Parameters
-    ----------
-    density : float
-        Mass per unit area of the planar trapezoid [kg/m^2], > 0.
-    p, q : float
-        The parallel (vertical) sides [m], >= 0, not both zero.
-    h : float
-        Length between them [m], > 0.
-
-    Returns
-    -------
-    float
-        ``rho h^3 (p^2 + 4 p q + q^2) / (36 (p + q))`` [kg m^2].
-    """
-    rho = V.positive("density", density, "kg/m^2")
-    p, q = V.nonnegative("p", p, "m"), V.nonnegative("q", q, "m")
-    h = V.positive("h", h, "m")
-    if p + q <= 0:
-        raise ValueError("p + q must be > 0 m")
-    return rho * h**3 * (p * p + 4 * p * q + q * q) / (36.0 * (p + q))
-
-
-def body_pitch_inertia(mass, a, b, c, *, clip: bool = False) -> float:
-    """Pitch inertia of a truck body with a trapezoidal mass distribution (paper Eq 3).
-
-    ``I = (W/6) [4 (r^2 + r + 1) a b + (2 r^2 + 2 r - 1)(a^2 + b^2)]``, ``r = c / (a + b)``,
-    which equals ``(W/6)(4 A B - A^2 - B^2)`` with body ends ``A = a + c``, ``B = b + c`` from
-    the mass centre (model.md §1.2 [D]).
-
-    Parameters
-    ----------
-    mass : float
-        Body mass ``W`` [kg], > 0.
-    a, b : float
-        Mass centre to front and to rear support (axle or kingpin) [m], > 0.
-    c : float
-        Body overhang beyond each support [m], >= 0.
-    clip : bool
-        If the mass centre lies outside the middle third of the body (no trapezoid with
-        non-negative sides has it), use the nearest valid trapezoid - a triangle,
-        ``W (A + B)^2 / 18`` - instead of raising [A] (model.md §1.2: "clip or reject").
-
-    Returns
-    -------
-    float
-        Pitch inertia about the mass centre [kg m^2].
-
-    Raises
-    ------
-    ValueError
-        If the ends do not form a trapezoid with non-negative sides
-        (``A / (A + B)`` outside [1/3, 2/3]) and ``clip`` is False.
-    """
-    W = V.positive("mass", mass, "kg")
-    a, b = V.positive("a", a, "m"), V.positive("b", b, "m")
-    c = V.nonnegative("c", c, "m")
-    A, B = a + c, b + c
-    ratio = A / (A + B)
-    if not (1.0 / 3.0 - 1e-12 <= ratio <= 2.0 / 3.0 + 1e-12):
-        if clip:
-            return W * (A + B) ** 2 / 18.0
-        raise ValueError(f"body ends a+c={A:.3f} m and b+c={B:.3f} m from the mass centre give "
-                         f"(a+c)/(a+b+2c) = {ratio:.3f}; a trapezoid needs it in [1/3, 2/3]")
-    r = c / (a + b)
-    return W / 6.0 * (4.0 * (r * r + r + 1.0) * a * b + (2 * r * r + 2 * r - 1.0) * (a * a + b * b))
-
-
-# The paper's trucks live in their own module (they read data tables); re-exported here so that
-# ``from dlfkit.vehicles import paper_truck`` works. Imported last: paper_trucks imports the
-# classes above.
-from .paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck  # noqa: E402
-
-__all__ += ["paper_truck", "TruckAssumptions", "PAPER_TRUCKS"]

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _validate as V
+from .. import _validate as V
 
 __all__ = ["LinearSuspension", "LeafSpring", "leaf_spring_loop", "leaf_spring_update"]
 

@@ -48,7 +48,7 @@ PAPER_PARAMETERS = {
 # ------------------------------------------------------------------------------ discovery
 def notebook_dir() -> Path:
     """The workbench's ``notebooks/`` folder (beside the package in a checkout or a wheel)."""
-    here = Path(__file__).resolve().parent
+    here = Path(__file__).resolve().parents[1]        # the dlfkit package
     for candidate in (here / "notebooks", here.parent / "notebooks"):
         if candidate.is_dir() and any(candidate.glob("[0-9][0-9]_*.ipynb")):
             return candidate
@@ -142,7 +142,7 @@ def current_env_kernel_manager():
 def _kernel_env() -> dict:
     """Environment for kernels: they must import this very dlfkit, even from a plain checkout."""
     env = dict(os.environ)
-    root = str(Path(__file__).resolve().parents[1])
+    root = str(Path(__file__).resolve().parents[2])
     paths = [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
     import site
     site_dirs = set(site.getsitepackages() + [site.getusersitepackages()])
@@ -359,7 +359,7 @@ def run_report(args) -> int:
         raise ValueError(f"dlfkit report needs papermill and nbconvert ({exc}); install them "
                          "with: pip install 'dlfkit[notebooks]'") from None
 
-    from . import __version__
+    from .. import __version__
 
     source = Path(args.source) if args.source else notebook_dir()
     if not source.is_dir():

@@ -16,11 +16,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import _validate as V
-from .data import load_table
+from .. import _validate as V
+from ..data import load_table
 from .suspension import LeafSpring, LinearSuspension
-from .units import FT, G, INCH, LB, LB_PER_IN
-from .vehicles import RigidTruck, TractorTrailer, body_pitch_inertia
+from ..units import FT, G, INCH, LB, LB_PER_IN
+from .inertia import body_pitch_inertia
+from .models import RigidTruck, TractorTrailer
 
 __all__ = ["TruckAssumptions", "paper_truck", "PAPER_TRUCKS", "truck_layout"]
 

@@ -1,0 +1,374 @@
+"""One crossing's settings and parameter sweeps: what the panels and notebooks compute with.
+
+:class:`CrossingSettings` holds every input of one truck crossing in SI with the paper's
+defaults and builds the bridge, truck, profiles and time step from them; :func:`sweep` runs a
+parameter study on common random numbers (notebook 05); :func:`truck_properties` tabulates a
+paper truck's model (notebook 01); :func:`time_step` is the paper's 0.001 s shortened when the
+bridge or truck needs it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .bridges.simple import PAPER_SPAN, Bridge
+from .road import ISO8608_CLASSES, RoadProfile, coefficient_per_cycle
+from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
+                         required_profile_range, simulate)
+from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
+from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
+
+__all__ = ["CrossingSettings", "sweep", "truck_properties", "time_step",
+           "PAPER_MASS_PER_LENGTH"]
+
+#: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, model.md §1.7 [C]);
+#: the panels keep it when the span changes and take f1 from Cantieni's Eq 22.
+PAPER_MASS_PER_LENGTH = Bridge.paper_example().mass_per_length
+
+_ROUGHNESS = ("psd", "iso", "smooth")
+
+
+def time_step(bridge: Bridge, vehicle=None) -> float:
+    """The paper's 0.001 s, shortened when the top bridge mode or the truck needs it [s].
+
+    Parameters
+    ----------
+    bridge : Bridge
+        The bridge (its highest mode kept sets one limit).
+    vehicle : vehicle model, optional
+        The vehicle (its highest frequency with leaf springs locked up sets the other).
+    """
+    # 0.9: stay clear of the limit, which the check compares with no margin
+    return float(min(DEFAULT_DT, 0.9 * largest_time_step(bridge, vehicle)))
+
+
+@dataclass(frozen=True)
+class CrossingSettings:
+    """Every input of one truck crossing, in SI, with the paper's defaults.
+
+    Values are coerced (papermill injects ``55`` as an int, a widget gives floats).
+
+    Parameters
+    ----------
+    truck : {"S2", "S3", "T4", "T5"}
+        Paper truck type. Default "T5".
+    gross_weight : float
+        Gross weight [N]. Default 44.41 kips (Table 2's T5 mean).
+    speed : float
+        Speed [m/s]. Default 55 mph [A].
+    span : float
+        Span [m]; the bridge's f1 follows Cantieni's Eq 22 with the paper's mass per length.
+        Default 100 ft.
+    damping_ratio : float
+        Modal damping of every bridge mode [-]. Default 0.02 [P].
+    n_modes : int
+        Bridge modes kept. Default 5.
+    roughness : {"psd", "iso", "smooth"}
+        Road: ``a gamma^-n`` (Eq 17), an ISO 8608 class, or a smooth deck. Default "psd".
+    a : float
+        PSD coefficient [m^3]. Default 0.0098 cm^2/(c/m) (Table 4's mean).
+    n : float
+        PSD exponent [-]. Default 1.92 (Table 4's mean).
+    iso_class : str
+        ISO 8608 class "A" ... "H" (with ``roughness="iso"``). Default "B".
+    convention : {"paper", "one-sided"}
+        Amplitudes ``sqrt(4 S dg)`` (Eq 15) or ``sqrt(2 S dg)`` (``roughness="psd"`` only).
+    psd_frequency : {"radians", "cycles"}
+        Unit of the spatial frequency in ``a gamma^-n`` (``roughness="psd"`` only): "radians"
+        reads Eqs 15-17 per rad/m, i.e. ``a (2 pi)^(1 - n) gamma^-n`` per cycle/m (the
+        calibrated default of :class:`dlfkit.montecarlo.SpectrumOptions`, docs/calibration.md);
+        "cycles" reads Table 4 as printed [A].
+    gamma_range : (float, float)
+        PSD band [cycles/m]. Default (0.05, 3.0) [A].
+    seed : int
+        Seed of the road profile(s). Default 1.
+    suspension : {"leaf", "linear"}
+        Suspension type. Default "leaf" [P].
+    friction_ratio, decay_length, suspension_damping_ratio : float
+        Leaf friction half-band over static load [-], leaf ``beta`` [m], linear damper fraction
+        of critical [-] (see :class:`~dlfkit.paper_trucks.TruckAssumptions`).
+    spring_rate_front, spring_rate_drive, spring_rate_trailer : float
+        Suspension rate per axle [N/m].
+    approach_length : float
+        Front axle start before the bridge [m]. Default 50 [A].
+    fade_in_length : float
+        The random profile rises from flat over its first metres (raised cosine,
+        :meth:`RoadProfile.faded_in`) so the truck, started in static equilibrium, is not kicked
+        by the slope under it [m]. Default 10, as :class:`~dlfkit.montecarlo.SpectrumOptions`.
+    mass_per_length : float
+        Bridge mass per length [kg/m]. Default the paper's (2579 kg/m).
+    extra_assumptions : dict
+        Further :class:`~dlfkit.paper_trucks.TruckAssumptions` fields, e.g.
+        ``{"initial_friction": 1.0}`` or ``{"t4_axles": (1, 2, 1)}``.
+    """
+
+    truck: str = "T5"
+    gross_weight: float = 44.41 * KIP
+    speed: float = 55.0 * MPH
+    span: float = PAPER_SPAN
+    damping_ratio: float = 0.02
+    n_modes: int = 5
+    roughness: str = "psd"
+    a: float = 0.0098 * CM2_PER_CYCLE_PER_M
+    n: float = 1.92
+    iso_class: str = "B"
+    convention: str = "paper"
+    psd_frequency: str = "radians"
+    gamma_range: tuple = (0.05, 3.0)
+    seed: int = 1
+    suspension: str = "leaf"
+    friction_ratio: float = TruckAssumptions.friction_ratio
+    decay_length: float = TruckAssumptions.decay_length
+    suspension_damping_ratio: float = TruckAssumptions.damping_ratio
+    spring_rate_front: float = TruckAssumptions.spring_rate_front
+    spring_rate_drive: float = TruckAssumptions.spring_rate_drive
+    spring_rate_trailer: float = TruckAssumptions.spring_rate_trailer
+    approach_length: float = DEFAULT_APPROACH_LENGTH
+    fade_in_length: float = 10.0
+    mass_per_length: float = PAPER_MASS_PER_LENGTH
+    extra_assumptions: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.truck not in PAPER_TRUCKS:
+            raise ValueError(f"truck must be one of {PAPER_TRUCKS}, got {self.truck!r}")
+        if self.roughness not in _ROUGHNESS:
+            raise ValueError(f"roughness must be one of {_ROUGHNESS}, got {self.roughness!r}")
+        if self.psd_frequency not in ("radians", "cycles"):
+            raise ValueError(f"psd_frequency must be 'radians' or 'cycles', "
+                             f"got {self.psd_frequency!r}")
+        if str(self.iso_class).upper() not in ISO8608_CLASSES:
+            raise ValueError(f"iso_class must be one of {list(ISO8608_CLASSES)}, "
+                             f"got {self.iso_class!r}")
+        object.__setattr__(self, "iso_class", str(self.iso_class).upper())
+        for name in ("gross_weight", "speed", "span", "damping_ratio", "a", "n",
+                     "friction_ratio", "decay_length", "suspension_damping_ratio",
+                     "spring_rate_front", "spring_rate_drive", "spring_rate_trailer",
+                     "approach_length", "fade_in_length", "mass_per_length"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        object.__setattr__(self, "n_modes", int(self.n_modes))
+        object.__setattr__(self, "seed", int(self.seed))
+        object.__setattr__(self, "gamma_range", tuple(float(g) for g in self.gamma_range))
+        object.__setattr__(self, "extra_assumptions", dict(self.extra_assumptions))
+        self.assumptions()          # fail early on a bad assumption
+
+    def replace(self, **changes) -> "CrossingSettings":
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Fields and their new values (SI).
+        """
+        return dataclasses.replace(self, **changes)
+
+    # ------------------------------------------------------------------ the model parts
+    def bridge(self) -> Bridge:
+        """The bridge: span, Cantieni frequency (Eq 22), damping and modes."""
+        return Bridge.from_span(self.span, self.mass_per_length, damping_ratio=self.damping_ratio,
+                                n_modes=self.n_modes)
+
+    def assumptions(self) -> TruckAssumptions:
+        """The truck assumptions these settings override."""
+        return TruckAssumptions(
+            suspension=self.suspension, friction_ratio=self.friction_ratio,
+            decay_length=self.decay_length, damping_ratio=self.suspension_damping_ratio,
+            spring_rate_front=self.spring_rate_front, spring_rate_drive=self.spring_rate_drive,
+            spring_rate_trailer=self.spring_rate_trailer, **self.extra_assumptions)
+
+    def vehicle(self, gross_weight: float | None = None):
+        """The paper truck of these settings.
+
+        Parameters
+        ----------
+        gross_weight : float, optional
+            Gross weight [N]; default the settings' ``gross_weight``.
+        """
+        return paper_truck(self.truck, self.gross_weight if gross_weight is None
+                           else gross_weight, self.assumptions())
+
+    def profile_range(self, vehicle=None) -> tuple[float, float]:
+        """The stretch of road [m] the crossing drives over.
+
+        Parameters
+        ----------
+        vehicle : vehicle model, optional
+            Default :meth:`vehicle`.
+        """
+        v = vehicle or self.vehicle()
+        return required_profile_range(v.length, self.span, self.speed, self.approach_length)
+
+    def psd_coefficient(self) -> float:
+        """The coefficient of ``S(gamma) = a' gamma^-n`` with gamma in cycles/m [m^3].
+
+        ``a`` itself for ``psd_frequency="cycles"``; ``a (2 pi)^(1 - n)`` for "radians"
+        (``S_gamma(gamma) = 2 pi S_Omega(2 pi gamma)``).
+        """
+        return coefficient_per_cycle(self.a, self.n, self.psd_frequency)
+
+    def profiles(self, n_profiles: int = 1, seed: int | None = None, *, start=None, end=None):
+        """Road profile(s) of these settings over the crossing's stretch (None if smooth).
+
+        Faded in from flat over ``fade_in_length`` at the start of the stretch.
+
+        Parameters
+        ----------
+        n_profiles : int
+            Number of independent profiles.
+        seed : int, optional
+            Seed of the phases; default the settings' ``seed``.
+        start, end : float, optional
+            First and last x [m]; default the crossing's stretch with 1 m to spare.
+        """
+        if self.roughness == "smooth":
+            return None
+        lo, hi = self.profile_range()
+        start = lo - 1.0 if start is None else start
+        end = hi + 1.0 if end is None else end
+        seed = self.seed if seed is None else int(seed)
+        if self.roughness == "iso":
+            prof = RoadProfile.iso8608(self.iso_class, start=start, end=end,
+                                       n_profiles=n_profiles, seed=seed)
+        else:
+            prof = RoadProfile.from_psd(self.psd_coefficient(), self.n, start=start, end=end,
+                                        gamma_range=self.gamma_range,
+                                        convention=self.convention, method="fft",
+                                        n_profiles=n_profiles, seed=seed)
+        return prof.faded_in(self.fade_in_length)
+
+    def time_step(self, bridge=None, vehicle=None) -> float:
+        """The paper's 0.001 s, shortened if the bridge's top mode or the truck needs it [s].
+
+        Parameters
+        ----------
+        bridge : Bridge, optional
+            Default :meth:`bridge`.
+        vehicle : vehicle model, optional
+            Default :meth:`vehicle`.
+        """
+        return time_step(bridge or self.bridge(), vehicle or self.vehicle())
+
+    def simulate(self, *, history: bool = True):
+        """One crossing with these settings (:func:`dlfkit.simulate`).
+
+        Parameters
+        ----------
+        history : bool
+            Keep the time histories (default True).
+        """
+        b, v = self.bridge(), self.vehicle()
+        return simulate(v, b, self.speed, self.profiles(), approach_length=self.approach_length,
+                        dt=self.time_step(b, v), history=history)
+
+    def run_batch(self, n_samples: int, seed: int | None = None):
+        """``n_samples`` crossings at the settings' weight on independent profiles.
+
+        The profiles come from one seed, phase set by phase set, so two settings with the same
+        seed, spectrum and road stretch cross the same decks (common random numbers).
+
+        Parameters
+        ----------
+        n_samples : int
+            Number of crossings, >= 1.
+        seed : int, optional
+            Seed of the profiles; default the settings' ``seed``.
+        """
+        n_samples = int(n_samples)
+        if n_samples < 1:
+            raise ValueError(f"n_samples must be >= 1, got {n_samples}")
+        b, v = self.bridge(), self.vehicle()
+        prof = self.profiles(n_samples, seed)
+        trucks = v if prof is None or n_samples == 1 else [v] * n_samples
+        return simulate(trucks, b, self.speed, prof, approach_length=self.approach_length,
+                        dt=self.time_step(b, v), history=False)
+
+
+def sweep(settings: CrossingSettings, name: str, values, n_samples: int = 10,
+          seed: int | None = None) -> pd.DataFrame:
+    """DLF statistics as one setting varies, on common random numbers (notebook 05).
+
+    Parameters
+    ----------
+    settings : CrossingSettings
+        The base case.
+    name : str
+        Field of :class:`CrossingSettings` to vary (SI values), e.g. ``"speed"``, ``"span"``,
+        ``"iso_class"``, ``"suspension"``; or ``"overrides"`` with ``values`` a dict
+        label -> dict of field changes (several fields at once).
+    values : sequence or dict
+        The values (or labelled overrides).
+    n_samples : int
+        Crossings per value (independent profiles at the base weight).
+    seed : int, optional
+        Profile seed (default ``settings.seed``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per value: ``value``, ``mean``, ``sd``, ``min``, ``max``, ``p95``,
+        ``lift_off_fraction``, ``n`` and ``dlf`` (the array of the crossings' DLFs, in profile
+        order, for paired comparisons).
+    """
+    if name == "overrides":
+        cases = [(label, settings.replace(**changes)) for label, changes in dict(values).items()]
+    else:
+        if name not in {f.name for f in dataclasses.fields(CrossingSettings)}:
+            raise ValueError(f"name must be a CrossingSettings field or 'overrides', got {name!r}")
+        cases = [(v, settings.replace(**{name: v})) for v in values]
+    rows = []
+    for label, s in cases:
+        res = s.run_batch(n_samples, seed)
+        d = np.atleast_1d(res.dlf_all)
+        rows.append({"value": label, "mean": d.mean(),
+                     "sd": d.std(ddof=1) if d.size > 1 else 0.0, "min": d.min(),
+                     "max": d.max(), "p95": np.percentile(d, 95),
+                     "lift_off_fraction": float(np.mean(np.atleast_1d(res.lifted_off))),
+                     "n": d.size, "dlf": d})
+    return pd.DataFrame(rows)
+
+
+def truck_properties(name: str, gross_weight: float, **assumptions) -> pd.Series:
+    """Model properties of a paper truck (notebook 01): loads, masses, inertias, frequencies.
+
+    Parameters
+    ----------
+    name : {"S2", "S3", "T4", "T5"}
+        Truck type.
+    gross_weight : float
+        Gross weight [N].
+    **assumptions
+        :class:`~dlfkit.paper_trucks.TruckAssumptions` overrides.
+
+    Returns
+    -------
+    pandas.Series
+        SI values: axle-group loads [N], body masses [kg], pitch inertias [kg m^2], body mass
+        centre fractions [-], wheelbases [m], the lowest three frequencies with leaf springs at
+        their envelope rate and locked up [Hz], and the axle-hop frequencies [Hz].
+    """
+    v = paper_truck(name, gross_weight, **assumptions)
+    out = {"gross_weight_n": v.gross_weight}
+    for k, w in enumerate(v.static_axle_loads):
+        out[f"axle_load_{k}_n"] = w
+    if hasattr(v, "body_mass"):
+        out.update(body_mass_kg=v.body_mass, pitch_inertia_kg_m2=v.pitch_inertia,
+                   cg_fraction=v.cg_fraction, wheelbase_m=v.axle_spacing)
+    else:
+        out.update(tractor_mass_kg=v.tractor_mass, trailer_mass_kg=v.trailer_mass,
+                   tractor_inertia_kg_m2=v.tractor_inertia,
+                   trailer_inertia_kg_m2=v.trailer_inertia,
+                   tractor_cg_fraction=v.tractor_cg_fraction,
+                   trailer_cg_fraction=v.trailer_cg_fraction,
+                   tractor_wheelbase_m=v.tractor_wheelbase,
+                   trailer_wheelbase_m=v.trailer_wheelbase)
+    n_body = 2 if hasattr(v, "body_mass") else 3
+    f_env, f_lock = v.natural_frequencies("envelope"), v.natural_frequencies("lockup")
+    for i in range(n_body):
+        out[f"body_mode_{i + 1}_hz"] = f_env[i]
+        out[f"body_mode_{i + 1}_locked_hz"] = f_lock[i]
+    for i in range(n_body, f_env.size):
+        out[f"axle_hop_{i - n_body + 1}_hz"] = f_env[i]
+    return pd.Series(out, name=name)
