@@ -1,19 +1,32 @@
 """The compiled time loop of :func:`dlfkit.simulate` (numba), one crossing per parallel task.
 
 Scheme: Lawson's integrating-factor fourth-order Runge-Kutta on the monolithic coupled system.
-The free bridge modes are propagated exactly by their 2x2 transition matrices (so the stiff
-higher modes cost no stability), while the vehicle and all coupling terms (tire forces from the current bridge deflection under each axle, modal forces
-from the current contact forces) are evaluated at every Runge-Kutta stage from the current
-state. Vehicle and bridge are thus advanced as one system: there is no staggered interaction
-error to iterate away, and the step error is the integrator's O(dt^4).
+The free bridge modes are propagated exactly by their 2x2 transition matrices (so stiff higher
+modes, and overdamped ones, cost no stability), while the vehicle and all coupling terms (tire
+forces from the current bridge deflection under each axle, modal forces from the current contact
+forces) are evaluated at every Runge-Kutta stage from the current state. Vehicle and bridge are
+advanced as one system: there is no staggered interaction error to iterate away, and the step
+error is the integrator's O(dt^4).
 
 Leaf springs: at every stage the friction force follows from its value at the start of the step
 by Fancher's exact exponential map over the stage's stroke, and the step ends with the same map
 over the whole step's stroke. The law is thus integrated exactly for strokes that are monotone
-within a step, whatever their speed (an explicit step of the equivalent ODE loses stability when
-a step's stroke exceeds a few decay lengths, as after a lift-off).
+within a step, whatever their speed.
 
-Inputs are plain arrays prepared by :mod:`dlfkit.simulation`; nothing here allocates per step.
+No bridge geometry lives here. The bridge reaches the loop as tables prepared by
+:mod:`dlfkit.simulation` at every axle position the time grid visits (the vehicle moves at
+constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1, 1, 2)[s]``):
+
+* ``phi[g, j, k, m]`` - mode ``m`` at axle ``k`` (zero off the deck); ``vphi`` the same for
+  ``speed * dphi/dx`` (the convective part of the deck velocity under a damped tire);
+* ``infl[g, i, k, r]`` - the exact static response ``r`` per newton at axle ``k`` at step ``i``;
+* ``coef[r, m]`` and ``corr[r, m] = coef / w_m^2``: the mode-acceleration method
+  ``R = sum_k P_k infl + sum_m coef z_m - sum_m corr F_m / M_m`` (docs/model.md, "Responses").
+
+``g`` indexes the distinct axle geometries of a batch (one for a Monte Carlo batch of one truck
+type). The loop runs steps ``[step0, step1)`` of every crossing and keeps its state in arrays,
+so :func:`dlfkit.simulate` advances a batch in chunks and can stop between them (Ctrl-C).
+Nothing here allocates per step.
 """
 
 from __future__ import annotations
@@ -23,7 +36,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-__all__ = ["run_batch"]
+__all__ = ["run_chunk"]
 
 
 @njit(cache=True)
@@ -41,44 +54,48 @@ def _leaf_map(h0, dd, fc, beta):
 
 
 @njit(cache=True)
-def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, fc, beta,
-              elev, px0, pdx, x_front0, speed, span, modal_mass, phi_mid, E, Eh, dt, n_steps,
-              lift_off, need_dphi, record, mid_out, p_out, q_out, h_out, max_out, lift_out,
-              minp_out):
+def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1, n_steps,
+              lift_off, need_dphi, record):
     # One function, no calls with array arguments inside the time loop: numba reference-counts
     # arrays passed to a function, and those atomic updates dominated the run time before.
-    n = q0.shape[1]
+    vidx, pidx, gidx = idx
+    AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, fc, beta = veh
+    elev, px0, pdx = road
+    phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh = brg
+    Sq, Sqd, Sz, Szd, Sh = state
+    r_out, p_out, q_out, h_out, rmax_out, rmin_out, lift_out, minp_out = out
+    iv, ip, ig = vidx[b], pidx[b], gidx[b]
+    n = Sq.shape[1]
     nm = E.shape[0]
     nc = W.shape[1]
-    nl = h0.shape[1]
-    q = q0[b].copy()
-    qd = np.zeros(n)
-    z = np.zeros(nm)
-    zd = np.zeros(nm)
-    h = h0[iv].copy()
+    nl = Sh.shape[1]
+    nr = coef.shape[0]
+    q = Sq[b].copy()
+    qd = Sqd[b].copy()
+    z = Sz[b].copy()
+    zd = Szd[b].copy()
+    h = Sh[b].copy()
     d0 = np.empty(nl)
     qs = np.empty(n); qds = np.empty(n); zs = np.empty(nm); zds = np.empty(nm)
     kq = np.empty((4, n)); kv = np.empty((4, n)); kz = np.empty((4, nm))
     p = np.empty(nc); ex = np.empty(nc)
-    phi = np.zeros(nm); dphi = np.zeros(nm)
     AKv, ACv, Gcv, Glv = AK[iv], AC[iv], Gc[iv], Gl[iv]
     ktv, ctv, Wv, offv, fcv, bev = kt[iv], ct[iv], W[iv], offs[iv], fc[iv], beta[iv]
+    phg, vphg, infg = phi_t[ig], vphi_t[ig], infl_t[ig]
     el = elev[ip]
     n_el = el.shape[0]
     x0p, dxp = px0[ip], pdx[ip]
     hh = 0.5 * dt
     c_stage = (0.0, hh, hh, dt)
-    best = -np.inf
-    for k in range(nc):
-        lift_out[b, k] = -1
-        minp_out[b, k] = np.inf
-    for step in range(n_steps + 1):
+    j_stage = (0, 1, 1, 2)
+    for step in range(step0, step1):
         t = step * dt
         for l in range(nl):
             d0[l] = q[la[l]] - q[lb[l]]
         for s in range(4):
             # ---- the stage state: vehicle by RK4, bridge through the modal propagators
             cs = c_stage[s]
+            jj = 2 * step + j_stage[s]
             if s == 0:
                 for i in range(n):
                     qs[i] = q[i]
@@ -115,22 +132,13 @@ def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, 
             xf = x_front0 + speed * tau
             for k in range(nc):
                 xk = xf - offv[k]
-                on = 0.0 <= xk <= span
                 v = 0.0
                 vdot = 0.0
-                if on:
-                    th = math.pi * xk / span
-                    c = math.cos(th)
-                    s_prev, s_cur = 0.0, math.sin(th)
-                    c_prev, c_cur = 1.0, c
+                for m in range(nm):
+                    v += phg[jj, k, m] * zs[m]
+                if need_dphi:
                     for m in range(nm):
-                        phi[m] = s_cur
-                        v += s_cur * zs[m]
-                        if need_dphi:
-                            dphi[m] = (m + 1) * math.pi / span * c_cur
-                            vdot += s_cur * zds[m] + speed * dphi[m] * zs[m]
-                            c_prev, c_cur = c_cur, 2.0 * c * c_cur - c_prev
-                        s_prev, s_cur = s_cur, 2.0 * c * s_cur - s_prev
+                        vdot += phg[jj, k, m] * zds[m] + vphg[jj, k, m] * zs[m]
                 # road elevation and slope: linear interpolation on the uniform grid
                 f = (xk - x0p) / dxp
                 j0 = int(math.floor(f))
@@ -156,27 +164,32 @@ def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, 
                 if d >= 0:
                     for i in range(n):
                         kq[s, i] += Gcv[i, k] * fk
-                if on:
-                    for m in range(nm):
-                        kz[s, m] += pk * phi[m] / modal_mass
+                for m in range(nm):
+                    kz[s, m] += pk * phg[jj, k, m] * inv_mass[m]
             for l in range(nl):
                 hl = _leaf_map(h[l], qs[la[l]] - qs[lb[l]] - d0[l], fcv[l], bev[l])
                 for i in range(n):
                     kq[s, i] += Glv[i, l] * hl
             if s == 0:
-                # ---- bookkeeping at the full step
-                mid = 0.0
-                for m in range(nm):
-                    mid += phi_mid[m] * z[m]
-                if mid > best:
-                    best = mid
+                # ---- bookkeeping at the full step: responses by mode acceleration
+                for r in range(nr):
+                    val = 0.0
+                    for k in range(nc):
+                        val += p[k] * infg[step, k, r]
+                    for m in range(nm):
+                        val += coef[r, m] * z[m] - corr[r, m] * kz[0, m]
+                    if val > rmax_out[b, r]:
+                        rmax_out[b, r] = val
+                    if val < rmin_out[b, r]:
+                        rmin_out[b, r] = val
+                    if record:
+                        r_out[b, step, r] = val
                 for k in range(nc):
                     if ex[k] > 0.0 and lift_out[b, k] < 0:
                         lift_out[b, k] = step
                     if p[k] < minp_out[b, k]:
                         minp_out[b, k] = p[k]
                 if record:
-                    mid_out[b, step] = mid
                     for k in range(nc):
                         p_out[b, step, k] = p[k]
                     for i in range(n):
@@ -201,17 +214,24 @@ def _crossing(b, iv, ip, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, 
         # leaf friction: exact map over the step's stroke (monotone within one short step)
         for l in range(nl):
             h[l] = _leaf_map(h[l], q[la[l]] - q[lb[l]] - d0[l], fcv[l], bev[l])
-    max_out[b] = best
+    for i in range(n):
+        Sq[b, i] = q[i]
+        Sqd[b, i] = qd[i]
+    for m in range(nm):
+        Sz[b, m] = z[m]
+        Szd[b, m] = zd[m]
+    for l in range(nl):
+        Sh[b, l] = h[l]
 
 
 @njit(cache=True, parallel=True)
-def run_batch(vidx, pidx, q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, fc, beta,
-              elev, px0, pdx, x_front0, speed, span, modal_mass, phi_mid, E, Eh, dt, n_steps,
-              lift_off, need_dphi, record, mid_out, p_out, q_out, h_out, max_out, lift_out,
-              minp_out):
-    """Run every crossing of a batch; each writes its own rows of the output arrays."""
-    for b in prange(vidx.shape[0]):
-        _crossing(b, vidx[b], pidx[b], q0, h0, AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la,
-                  fc, beta, elev, px0, pdx, x_front0, speed, span, modal_mass, phi_mid, E, Eh,
-                  dt, n_steps, lift_off, need_dphi, record, mid_out, p_out, q_out, h_out,
-                  max_out, lift_out, minp_out)
+def run_chunk(idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1, n_steps,
+              lift_off, need_dphi, record):
+    """Advance every crossing of a batch over steps ``[step0, step1)``.
+
+    Each crossing reads its vehicle, profile and geometry through ``idx = (vidx, pidx, gidx)``
+    and writes only its own rows of ``state`` and ``out``.
+    """
+    for b in prange(idx[0].shape[0]):
+        _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1,
+                  n_steps, lift_off, need_dphi, record)

@@ -1,4 +1,4 @@
-"""Result of :func:`dlfkit.simulate`: histories, maxima, the DLF and lift-off, per crossing."""
+"""Result of :func:`dlfkit.simulate`: histories, extremes, the DLFs and lift-off, per crossing."""
 
 from __future__ import annotations
 
@@ -7,7 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-__all__ = ["SimulationResult"]
+from .responses import Deflection, Response
+
+__all__ = ["SimulationResult", "ResponseResult"]
 
 
 def _one(a):
@@ -17,49 +19,126 @@ def _one(a):
     return a[0] if a.shape[0] == 1 else a
 
 
+def _need(a):
+    if a is None:
+        raise AttributeError("this result was computed with history=False; rerun "
+                             "simulate(..., history=True) for time histories")
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class ResponseResult:
+    """One response of a crossing (or a batch): its histories, extremes and DLF.
+
+    Attributes
+    ----------
+    response : Response
+        What was computed (:mod:`dlfkit.responses`).
+    dynamic_all, static_all : numpy.ndarray or None
+        Dynamic and static histories [response unit], ``(B, n_t)`` (None without history).
+    dynamic_extreme : numpy.ndarray
+        Extreme of the dynamic history with the sign of the static extreme, ``(B,)``.
+    static_extreme : numpy.ndarray
+        Extreme of the static history (signed), ``(B,)``.
+    """
+
+    response: Response
+    dynamic_all: np.ndarray | None
+    static_all: np.ndarray | None
+    dynamic_extreme: np.ndarray
+    static_extreme: np.ndarray
+
+    @property
+    def name(self) -> str:
+        """Label of the response, e.g. ``"moment@15.24m"``."""
+        return self.response.name
+
+    @property
+    def x(self) -> float:
+        """Its position on the deck [m] (NaN for a reaction; see ``Reaction.position``)."""
+        return self.response.x
+
+    @property
+    def unit(self) -> str:
+        """Its SI unit."""
+        return self.response.unit
+
+    @property
+    def dynamic(self):
+        """Dynamic history [unit], ``(n_t,)`` for one crossing, ``(B, n_t)`` for a batch."""
+        return _one(_need(self.dynamic_all))
+
+    @property
+    def static(self):
+        """Static history under the static axle loads at the same positions [unit]."""
+        return _one(_need(self.static_all))
+
+    @property
+    def dlf_all(self) -> np.ndarray:
+        """DLF of each crossing [-], ``(B,)``: dynamic over static extreme, same sign."""
+        return self.dynamic_extreme / self.static_extreme
+
+    @property
+    def dlf(self):
+        """DLF [-]: a float for one crossing, an array for a batch."""
+        d = self.dlf_all
+        return float(d[0]) if d.size == 1 else d
+
+
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """Everything one call of :func:`dlfkit.simulate` computed.
 
     Arrays named ``*_all`` keep the batch axis first; the plain-named properties drop it for a
-    batch of one. Deflections are downward positive [m], forces [N], times [s], positions [m].
+    batch of one. Deflections are downward positive [m], moments sagging positive [N m], forces
+    [N], times [s], positions [m].
 
     Attributes
     ----------
     t : numpy.ndarray
         Time grid [s], ``(n_t,)``.
     front_axle_position : numpy.ndarray
-        Front axle position from the left support [m], ``(n_t,)``.
+        Front axle position from the left end of the deck [m], ``(n_t,)``.
     axle_offsets : numpy.ndarray
         Axle-group offsets behind the front axle [m], ``(B, n_axles)``.
-    midspan_deflection_all, midspan_static_all : numpy.ndarray or None
-        Dynamic and static midspan deflection [m], ``(B, n_t)`` (None without history).
+    response_specs : tuple of Response
+        The responses computed, in order (the first one gives ``dlf``).
+    response_dynamic_all, response_static_all : numpy.ndarray or None
+        Dynamic and static histories, ``(B, n_t, n_responses)`` (None without history).
+    response_max, response_min : numpy.ndarray
+        Largest and smallest dynamic value of each response, ``(B, n_responses)``.
+    response_static_extreme : numpy.ndarray
+        Signed extreme of each static history, ``(B, n_responses)``.
     contact_force_all : numpy.ndarray or None
         Load of each axle group on the road or deck [N], ``(B, n_t, n_axles)``.
     vehicle_displacement_all : numpy.ndarray or None
         Vehicle DOFs from static equilibrium, upward [m], ``(B, n_t, n_dof)``.
     leaf_friction_force_all : numpy.ndarray or None
         Friction part ``h`` of each leaf-spring force [N], ``(B, n_t, n_leaf)``.
-    max_dynamic, max_static : numpy.ndarray
-        Maximum dynamic and static midspan deflection [m], ``(B,)``.
     lift_off_time : numpy.ndarray
         First time each axle group's contact force reached zero [s], NaN if never, ``(B, n_axles)``.
     min_contact_force : numpy.ndarray
         Smallest contact force of each axle group [N], ``(B, n_axles)``.
     static_loads : numpy.ndarray
         Static axle-group loads [N], ``(B, n_axles)``.
+    span : float
+        Deck length [m].
+    modal_method : str
+        "acceleration" or "displacement" (see :func:`dlfkit.simulate`).
     """
 
     t: np.ndarray
     front_axle_position: np.ndarray
     axle_offsets: np.ndarray
-    midspan_deflection_all: np.ndarray | None
-    midspan_static_all: np.ndarray | None
+    response_specs: tuple
+    response_dynamic_all: np.ndarray | None
+    response_static_all: np.ndarray | None
+    response_max: np.ndarray
+    response_min: np.ndarray
+    response_static_extreme: np.ndarray
     contact_force_all: np.ndarray | None
     vehicle_displacement_all: np.ndarray | None
     leaf_friction_force_all: np.ndarray | None
-    max_dynamic: np.ndarray
-    max_static: np.ndarray
     lift_off_time: np.ndarray
     min_contact_force: np.ndarray
     static_loads: np.ndarray
@@ -71,21 +150,63 @@ class SimulationResult:
     free_vibration: float
     n_modes: int
     span: float
+    modal_method: str = "acceleration"
+
+    # ------------------------------------------------------------ responses
+    def _response(self, r: int) -> ResponseResult:
+        ext = self.response_static_extreme[:, r]
+        dyn = np.where(ext >= 0, self.response_max[:, r], self.response_min[:, r])
+        return ResponseResult(
+            response=self.response_specs[r],
+            dynamic_all=None if self.response_dynamic_all is None
+            else self.response_dynamic_all[:, :, r],
+            static_all=None if self.response_static_all is None
+            else self.response_static_all[:, :, r],
+            dynamic_extreme=dyn, static_extreme=ext)
+
+    @property
+    def responses(self) -> tuple:
+        """One :class:`ResponseResult` per response asked for, in order."""
+        return tuple(self._response(r) for r in range(len(self.response_specs)))
+
+    def response(self, name) -> ResponseResult:
+        """The result of one response, by its name (``"moment@15.24m"``) or Response object.
+
+        Parameters
+        ----------
+        name : str or Response
+            Which response.
+        """
+        for r, spec in enumerate(self.response_specs):
+            if spec == name or spec.name == name:
+                return self._response(r)
+        raise KeyError(f"no response {name!r} in this result; it has "
+                       f"{[s.name for s in self.response_specs]}")
 
     # ------------------------------------------------------------ the headline numbers
     @property
     def batch_size(self) -> int:
         """Number of crossings."""
-        return self.max_dynamic.shape[0]
+        return self.response_max.shape[0]
+
+    @property
+    def max_dynamic(self) -> np.ndarray:
+        """Extreme of the first response's dynamic history, sign of its static extreme, ``(B,)``."""
+        return self._response(0).dynamic_extreme
+
+    @property
+    def max_static(self) -> np.ndarray:
+        """Extreme of the first response's static history (signed), ``(B,)``."""
+        return self.response_static_extreme[:, 0]
 
     @property
     def dlf_all(self) -> np.ndarray:
-        """Dynamic load factor of each crossing [-], ``(B,)``."""
+        """Dynamic load factor of the first response for each crossing [-], ``(B,)``."""
         return self.max_dynamic / self.max_static
 
     @property
     def dlf(self):
-        """Dynamic load factor, max dynamic / max static midspan deflection [-].
+        """Dynamic load factor of the first response (the paper's: midspan deflection) [-].
 
         A float for a single crossing, an array ``(B,)`` for a batch.
         """
@@ -99,6 +220,23 @@ class SimulationResult:
         return bool(out[0]) if out.size == 1 else out
 
     # ------------------------------------------------------------ histories
+    def _midspan_index(self) -> int:
+        for r, spec in enumerate(self.response_specs):
+            if isinstance(spec, Deflection):
+                return r
+        raise AttributeError("this result has no deflection response; its responses are "
+                             f"{[s.name for s in self.response_specs]} (see .responses)")
+
+    @property
+    def midspan_deflection_all(self):
+        """Dynamic history of the first deflection response [m], ``(B, n_t)``."""
+        return self._response(self._midspan_index()).dynamic_all
+
+    @property
+    def midspan_static_all(self):
+        """Static history of the first deflection response [m], ``(B, n_t)``."""
+        return self._response(self._midspan_index()).static_all
+
     @property
     def axle_positions(self) -> np.ndarray:
         """Position of each axle group [m], ``(n_t, n_axles)`` or ``(B, n_t, n_axles)``."""
@@ -106,35 +244,28 @@ class SimulationResult:
 
     @property
     def midspan_deflection(self):
-        """Dynamic midspan deflection [m], downward positive."""
-        return _one(self._need(self.midspan_deflection_all))
+        """Dynamic deflection of the first deflection response (default: midspan) [m]."""
+        return _one(_need(self.midspan_deflection_all))
 
     @property
     def midspan_static(self):
-        """Static midspan deflection for the same axle positions [m]."""
-        return _one(self._need(self.midspan_static_all))
+        """Static deflection for the same axle positions [m]."""
+        return _one(_need(self.midspan_static_all))
 
     @property
     def contact_force(self):
         """Axle-group loads on the road or deck [N]."""
-        return _one(self._need(self.contact_force_all))
+        return _one(_need(self.contact_force_all))
 
     @property
     def vehicle_displacement(self):
         """Vehicle DOFs from static equilibrium, upward [m] (names in ``dof_names``)."""
-        return _one(self._need(self.vehicle_displacement_all))
+        return _one(_need(self.vehicle_displacement_all))
 
     @property
     def leaf_friction_force(self):
         """Friction part of each leaf-spring force [N]."""
-        return _one(self._need(self.leaf_friction_force_all))
-
-    @staticmethod
-    def _need(a):
-        if a is None:
-            raise AttributeError("this result was computed with history=False; rerun "
-                                 "simulate(..., history=True) for time histories")
-        return a
+        return _one(_need(self.leaf_friction_force_all))
 
     def static_loads_of(self, i: int) -> np.ndarray:
         """Static axle-group loads of crossing ``i`` [N].
@@ -148,29 +279,39 @@ class SimulationResult:
 
     # ------------------------------------------------------------ tables
     def to_frame(self) -> pd.DataFrame:
-        """One row per crossing: maxima [m], DLF [-], lift-off flag and time [s]."""
+        """One row per crossing: first response's extremes, a DLF column per response, lift-off."""
         first = np.nanmin(np.where(np.isfinite(self.lift_off_time), self.lift_off_time, np.inf),
                           axis=1)
-        return pd.DataFrame({
-            "max_dynamic_m": self.max_dynamic,
-            "max_static_m": self.max_static,
-            "dlf": self.dlf_all,
+        cols = {"max_dynamic_m": self.max_dynamic, "max_static_m": self.max_static,
+                "dlf": self.dlf_all}
+        if len(self.response_specs) > 1:
+            for rr in self.responses:
+                cols[f"dlf_{rr.name}"] = rr.dlf_all
+        cols.update({
             "lift_off": np.any(np.isfinite(self.lift_off_time), axis=1),
             "first_lift_off_s": np.where(np.isfinite(first), first, np.nan),
             "gross_weight_n": self.static_loads.sum(axis=1),
         })
+        return pd.DataFrame(cols)
 
     def history_frame(self, i: int = 0) -> pd.DataFrame:
-        """Time history of crossing ``i``: time, front axle position, deflections, forces.
+        """Time history of crossing ``i``: time, front axle position, responses, forces.
 
         Parameters
         ----------
         i : int
             Crossing index in the batch.
         """
-        cols = {"t_s": self.t, "front_axle_position_m": self.front_axle_position,
-                "midspan_deflection_m": self._need(self.midspan_deflection_all)[i],
-                "midspan_static_m": self.midspan_static_all[i]}
+        dyn = _need(self.response_dynamic_all)
+        cols = {"t_s": self.t, "front_axle_position_m": self.front_axle_position}
+        for r, spec in enumerate(self.response_specs):
+            cols[f"{spec.name}_dynamic"] = dyn[i, :, r]
+            cols[f"{spec.name}_static"] = self.response_static_all[i, :, r]
+        try:
+            cols["midspan_deflection_m"] = self.midspan_deflection_all[i]
+            cols["midspan_static_m"] = self.midspan_static_all[i]
+        except AttributeError:
+            pass
         for k in range(self.contact_force_all.shape[2]):
             cols[f"contact_force_{k}_n"] = self.contact_force_all[i, :, k]
         for j, name in enumerate(self.dof_names):

@@ -1,38 +1,50 @@
 """Coupled truck-road-bridge crossing: :func:`simulate` (Hwang & Nowak 1989, Figs 6-7).
 
-The vehicle starts with its front axle ``approach_length`` before the left support, in static
-equilibrium on the local road profile (velocities zero), and the bridge at rest. It moves at
-constant ``speed`` over the same profile; the run ends when the last axle group leaves the span,
-plus ``free_vibration`` seconds if asked. The dynamic load factor is
-``max_t y_dyn(L/2, t) / max_t y_stat(L/2, t)`` [P], the static deflection being the exact
-influence-line value under the static axle-group loads at the same positions.
+The vehicle starts with its front axle ``approach_length`` before the left end of the deck, in
+static equilibrium on the local road profile (velocities zero), and the bridge at rest. It moves
+at constant ``speed`` over the same profile; the run ends when the last axle group leaves the
+deck, plus ``free_vibration`` seconds if asked.
+
+Responses (:mod:`dlfkit.responses`): any deflection, bending moment, shear or reaction of the
+bridge, by the mode-acceleration method - the exact static response under the instantaneous
+axle forces plus each mode's dynamic part (docs/model.md, "Responses"). The default is the
+paper's: the deflection at the middle of the first span. The dynamic load factor of a response
+is the extreme of its dynamic history with the sign of the static extreme, over the static
+extreme [P for the midspan deflection], the static history being the exact influence-line
+value under the static axle loads at the same positions.
 
 Integration (see :mod:`dlfkit._kernel`): fixed step ``dt`` (0.001 s by default, the paper's),
 Lawson integrating-factor RK4 with the bridge modes propagated exactly and all vehicle-bridge
-coupling evaluated at every stage from the current state. The coupled system is advanced as one,
-so the tire force-deflection compatibility the paper iterates to a relative tolerance of 0.001
-holds here to the step's O(dt^4) truncation error, without iteration. A tire whose force would
-pull on the deck lifts off: its contact force is held at zero until it lands again.
+coupling evaluated at every stage from the current state, so the tire force-deflection
+compatibility the paper iterates to a relative tolerance of 0.001 holds here to the step's
+O(dt^4) truncation error, without iteration. A tire whose force would pull on the deck lifts
+off: its contact force is held at zero until it lands again. The time step is checked against
+the vehicle's fastest linearised eigenvalue (stiffness *and* damping, leaf springs locked up)
+and the bridge's highest mode before the run; the results are checked finite and bounded after.
 
-Batches: give a sequence of vehicles of one kind and/or a multi-profile :class:`RoadProfile`; the
-batch runs as one compiled, thread-parallel call (numba), so the fixed costs are paid once.
+Batches: give a sequence of vehicles of one kind and/or a multi-profile :class:`RoadProfile`;
+the batch runs as compiled, thread-parallel calls (numba) over chunks of time steps, so the
+fixed costs are paid once and Ctrl-C stops a long run between chunks.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
+import warnings
+
 import numpy as np
 
 from . import _validate as V
-from ._kernel import run_batch
-from .bridges import Bridge
+from ._kernel import run_chunk
+from .bridges.base import BeamBridge
 from .results import SimulationResult
 from .road import RoadProfile
 from .vehicles.system import VehicleSystem
 
 __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEGA_DT",
-           "MAX_VEHICLE_OMEGA_DT", "required_profile_range", "largest_time_step"]
+           "MAX_VEHICLE_OMEGA_DT", "MAX_STEPS", "MAX_HISTORY_BYTES", "ROAD_SPEED_RANGE",
+           "MODAL_METHODS", "SpeedWarning", "required_profile_range", "largest_time_step"]
 
 #: Default time step [s] [P: "the time step used is 0.001 sec"].
 DEFAULT_DT = 0.001
@@ -42,9 +54,26 @@ DEFAULT_APPROACH_LENGTH = 50.0
 #: Largest ``w_max dt`` allowed for the highest bridge mode kept: at least four steps per
 #: period. The modes are propagated exactly, but their forcing is sampled at the RK stages.
 MAX_BRIDGE_OMEGA_DT = np.pi / 2.0
-#: Largest ``w_max dt`` allowed for the vehicle (leaf springs locked up): explicit RK4 is stable
-#: to 2.8 and accurate to 1e-4 per cycle below 0.5.
+#: Largest ``|lambda| dt`` allowed for the vehicle's eigenvalues (leaf springs locked up, all
+#: dampers in): explicit RK4 is stable to about 2.8 on both axes and accurate to 1e-4 per cycle
+#: below 0.5. ``|lambda|`` is the natural frequency of an underdamped mode and about
+#: ``2 zeta w`` for a heavily damped one, so the check covers stiff dampers as well as springs.
 MAX_VEHICLE_OMEGA_DT = 0.5
+#: Most time steps one crossing may take [-] (2,000 s at the paper's dt): beyond it the run is
+#: refused before anything is allocated (a creeping speed or a very long approach).
+MAX_STEPS = 2_000_000
+#: Most memory the time histories of one call may take [bytes]; ``history=False`` needs none.
+MAX_HISTORY_BYTES = 2 * 1024**3
+#: Speeds of road traffic [m/s]: a truck outside 0.1-45 m/s (0.2-100 mph) gets a SpeedWarning.
+ROAD_SPEED_RANGE = (0.1, 45.0)
+#: How the bridge responses are formed from the modes.
+MODAL_METHODS = ("acceleration", "displacement")
+#: Crossing-steps per compiled call: about 0.2 s of work, so Ctrl-C is seen promptly.
+_CHUNK_WORK = 400_000
+
+
+class SpeedWarning(UserWarning):
+    """A truck speed outside the range of road traffic (:data:`ROAD_SPEED_RANGE`)."""
 
 
 def required_profile_range(vehicle_length, bridge_span, speed, approach_length,
@@ -56,7 +85,7 @@ def required_profile_range(vehicle_length, bridge_span, speed, approach_length,
     vehicle_length : float
         Front to last axle group [m].
     bridge_span : float
-        Span [m].
+        Deck length [m] (the span of a simple span).
     speed : float
         Speed [m/s].
     approach_length : float
@@ -145,34 +174,53 @@ def _uniform_profiles(profile, lo, hi):
             np.full(n, float(x[1] - x[0])))
 
 
-def _bridge_dt_limit(bridge: Bridge) -> float:
+def _bridge_dt_limit(bridge: BeamBridge) -> float:
     return MAX_BRIDGE_OMEGA_DT / bridge.angular_frequencies[-1]
 
 
-def _vehicle_dt_limit(system: VehicleSystem) -> float:
-    if system.n_dof == 0:
-        return np.inf
-    return MAX_VEHICLE_OMEGA_DT / (2 * np.pi * system.natural_frequencies("lockup")[-1])
+def _vehicle_eigenvalues(system: VehicleSystem) -> np.ndarray:
+    """Eigenvalues of the linearised vehicle on a rigid road, leaf springs locked up [1/s]."""
+    n = system.n_dof
+    if n == 0:
+        return np.zeros(0, complex)
+    Minv = np.linalg.inv(system.mass)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -Minv @ system.small_amplitude_stiffness()
+    A[n:, n:] = -Minv @ system.damping
+    return np.linalg.eigvals(A)
 
 
-def largest_time_step(bridge: Bridge, vehicle=None) -> float:
+def _vehicle_dt_limit(system: VehicleSystem) -> tuple[float, bool]:
+    """Largest dt for the vehicle, and whether damping (not stiffness) sets it."""
+    lam = _vehicle_eigenvalues(system)
+    if lam.size == 0:
+        return np.inf, False
+    worst = lam[np.argmax(np.abs(lam))]
+    # a (nearly) real eigenvalue far beyond the undamped frequencies comes from the dampers
+    w_undamped = 2 * np.pi * system.natural_frequencies("lockup")[-1]
+    damped = abs(worst.imag) < 0.5 * abs(worst) and abs(worst) > 1.05 * w_undamped
+    return MAX_VEHICLE_OMEGA_DT / float(np.abs(worst)), bool(damped)
+
+
+def largest_time_step(bridge: BeamBridge, vehicle=None) -> float:
     """The largest ``dt`` :func:`simulate` accepts for this bridge and vehicle [s].
 
     Parameters
     ----------
-    bridge : Bridge
+    bridge : BeamBridge
         Its highest mode kept sets one limit (``MAX_BRIDGE_OMEGA_DT``).
     vehicle : vehicle model, optional
-        Its highest frequency with leaf springs locked up sets the other
+        Its fastest linearised eigenvalue, leaf springs locked up and dampers in, sets the other
         (``MAX_VEHICLE_OMEGA_DT``).
     """
     limit = _bridge_dt_limit(bridge)
     if vehicle is not None:
-        limit = min(limit, _vehicle_dt_limit(vehicle.system()))
+        limit = min(limit, _vehicle_dt_limit(vehicle.system())[0])
     return float(limit)
 
 
-def _check_time_step(dt, bridge: Bridge, systems, where):
+def _check_time_step(dt, bridge: BeamBridge, systems, where):
     limit = _bridge_dt_limit(bridge)
     if dt > limit:
         raise ValueError(
@@ -180,12 +228,15 @@ def _check_time_step(dt, bridge: Bridge, systems, where):
             f"{bridge.natural_frequencies[-1]:.1f} Hz): need dt <= {limit:.3g} s, or fewer "
             "modes")
     for i, s in zip(where, systems):
-        limit = _vehicle_dt_limit(s)
+        limit, damped = _vehicle_dt_limit(s)
         if dt > limit:
-            raise ValueError(
-                f"dt={dt:g} s is too coarse for vehicle[{i}] (highest mode "
-                f"{s.natural_frequencies('lockup')[-1]:.1f} Hz with leaf springs locked): need "
-                f"dt <= {limit:.3g} s")
+            why = ("its dampers (a heavily damped mode; lower the suspension, shock-absorber or "
+                   "tire damping, or the time step)" if damped else
+                   f"its highest mode ({s.natural_frequencies('lockup')[-1]:.1f} Hz with leaf "
+                   "springs locked)")
+            raise ValueError(f"dt={dt:g} s is too coarse for vehicle[{i}], set by {why}: need "
+                             f"dt <= {limit:.3g} s for the explicit integration to be stable "
+                             "and accurate")
 
 
 def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):
@@ -205,24 +256,78 @@ def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):
     return q0
 
 
-def _max_static(bridge, offs, W, front, static):
-    """Maximum static midspan deflection over front-axle positions, refined off the time grid.
+def _geometries(offs):
+    """Distinct axle-offset rows (geometry) and each vehicle's index among them."""
+    keys, gidx, rows = {}, [], []
+    for row in offs:
+        key = tuple(row.tolist())
+        if key not in keys:
+            keys[key] = len(rows)
+            rows.append(row)
+        gidx.append(keys[key])
+    return np.array(rows), np.asarray(gidx, np.int64)
 
-    The static curve is smooth in the position, so refining the grid maximum over its two
-    neighbouring intervals (201 points) gives the true maximum to ~1e-9 relative even when the
-    time grid is coarse in space (fast vehicles).
+
+def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
+    """Mode shapes, slopes and influence values at every axle position the grid visits."""
+    half = x_front0 + speed * (0.5 * dt) * np.arange(2 * n_steps + 1)
+    pos = half[None, :, None] - geoms[:, None, :]                   # (G, 2n+1, nc)
+    phi = np.ascontiguousarray(np.moveaxis(bridge.mode_shapes(pos), 0, -1))
+    vphi = np.ascontiguousarray(speed * np.moveaxis(bridge.mode_slopes(pos), 0, -1))
+    full = pos[:, ::2, :]                                           # (G, n+1, nc)
+    infl = np.stack([bridge.influence(r, full) for r in responses], axis=-1)
+    coef = np.array([bridge.modal_coefficients(r) for r in responses], dtype=float)
+    corr = coef / bridge.angular_frequencies ** 2
+    if method == "displacement":
+        infl_k, corr = np.zeros_like(infl), np.zeros_like(corr)
+    else:
+        infl_k = infl
+    return phi, vphi, np.ascontiguousarray(infl_k), infl, coef, corr
+
+
+def _static_extremes(bridge, responses, offs, W, front, static):
+    """Signed extreme of each static response curve, refined off the time grid.
+
+    The static curve is piecewise smooth in the position, so refining the grid extreme over its
+    two neighbouring intervals (201 points) gives the true extreme to ~1e-9 relative even when
+    the time grid is coarse in space (fast vehicles). ``static`` is ``(V, n_t, n_r)``.
     """
-    i = np.clip(np.argmax(static, axis=1), 1, front.size - 2)
-    fine = front[i - 1][:, None] + (front[i + 1] - front[i - 1])[:, None] * np.linspace(0, 1, 201)
-    pos = fine[:, :, None] - offs[:, None, :]
-    refined = np.sum(bridge.midspan_influence(pos) * W[:, None, :], axis=-1).max(axis=1)
-    return np.maximum(refined, static.max(axis=1))
+    V_, nt, nr = static.shape
+    out = np.empty((V_, nr))
+    for r, resp in enumerate(responses):
+        curve = static[:, :, r]
+        i = np.argmax(np.abs(curve), axis=1)
+        sign = np.sign(curve[np.arange(V_), i])
+        sign[sign == 0] = 1.0
+        i = np.clip(i, 1, front.size - 2)
+        fine = (front[i - 1][:, None]
+                + (front[i + 1] - front[i - 1])[:, None] * np.linspace(0, 1, 201))
+        pos = fine[:, :, None] - offs[:, None, :]
+        refined = np.sum(bridge.influence(resp, pos) * W[:, None, :], axis=-1)
+        best = np.maximum((sign[:, None] * refined).max(axis=1), (sign[:, None] * curve).max(axis=1))
+        out[:, r] = sign * best
+    return out
 
 
-def simulate(vehicle, bridge: Bridge, speed, profile: RoadProfile | None = None, *,
-             approach_length=DEFAULT_APPROACH_LENGTH, dt=DEFAULT_DT, free_vibration=0.0,
-             lift_off: bool = True, history: bool = True) -> SimulationResult:
-    """Simulate vehicles crossing a bridge over a road profile; return the DLF and histories.
+def _check_finite(res_max, res_min, minp, static_ext, vehicle_q):
+    """Refuse results that are not finite or not bounded (an unstable or absurd run)."""
+    if not (np.all(np.isfinite(res_max)) and np.all(np.isfinite(res_min))
+            and np.all(np.isfinite(minp)) and (vehicle_q is None or np.all(np.isfinite(vehicle_q)))):
+        raise FloatingPointError("the crossing produced non-finite values: the integration is "
+                                 "unstable for these inputs; reduce dt or check the vehicle's "
+                                 "stiffness and damping")
+    scale = np.abs(static_ext).max()
+    worst = max(np.abs(res_max).max(), np.abs(res_min).max())
+    if scale > 0 and worst > 1e3 * scale:
+        raise FloatingPointError(f"a response reached {worst / scale:.3g} times the largest "
+                                 "static value: the run is unbounded (unstable); reduce dt")
+
+
+def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = None, *,
+             responses=None, approach_length=DEFAULT_APPROACH_LENGTH, dt=DEFAULT_DT,
+             free_vibration=0.0, lift_off: bool = True, history: bool = True,
+             modal_method: str = "acceleration") -> SimulationResult:
+    """Simulate vehicles crossing a bridge over a road profile; return the DLFs and histories.
 
     Parameters
     ----------
@@ -230,93 +335,141 @@ def simulate(vehicle, bridge: Bridge, speed, profile: RoadProfile | None = None,
         A :mod:`dlfkit.vehicles` model (``MovingForce``, ``SprungMass``, ``RigidTruck``,
         ``TractorTrailer``, or a :func:`~dlfkit.vehicles.paper_truck`), or a sequence of models
         of one kind for a batch.
-    bridge : Bridge
-        The bridge.
+    bridge : BeamBridge
+        The bridge: :class:`dlfkit.Bridge` (simple span) or any :mod:`dlfkit.bridges` model.
     speed : float
         Vehicle speed [m/s], > 0 (55 mph = 24.6 m/s).
     profile : RoadProfile, optional
-        Road elevation [m] against x [m] from the left support, one or several profiles; it must
-        cover every axle's path (:func:`required_profile_range`). None means a smooth road.
+        Road elevation [m] against x [m] from the left end of the deck, one or several
+        profiles; it must cover every axle's path (:func:`required_profile_range`). None means
+        a smooth road.
+    responses : Response or sequence of Response, optional
+        What to compute (:mod:`dlfkit.responses`: ``Deflection(x)``, ``Moment(x)``,
+        ``Shear(x, side)``, ``Reaction(i)``). Default the paper's: the deflection at the middle
+        of the first span. ``result.dlf`` is the first one's.
     approach_length : float
-        Distance of the front axle before the left support at the start [m], >= 0.
+        Distance of the front axle before the left end at the start [m], >= 0.
         Default 50 m [A].
     dt : float
         Time step [s], > 0. Default 0.001 s [P].
     free_vibration : float
-        Time simulated after the last axle leaves the span [s], >= 0. Default 0.
+        Time simulated after the last axle leaves the deck [s], >= 0. Default 0.
     lift_off : bool
         If True (default) a contact force never becomes tensile; False gives the linear model
         (tension allowed), for benchmarks.
     history : bool
-        Keep full time histories (default). False keeps only maxima and lift-off data, with
+        Keep full time histories (default). False keeps only extremes and lift-off data, with
         memory independent of the run length - for large Monte Carlo batches.
+    modal_method : {"acceleration", "displacement"}
+        Responses by the mode-acceleration method (default: exact static part plus the modal
+        dynamic correction, converges fast for moments and shears) or by plain modal
+        superposition ``sum_n r_n z_n`` (the textbook series, for comparisons).
 
     Returns
     -------
     SimulationResult
-        With ``dlf``, ``t``, ``midspan_deflection``, ``midspan_static`` and more.
+        With ``dlf``, ``responses`` (one entry per response: ``name``, ``dynamic``, ``static``,
+        ``dlf``), ``t``, ``midspan_deflection``, ``contact_force`` and more.
 
     Notes
     -----
     A batch is the broadcast of the vehicles (1 or B) against the profiles (1 or B); the speed,
     bridge and time grid are shared.
     """
-    if not isinstance(bridge, Bridge):
-        raise TypeError(f"bridge must be a dlfkit.Bridge, got {type(bridge).__name__}")
+    if not isinstance(bridge, BeamBridge):
+        raise TypeError(f"bridge must be a dlfkit bridge (dlfkit.Bridge or a dlfkit.bridges "
+                        f"model), got {type(bridge).__name__}")
     speed = V.positive("speed", speed, "m/s")
     dt = V.positive("dt", dt, "s")
     approach_length = V.nonnegative("approach_length", approach_length, "m")
     free_vibration = V.nonnegative("free_vibration", free_vibration, "s")
+    lift_off = _flag("lift_off", lift_off)
+    history = _flag("history", history)
+    if modal_method not in MODAL_METHODS:
+        raise ValueError(f"modal_method must be one of {MODAL_METHODS}, got {modal_method!r}")
+    resp = bridge.check_responses(responses)
     systems, vehicle_of, where = _as_systems(vehicle)
     _check_time_step(dt, bridge, systems, where)
     st = _stack(systems)
+    if any(s.n_dof for s in systems) and not (ROAD_SPEED_RANGE[0] <= speed <= ROAD_SPEED_RANGE[1]):
+        warnings.warn(f"speed={speed:g} m/s ({speed / 0.44704:.3g} mph) is outside the range of "
+                      f"road traffic, {ROAD_SPEED_RANGE[0]:g}-{ROAD_SPEED_RANGE[1]:g} m/s",
+                      SpeedWarning, stacklevel=2)
 
     length = float(st["offs"].max())
-    lo, hi = required_profile_range(length, bridge.span, speed, approach_length, free_vibration)
+    L = bridge.length
+    duration = (approach_length + L + length) / speed + free_vibration
+    n_steps = int(np.ceil(duration / dt - 1e-9))
+    if n_steps > MAX_STEPS:
+        raise ValueError(f"this crossing needs {n_steps:,} time steps (speed={speed:g} m/s, "
+                         f"approach_length={approach_length:g} m, free_vibration="
+                         f"{free_vibration:g} s, dt={dt:g} s); at most {MAX_STEPS:,} are run: "
+                         "raise the speed or dt, or shorten the approach / free vibration")
+    lo, hi = required_profile_range(length, L, speed, approach_length, free_vibration)
     elev, px0, pdx = _uniform_profiles(profile, lo, hi)
     nv, npf = vehicle_of.size, elev.shape[0]
     if nv != 1 and npf != 1 and nv != npf:
         raise ValueError(f"a batch pairs vehicles with profiles: got {nv} vehicles and {npf} "
                          "profiles (give 1 of either, or as many of both)")
     B = max(nv, npf)
-    vidx = vehicle_of[np.arange(B) % nv]                  # sample -> distinct vehicle
-    pidx = np.arange(B) % npf if npf > 1 else np.zeros(B, np.int64)
-    vidx, pidx = vidx.astype(np.int64), pidx.astype(np.int64)
+    n, nc, nl, nr = st["AK"].shape[1], st["W"].shape[1], st["fc"].shape[1], len(resp)
+    nt = n_steps + 1
+    if history and B * nt * (nr + nc + n + nl) * 8 > MAX_HISTORY_BYTES:
+        raise ValueError(f"the time histories of {B} crossing(s) x {nt:,} steps would take "
+                         f"{B * nt * (nr + nc + n + nl) * 8 / 1024**3:.1f} GiB (limit "
+                         f"{MAX_HISTORY_BYTES / 1024**3:.0f} GiB); pass history=False to keep "
+                         "only the extremes, or run fewer crossings per call")
+    vidx = vehicle_of[np.arange(B) % nv].astype(np.int64)        # sample -> distinct vehicle
+    pidx = (np.arange(B) % npf if npf > 1 else np.zeros(B)).astype(np.int64)
 
-    duration = (approach_length + bridge.span + length) / speed + free_vibration
-    n_steps = int(np.ceil(duration / dt - 1e-9))
     x_front0 = -approach_length
+    geoms, g_of_vehicle = _geometries(st["offs"])
+    phi, vphi, infl_k, infl, coef, corr = _bridge_tables(bridge, resp, geoms, x_front0, speed,
+                                                         dt, n_steps, modal_method)
     q0 = _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0)
-
-    n, nc, nl = q0.shape[1], st["W"].shape[1], st["fc"].shape[1]
-    nt = n_steps + 1 if history else 1
-    mid = np.zeros((B, nt)); pout = np.zeros((B, nt, nc))
-    qout = np.zeros((B, nt, n)); hout = np.zeros((B, nt, nl))
-    mx = np.zeros(B); lift = np.zeros((B, nc), np.int64); minp = np.zeros((B, nc))
-    phi_mid = np.sin(bridge.modes * np.pi / 2.0)
+    nm = bridge.n_modes
+    state = (q0, np.zeros((B, n)), np.zeros((B, nm)), np.zeros((B, nm)),
+             np.ascontiguousarray(st["h0"][vidx]))
+    rec = nt if history else 1
+    out = (np.zeros((B, rec, nr)), np.zeros((B, rec, nc)), np.zeros((B, rec, n)),
+           np.zeros((B, rec, nl)), np.full((B, nr), -np.inf), np.full((B, nr), np.inf),
+           np.full((B, nc), -1, np.int64), np.full((B, nc), np.inf))
+    veh = (st["AK"], st["AC"], st["Gc"], st["Gl"], st["cdof"], st["kt"], st["ct"], st["W"],
+           st["offs"], st["lb"], st["la"], st["fc"], st["beta"])
+    brg = (phi, vphi, infl_k, coef, corr, 1.0 / bridge.modal_masses,
+           bridge.modal_propagators(dt), bridge.modal_propagators(dt / 2))
+    idx = (vidx, pidx, g_of_vehicle[vidx])
     need_dphi = bool(np.any(st["ct"] > 0))
-    run_batch(vidx, pidx, q0, st["h0"], st["AK"], st["AC"], st["Gc"], st["Gl"], st["cdof"],
-              st["kt"], st["ct"], st["W"], st["offs"], st["lb"], st["la"], st["fc"], st["beta"],
-              elev, px0, pdx, float(x_front0), speed, bridge.span, bridge.modal_mass, phi_mid,
-              bridge.modal_propagators(dt), bridge.modal_propagators(dt / 2), dt, n_steps,
-              lift_off, need_dphi, history, mid, pout, qout, hout, mx, lift, minp)
+    chunk = max(1, _CHUNK_WORK // B)
+    for step0 in range(0, nt, chunk):
+        run_chunk(idx, veh, (elev, px0, pdx), brg, state, out, float(x_front0), speed, dt,
+                  step0, min(step0 + chunk, nt), n_steps, lift_off, need_dphi, history)
 
-    t = np.arange(n_steps + 1) * dt
+    r_hist, pout, qout, hout, rmax, rmin, lift, minp = out
+    t = np.arange(nt) * dt
     front = x_front0 + speed * t
-    # Static midspan deflection under the static loads at the same positions, exact.
-    pos = front[None, :, None] - st["offs"][:, None, :]                 # (nv, nt, nc)
-    static = np.sum(bridge.midspan_influence(pos) * st["W"][:, None, :], axis=-1)
-    max_static = _max_static(bridge, st["offs"], st["W"], front, static)[vidx]
-    static = static[vidx]
+    # Static responses under the static loads at the same positions, exact.
+    static = np.einsum("gtkr,vk->vtr", infl, st["W"]) if geoms.shape[0] == 1 else \
+        np.einsum("vtkr,vk->vtr", infl[g_of_vehicle], st["W"])
+    static_ext = _static_extremes(bridge, resp, st["offs"], st["W"], front, static)
+    _check_finite(rmax, rmin, minp, static_ext, qout if history else None)
     return SimulationResult(
         t=t, front_axle_position=front, axle_offsets=st["offs"][vidx],
-        midspan_deflection_all=mid if history else None,
-        midspan_static_all=static if history else None,
+        response_specs=resp,
+        response_dynamic_all=r_hist if history else None,
+        response_static_all=static[vidx] if history else None,
+        response_max=rmax, response_min=rmin, response_static_extreme=static_ext[vidx],
         contact_force_all=pout if history else None,
         vehicle_displacement_all=qout if history else None,
         leaf_friction_force_all=hout if history else None,
-        max_dynamic=mx, max_static=max_static,
         lift_off_time=np.where(lift >= 0, lift * dt, np.nan), min_contact_force=minp,
         static_loads=st["W"][vidx], dof_names=systems[0].dof_names, kind=systems[0].kind,
         speed=speed, dt=dt, approach_length=approach_length, free_vibration=free_vibration,
-        n_modes=bridge.n_modes, span=bridge.span)
+        n_modes=bridge.n_modes, span=L, modal_method=modal_method)
+
+
+def _flag(name, value) -> bool:
+    """A real boolean (``lift_off='no'`` or ``None`` must not mean anything)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{name} must be True or False, got {value!r}")
