@@ -7,8 +7,9 @@
 
 from .base import BeamBridge, rayleigh_damping
 from .simple import (Bridge, SimplySupported, cantieni_frequency, fryba_midspan_deflection,
+                     fryba_modal_coordinates, fryba_response,
                      PAPER_FLEXURAL_RIGIDITY, PAPER_FREQUENCY, PAPER_SPAN)
 
 __all__ = ["BeamBridge", "SimplySupported", "Bridge", "rayleigh_damping", "cantieni_frequency",
-           "fryba_midspan_deflection", "PAPER_SPAN", "PAPER_FREQUENCY",
+           "fryba_midspan_deflection", "fryba_modal_coordinates", "fryba_response", "PAPER_SPAN", "PAPER_FREQUENCY",
            "PAPER_FLEXURAL_RIGIDITY"]

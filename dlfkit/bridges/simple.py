@@ -30,7 +30,8 @@ from ..responses import Deflection, Moment, Reaction, Response, Shear
 from ..units import FT, LB_IN2
 from .base import BeamBridge, damping_array
 
-__all__ = ["SimplySupported", "Bridge", "cantieni_frequency", "fryba_midspan_deflection", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
+__all__ = ["SimplySupported", "Bridge", "cantieni_frequency", "fryba_midspan_deflection",
+           "fryba_modal_coordinates", "fryba_response", "DEFAULT_N_MODES", "DEFAULT_DAMPING_RATIO",
            "PAPER_SPAN", "PAPER_FREQUENCY", "PAPER_FLEXURAL_RIGIDITY"]
 
 #: Default number of modes kept (see the module docstring for why five suffice).
@@ -381,13 +382,13 @@ class SimplySupported(BeamBridge):
 Bridge = SimplySupported
 
 
-def fryba_midspan_deflection(t, force: float, speed: float, bridge: Bridge) -> np.ndarray:
-    """Closed-form midspan deflection under a constant force crossing a damped simple beam [m].
+def fryba_modal_coordinates(t, force: float, speed: float, bridge: SimplySupported) -> np.ndarray:
+    """Closed-form modal coordinates under a constant force crossing a damped simple beam [m].
 
     Each mode ``j`` obeys ``z'' + 2 xi w z' + w^2 z = (2P/(mL)) sin(Omega t)``,
     ``Omega = j pi v / L``, from rest while the force is on the span (``0 <= t <= L/v``), then
-    vibrates freely (model.md §6.1; Frýba's solution with the paper's modal damping). The force
-    enters at ``t = 0``.
+    vibrates freely (docs/model.md, Frýba's solution with the paper's modal damping). The force
+    enters at ``t = 0``; the deflection is ``y(x, t) = sum_j sin(j pi x / L) z_j(t)``.
 
     Parameters
     ----------
@@ -397,20 +398,21 @@ def fryba_midspan_deflection(t, force: float, speed: float, bridge: Bridge) -> n
         The force [N], downward.
     speed : float
         Its speed [m/s].
-    bridge : Bridge
-        The beam (its modes and damping ratios are used).
+    bridge : SimplySupported
+        The beam (its modes and damping ratios are used; underdamped modes only).
 
     Returns
     -------
     numpy.ndarray
-        Downward midspan deflection [m] summed over ``bridge.n_modes`` modes.
+        ``z_j(t)`` [m], shape ``(n_modes,) + t.shape``.
     """
     t = np.asarray(t, dtype=float)
     L, m = bridge.span, bridge.mass_per_length
     F0 = 2.0 * float(force) / (m * L)
     T = L / float(speed)
-    y = np.zeros_like(t)
-    for j, w, xi in zip(bridge.modes, bridge.angular_frequencies, bridge.damping_ratios):
+    out = np.empty((bridge.n_modes,) + t.shape)
+    for i, (j, w, xi) in enumerate(zip(bridge.modes, bridge.angular_frequencies,
+                                       bridge.damping_ratios)):
         W = j * np.pi * speed / L
         D = (w**2 - W**2) ** 2 + (2 * xi * w * W) ** 2
         wd = w * np.sqrt(1 - xi**2)
@@ -431,5 +433,74 @@ def fryba_midspan_deflection(t, force: float, speed: float, bridge: Bridge) -> n
         tau = np.maximum(t - T, 0.0)      # the free phase only matters after T (no overflow)
         free = np.exp(-xi * w * tau) * (z0 * np.cos(wd * tau)
                                         + (v0 + xi * w * z0) / wd * np.sin(wd * tau))
-        y += np.where(t <= T, z(t), free) * np.sin(j * np.pi / 2)
-    return y
+        out[i] = np.where(t <= T, z(t), free)
+    return out
+
+
+def fryba_midspan_deflection(t, force: float, speed: float, bridge: SimplySupported) -> np.ndarray:
+    """Closed-form midspan deflection under a constant force crossing a damped simple beam [m].
+
+    The modal sum ``sum_j sin(j pi / 2) z_j(t)`` of :func:`fryba_modal_coordinates`.
+
+    Parameters
+    ----------
+    t : array_like
+        Times from the force's entry [s].
+    force : float
+        The force [N], downward.
+    speed : float
+        Its speed [m/s].
+    bridge : SimplySupported
+        The beam (its modes and damping ratios are used).
+
+    Returns
+    -------
+    numpy.ndarray
+        Downward midspan deflection [m] summed over ``bridge.n_modes`` modes.
+    """
+    z = fryba_modal_coordinates(t, force, speed, bridge)
+    return np.tensordot(np.sin(bridge.modes * np.pi / 2), z, axes=(0, 0))
+
+
+def fryba_response(t, force: float, speed: float, bridge: SimplySupported,
+                   response: Response, *, static_correction: bool = True) -> np.ndarray:
+    """Closed-form response to a constant force crossing a damped simple beam.
+
+    With the static correction (mode acceleration), the exact static response under the force
+    at ``v t`` plus each mode's dynamic part, ``R = P I_R(v t) + sum_j r_j (z_j - z_j,static)``
+    with ``z_j,static = P phi_j(v t) / (M_j w_j^2)``; without it the plain modal series
+    ``sum_j r_j z_j``. ``r_j`` are the closed-form modal coefficients
+    (:meth:`SimplySupported.modal_coefficients`), ``z_j`` Frýba's solution.
+
+    Parameters
+    ----------
+    t : array_like
+        Times from the force's entry [s].
+    force : float
+        The force [N], downward.
+    speed : float
+        Its speed [m/s].
+    bridge : SimplySupported
+        The beam.
+    response : Response
+        Which response (:mod:`dlfkit.responses`).
+    static_correction : bool
+        Mode acceleration (default) or plain modal superposition.
+
+    Returns
+    -------
+    numpy.ndarray
+        The response history [its unit], shape of ``t``.
+    """
+    t = np.asarray(t, dtype=float)
+    z = fryba_modal_coordinates(t, force, speed, bridge)
+    r = bridge.modal_coefficients(response)
+    out = np.tensordot(r, z, axes=(0, 0))
+    if static_correction:
+        x = float(speed) * t
+        on = x <= bridge.span
+        zs = float(force) * bridge.mode_shapes(np.where(on, x, -1.0)) / (
+            bridge.modal_masses * bridge.angular_frequencies ** 2)[:, None]
+        out = out - np.tensordot(r, zs, axes=(0, 0)) + float(force) * bridge.influence(
+            response, np.where(on, x, -1.0))
+    return out
