@@ -3,12 +3,19 @@
 * :mod:`.base` - :class:`BeamBridge`, what every bridge gives the engine (modes, damping,
   modal response coefficients, exact static influence lines);
 * :mod:`.simple` - :class:`SimplySupported` (= :class:`dlfkit.Bridge`), the paper's girder;
+* :mod:`.continuous` - :class:`ContinuousBeam`, a beam continuous over pinned piers (any number
+  of spans, per-span ``EI`` and mass), exact modes and influence lines;
+* :mod:`.modal` - :class:`ModalBridge`, a bridge given by its own tabulated modes (e.g. from a
+  finite-element program, CSV import/export).
 """
 
 from .base import BeamBridge, rayleigh_damping
+from .continuous import ContinuousBeam
+from .modal import ModalBridge
 from .simple import (Bridge, SimplySupported, cantieni_frequency, fryba_midspan_deflection,
                      PAPER_FLEXURAL_RIGIDITY, PAPER_FREQUENCY, PAPER_SPAN)
 
-__all__ = ["BeamBridge", "SimplySupported", "Bridge", "rayleigh_damping", "cantieni_frequency",
+__all__ = ["BeamBridge", "SimplySupported", "ContinuousBeam", "ModalBridge", "Bridge",
+           "rayleigh_damping", "cantieni_frequency",
            "fryba_midspan_deflection", "PAPER_SPAN", "PAPER_FREQUENCY",
            "PAPER_FLEXURAL_RIGIDITY"]
