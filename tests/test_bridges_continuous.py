@@ -112,6 +112,14 @@ def test_influence_lines_against_fe(three_span, fe):
         np.testing.assert_allclose(exact, fe_line, atol=1e-6 * np.abs(fe_line).max())
 
 
+def test_twenty_modes_none_skipped_against_fe(fe):
+    xs, K, M, free, _ = fe
+    lam = scipy.linalg.eigh(K[np.ix_(free, free)], M[np.ix_(free, free)], eigvals_only=True,
+                            subset_by_index=[0, 19])
+    b = ContinuousBeam(spans=SPANS, flexural_rigidity=EIS, mass_per_length=MS, n_modes=20)
+    np.testing.assert_allclose(b.angular_frequencies, np.sqrt(lam), rtol=1e-4)
+
+
 def test_mode_count_no_root_skipped(three_span):
     conv = three_span.mode_convergence()
     assert list(conv["count_below"]) == list(range(5))

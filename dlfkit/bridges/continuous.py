@@ -522,7 +522,6 @@ class ContinuousBeam(BeamBridge):
         jl, al, on = self._locate(a)
         M = self._support_moments(jl, al, on)
         sup, Ls, ei = self.supports, self._L, self._ei
-        cols = np.arange(a.size)
         if isinstance(response, Reaction):
             k = response.support
             g = np.zeros(a.size)
@@ -560,13 +559,10 @@ class ContinuousBeam(BeamBridge):
         elif isinstance(response, Shear):
             right_of = (aa > s) | ((aa == s) & (response.side == "left"))
             g0 = np.where(right_of, (L - aa) / L, -aa / L)
-            # a load exactly at a support on this span's far end belongs to this span's statics
+            # a load exactly on a support goes straight into it: no shear in either span
             g = np.where(inn, g0, 0.0) + (Mb - Ma) / L
-            # a load at the pier assigned to the next span but lying at this span's right end
-            # carries straight to the support: no effect on the shear (nothing to add).
         else:
             raise TypeError(f"ContinuousBeam has no influence line for {type(response).__name__}")
-        del cols
         return np.where(on, g, 0.0).reshape(shape)
 
     # ================================================================ convergence report

@@ -204,7 +204,9 @@ class ModalBridge(BeamBridge):
             Responses whose exact influence lines ``bridge.influence`` are tabulated too.
         **kwargs
             ``n_modes``, ``damping_ratio`` (default the bridge's), ``mass_per_length``
-            (default the bridge's, if it has one), ``supports`` (default the bridge's).
+            (default the bridge's, if it has one; one value per span is sampled on the grid,
+            so a jump of mass at a pier is smeared over one grid interval), ``supports``
+            (default the bridge's).
         """
         x = V.finite_array("x", x, ndim=(1,))
         if x.size and not np.isclose(x[-1], bridge.length, rtol=1e-12, atol=0):
