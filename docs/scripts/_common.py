@@ -207,7 +207,7 @@ def header(command=None, options=None, note=None, commit=None, version=None) -> 
     """
     if commit is None:
         commit = _git("rev-parse", "HEAD") or "unknown"
-        if _git("status", "--porcelain", "--", "dlfkit", "docs/scripts"):
+        if _git("status", "--porcelain", "--untracked-files=no", "--", "dlfkit", "docs/scripts"):
             commit += " + uncommitted changes"
     lines = [f"command: {command or command_line()}",
              "run from: the repository root, after `pip install -e .`",
