@@ -20,7 +20,7 @@ signature; Eq 1's foot-based formula converts from metres internally (there is n
 Functions taking ``span`` or ``frequency`` accept a scalar or a numpy array and return a Python
 float for scalar input, an array of the same shape otherwise.
 
-Source tags follow ``/work/shared/reference/model.md``: [P] stated in the paper, [S] found in a
+Source tags follow docs/model.md §1.1: [P] stated in the paper, [S] found in a
 stored public source, [R] recalled from the literature and unverified.
 """
 
@@ -208,7 +208,7 @@ def ohbdc_1983_dla(frequency, *, breakpoints: Sequence[Sequence[float]] | None =
     """Ontario (OHBDC 1983) dynamic load allowance against the first flexural frequency.
 
     Ontario Highway Bridge Design Code (1983), dynamic load allowance as drawn in the paper's
-    Figure 1 and reconstructed in model.md section 5: 0.20 for f <= 1.0 Hz, linear to 0.40 at
+    Figure 1 and reconstructed in docs/model.md §10.3: 0.20 for f <= 1.0 Hz, linear to 0.40 at
     2.5 Hz, 0.40 up to 4.5 Hz, linear to 0.25 at 6.0 Hz, 0.25 above. The curve is piecewise linear
     between ``breakpoints`` and constant beyond the first and last ones.
 

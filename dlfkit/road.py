@@ -24,10 +24,10 @@ Sidedness [D]: road spectra (Honda et al., ISO 8608) are normally *one-sided*,
 literally with a one-sided ``a gamma^-n`` doubles the variance.  Both readings are offered:
 ``convention="paper"`` (Eq 15 literally, ``sigma^2 = 2 integral S``; the default, for reproducing
 the paper) and ``convention="one-sided"`` (``sigma^2 = integral S``).  Which one Honda's spectra
-follow is an open assumption [A] (model.md sections 1.5 and 8).
+follow is an open assumption [A] (docs/model.md §3.3 and §12).
 
 The band limits ``gamma_a, gamma_b`` are not given in the paper [A]; the default
-``(0.05, 3.0)`` c/m (20 m to 0.33 m wavelength) follows model.md section 1.5.
+``(0.05, 3.0)`` c/m (20 m to 0.33 m wavelength) follows docs/model.md §3.2.
 The paper's roughness model has no bumps or discontinuities [P], and neither has this module.
 
 Two synthesis methods give the same discrete spectrum statistics:
@@ -44,7 +44,7 @@ exponent 2; see :data:`ISO8608_CLASSES` and :meth:`RoadProfile.iso8608`.
 
 IRI [S: ASTM E1926 / Sayers' golden car, as in egemenokte/PavementPython]
 -------------------------------------------------------------------------
-:func:`iri` runs the golden quarter car at 80 km/h over the profile (model.md section 3.4).
+:func:`iri` runs the golden quarter car at 80 km/h over the profile (docs/model.md §3.5).
 """
 
 from __future__ import annotations
@@ -66,7 +66,7 @@ __all__ = ["coefficient_per_cycle", "RoadProfile", "iri", "psd_estimate", "profi
 
 #: ISO 8608 road classes: class letter -> (lower bound, geometric mean, upper bound) of the
 #: one-sided displacement PSD ``G_d(n0)`` at ``n0 = 0.1`` cycles/m [m^3]
-#: [S: ISO 8608 class table, model.md section 3.2].  ISO leaves class H open above
+#: [S: ISO 8608 class table, docs/model.md §3.4].  ISO leaves class H open above
 #: (``G_d >= 131072e-6``); its upper bound here, 524288e-6, is the factor-4 continuation of the
 #: table implied by H's geometric mean 262144e-6 [A], so that every class has finite bounds and
 #: ``mean = sqrt(lower * upper)`` holds for all of them.
@@ -843,7 +843,7 @@ def iri(profile, *, speed=80.0 / 3.6) -> np.ndarray:
     ``k dx`` with ``k = nint(0.25 / dx)``), starting from the mean slope of the first 11 m with
     no relative motion.  With the states in slope units the exact state-transition solution
     gives ``z1 - z3 = d(zs - zu)/dx`` at every step; IRI is its mean absolute value.
-    model.md section 3.4 [S].
+    docs/model.md §3.5 [S].
 
     Parameters
     ----------

@@ -25,7 +25,7 @@ from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 __all__ = ["CrossingSettings", "sweep", "truck_properties", "time_step",
            "PAPER_MASS_PER_LENGTH"]
 
-#: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, model.md §1.7 [C]);
+#: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, docs/model.md §4.2 [C]);
 #: the panels keep it when the span changes and take f1 from Cantieni's Eq 22.
 PAPER_MASS_PER_LENGTH = Bridge.paper_example().mass_per_length
 

@@ -2,7 +2,7 @@
 
 Every value of the studied parameter is run with the same seed, hence the same weights, the same
 roughness draws and the same profile phases: the differences between rows are the parameter's
-effect, not sampling noise (model.md §9 warns that the heavy-tailed roughness makes independent
+effect, not sampling noise (docs/model.md §9.3 and §12.2 warn that the heavy-tailed roughness makes independent
 samples of a few hundred crossings differ by 0.03-0.1 in the mean).
 """
 

@@ -1,7 +1,7 @@
 """Independent reference solver for one vehicle crossing a simply supported girder bridge.
 
-Written directly from the equations of ``/work/shared/reference/model.md`` (sections 1.3, 1.4,
-1.6, 2.2, 4, 6.1, 6.2) and integrated with :func:`scipy.integrate.solve_ivp` at tight
+Written directly from the equations of docs/model.md (§2.2, §2.3,
+§2.5, §2.6, §4.1, §6.1, §6.3, §7.1, §11.1, §11.2) and integrated with :func:`scipy.integrate.solve_ivp` at tight
 tolerances. It shares nothing with the engine (``dlfkit._kernel``, ``dlfkit.simulation`` and the
 matrix assembly in ``dlfkit.vehicles``) except the public parameters of the vehicle and bridge
 dataclasses, which are the common inputs. Everything else - mass matrices (Eq 4 symmetric form,
@@ -19,7 +19,7 @@ Model (all vehicle DOFs upward from static equilibrium on a flat rigid road, no 
 * Deck load ``P_k = W_k - TF_k`` clamped at 0 (lift-off): the axle then feels ``-W_k``.
 * Suspension element between body point ``b`` and axle ``a``: compression
   ``delta = y_a - y_b``; force ``K delta + c delta' + h`` pushes the body up and the axle down;
-  leaf springs (Fancher, model.md §2.2) carry ``h' = |delta'| (F_c sign(delta') - h) / beta``.
+  leaf springs (Fancher, docs/model.md §2.5) carry ``h' = |delta'| (F_c sign(delta') - h) / beta``.
 * Start: static equilibrium on the profile with the leaf friction state at ``h0``; bridge at rest.
 * DLF = max over the output grid of the midspan deflection / max over the same grid of the exact
   static midspan deflection ``sum_k W_k a (3 L^2 - 4 a^2) / (48 EI)``, ``a = min(x_k, L - x_k)``.
@@ -74,7 +74,7 @@ def rigid_truck_mass_matrix(m1, iy, s, a1, m_front, m_rear):
 
 
 def tractor_trailer_mass_matrix(m1, m2, i1, i2, s1, s2, a1, a3, a5, m3, m4, m5):
-    """6x6 mass matrix of Eq 7 (c1..c6) in DOFs (y1, ..., y6) (model.md §1.4)."""
+    """6x6 mass matrix of Eq 7 (c1..c6) in DOFs (y1, ..., y6) (docs/model.md §2.3)."""
     a2, a4, a6 = 1.0 - a1, 1.0 - a3, 1.0 - a5
     c1 = i2 * a4**2 / s2**2 + i1 / s1**2 + a2**2 * m1 + a4**2 * a6**2 * m2
     c2 = i2 * a3 * a4 / s2**2 - i1 / s1**2 + a1 * a2 * m1 + a3 * a4 * a6**2 * m2

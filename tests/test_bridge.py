@@ -10,7 +10,7 @@ from dlfkit.units import KIPS_PER_FT
 
 
 def test_cantieni_eq22_at_100ft():
-    # Eq 22 at L = 30.48 m gives 3.9352 Hz (model.md §1.7); the paper prints 3.935.
+    # Eq 22 at L = 30.48 m gives 3.9352 Hz (docs/model.md §4.2); the paper prints 3.935.
     assert cantieni_frequency(30.48) == pytest.approx(3.9352, abs=5e-4)
 
 
@@ -18,7 +18,7 @@ def test_paper_example_frequencies_and_implied_mass(paper_bridge):
     f = paper_bridge.natural_frequencies
     assert f[0] == pytest.approx(3.935, rel=1e-12)
     np.testing.assert_allclose(f, 3.935 * paper_bridge.modes**2, rtol=1e-12)
-    # Implied mass 1.733 kip/ft (model.md §1.7, [C]).
+    # Implied mass 1.733 kip/ft (docs/model.md §4.2, [C]).
     w = paper_bridge.mass_per_length * 9.80665 / KIPS_PER_FT
     assert w == pytest.approx(1.733, abs=1e-3)
     assert paper_bridge.flexural_rigidity == pytest.approx(PAPER_FLEXURAL_RIGIDITY, rel=1e-12)
@@ -28,7 +28,7 @@ def test_frequencies_closed_form():
     b = Bridge(span=25.0, flexural_rigidity=2.87e9 * 2.9, mass_per_length=2303.0, n_modes=8)
     w = (b.modes * np.pi / 25.0) ** 2 * np.sqrt(2.87e9 * 2.9 / 2303.0)
     np.testing.assert_allclose(b.angular_frequencies, w, rtol=1e-12)
-    # Quoted benchmark w1 = 30.02 rad/s (model.md §6.2, [C]).
+    # Quoted benchmark w1 = 30.02 rad/s (docs/model.md §11.2, [C]).
     assert b.angular_frequencies[0] == pytest.approx(30.02, abs=0.01)
 
 

@@ -1,6 +1,6 @@
 """Tests of dlfkit.codes: AASHTO Standard (Eq 1), AASHTO LRFD, OHBDC 1983 and the code table.
 
-Every numeric assertion states its tolerance. Reference values: model.md sections 1.1, 1.7, 5.
+Every numeric assertion states its tolerance. Reference values: docs/model.md §10.1, §4.2, §10.
 """
 
 import math
@@ -212,7 +212,7 @@ def test_code_table_paper_bridge():
 
 
 def test_code_table_with_cantieni_frequency_value():
-    # f1 = 95.4 * 30.48**-0.933 = 3.9352 Hz (model.md 1.7), computed here, not imported
+    # f1 = 95.4 * 30.48**-0.933 = 3.9352 Hz (docs/model.md §4.2), computed here, not imported
     f1 = 95.4 * 30.48 ** -0.933
     assert f1 == pytest.approx(3.935, abs=5e-4)
     np.testing.assert_allclose(code_table(30.48, f1)["factor"], [1.222, 1.33, 1.40],

@@ -30,7 +30,7 @@ def test_gross_weights_truncated_normal(truck, trunc_mean):
     w = sample_gross_weights(truck, 20000, 1) / KIP
     row = dlfkit.data.load_table("gross_weight").loc[truck]
     assert w.min() >= row.min_kips and w.max() <= row.max_kips
-    # Truncated mean from model.md's Table 2 [C]; 4 standard errors.
+    # Truncated mean from Table 2 in docs/model.md §9.1 [C]; 4 standard errors.
     assert w.mean() == pytest.approx(trunc_mean, abs=4 * row.sd_kips / np.sqrt(w.size) + 0.01)
 
 

@@ -16,7 +16,7 @@ Tolerances (each test states its own):
 
 Profiles: sums of 50 cosines, amplitudes sqrt(4 S dg), S = a g^-1.92 on [0.05, 3] c/m, sampled
 every 0.02 m (``reference.cosine_profile``). With the paper's mean a = 0.0098 cm^2/(c/m) every
-paper truck lifts off (model.md §9), so the "rough" cases without lift-off use a / 16
+paper truck lifts off (docs/model.md §12.2), so the "rough" cases without lift-off use a / 16
 (amplitudes / 4, rms 1.4 mm); the lift-off cases use a / 4 and a itself.
 """
 
@@ -48,7 +48,7 @@ APPROACH = 25.0       # m, keeps the reference cheap
 A_MEAN = 0.0098e-4    # Table 4's mean roughness coefficient [m^3]
 TRUCK_SPEED = 24.6    # m/s (55 mph)
 
-# Yang & Yau-like sprung-mass case (model.md §6.2a with E = 2.87e9)
+# Yang & Yau-like sprung-mass case (docs/model.md §11.2 with E = 2.87e9)
 YY_BRIDGE = dlfkit.Bridge(25.0, 2.87e9 * 2.9, 2303.0, 0.02, 5)
 YY_SPEED = 100.0 / 3.6
 PAPER_BRIDGE = dlfkit.Bridge.paper_example()
@@ -147,7 +147,7 @@ def test_rigid_truck_mass_matrix_is_the_kinetic_energy_form():
 
 
 def test_tractor_trailer_mass_matrix_is_the_kinetic_energy_form():
-    """Eq 7's c1..c6 = J^T diag(m1, I1, m2, I2) J with Eq 6's geometry (model.md §1.4)."""
+    """Eq 7's c1..c6 = J^T diag(m1, I1, m2, I2) J with Eq 6's geometry (docs/model.md §2.3)."""
     m1, m2, i1, i2 = 5200.0, 11000.0, 16800.0, 209000.0
     s1, s2, a1, a3, a5 = 4.27, 10.09, 0.4, 0.9, 0.52
     a2, a4, a6 = 1 - a1, 1 - a3, 1 - a5
@@ -220,7 +220,7 @@ def test_start_state_on_a_ramp_is_a_rigid_lift():
 
 def test_reference_bridge_matches_fryba_closed_form():
     """Constant force on the paper's bridge, 5 modes, 2 % damping: the reference's forced-phase
-    midspan history equals model.md §6.1's damped closed form to 1e-8 of its peak."""
+    midspan history equals docs/model.md §11.1's damped closed form to 1e-8 of its peak."""
     b, P = PAPER_BRIDGE, 100e3
     v = 0.5 * 2 * b.natural_frequencies[0] * b.span                 # alpha = 0.5
     ref = reference_crossing(MovingForce([P]), b, v, approach_length=0.0)
@@ -312,7 +312,7 @@ def test_engine_lift_off_matches_reference(name):
 @pytest.mark.slow
 def test_chaotic_leaf_lift_off_converges_to_reference():
     """Leaf springs with heavy lift-off (light S2 on the paper's mean deck) are near-chaotic
-    (model.md §9): in the reference a speed change of 1e-7 moves the DLF by ~1e-4 (a perturbation
+    (docs/model.md §12.2): in the reference a speed change of 1e-7 moves the DLF by ~1e-4 (a perturbation
     grows ~3e4-fold in 2 s), and the engine at its default dt = 1 ms is 10 % off here (its O(dt)
     error amplified the same way). The engine converges to the reference as dt shrinks: at
     dt = 50 us the DLF is within 0.5 % (measured 3e-4). The reference moves 1.6e-4 between rtol

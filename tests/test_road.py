@@ -80,7 +80,7 @@ def test_profile_variance_closed_form():
         # quad is accurate to ~1e-13 here; the closed form must agree to 1e-9.
         assert profile_variance(a, n, band, "one-sided") == pytest.approx(numeric, rel=1e-9)
         assert profile_variance(a, n, band, "paper") == pytest.approx(2 * numeric, rel=1e-9)
-    # model.md 1.5 quotes one-sided sigma = 0.41 cm for the paper's mean (a, n) on
+    # docs/model.md §3.2 quotes one-sided sigma = 0.41 cm for the paper's mean (a, n) on
     # [0.05, 3] c/m; by hand a (0.05^-0.92 - 3^-0.92) / 0.92 = 1.638e-5 m^2 -> 0.4047 cm.
     sigma_cm = math.sqrt(profile_variance(A_MEAN, N_MEAN, BAND, "one-sided")) * 100
     assert sigma_cm == pytest.approx(0.4047, abs=0.0001)
@@ -193,12 +193,12 @@ def test_iso_is_one_sided_a_gamma_minus_2():
 
 
 def test_iso_iri_matches_reference_table():
-    table = {"A": 2.2, "B": 4.3, "C": 8.6, "D": 17.4, "E": 34.8}   # model.md section 3.4
+    table = {"A": 2.2, "B": 4.3, "C": 8.6, "D": 17.4, "E": 34.8}   # docs/model.md §3.5
     means = {}
     for i, k in enumerate(table):
         p = RoadProfile.iso8608(k, start=0.0, end=400.0, dx=0.05, n_profiles=12, seed=100 + i)
         means[k] = float(np.mean(p.iri()))
-        # model.md's values come from 6 realisations; +-25 % as asked (we find < 3 %).
+        # docs/model.md §3.5's values come from 6 realisations; +-25 % as asked (we find < 3 %).
         assert means[k] == pytest.approx(table[k], rel=0.25)
     # G_d x4 per class -> profile x2 -> IRI x2; independent draws per class, so allow 10 %
     # (the per-class mean of 12 profiles has ~2 % sampling error).
@@ -279,7 +279,7 @@ def test_iri_matches_literal_recursion():
 
 
 def test_paper_mean_deck_iri():
-    # model.md 3.4: paper mean (a, n) on [0.05, 3] c/m: IRI 5.1 (one-sided), 7.2 (Eq 15).
+    # docs/model.md §3.5: paper mean (a, n) on [0.05, 3] c/m: IRI 5.1 (one-sided), 7.2 (Eq 15).
     kw = dict(start=0.0, end=400.0, dx=0.05, n_profiles=12, seed=9, method="fft")
     one = RoadProfile.from_psd(A_MEAN, N_MEAN, convention="one-sided", **kw).iri().mean()
     paper = RoadProfile.from_psd(A_MEAN, N_MEAN, convention="paper", **kw).iri().mean()

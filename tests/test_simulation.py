@@ -19,9 +19,9 @@ def paper_truck(name, weight, **kw):
     return calibrated_truck(name, weight, **{**LITERAL, **kw})
 
 
-# --------------------------------------------------------------------------- Frýba (model.md §6.1)
+# --------------------------------------------------------------------------- Frýba (docs/model.md §11.1)
 def test_fryba_closed_form_matches_the_reference_table():
-    # The closed form itself against model.md §6.1's [C] table (50 modes, 2 % damping) and its
+    # The closed form itself against docs/model.md §11.1's [C] table (50 modes, 2 % damping) and its
     # undamped limit: the classical Frýba v0 / (1 - alpha^2) ... maximum 1.757 v0 at alpha 0.615.
     b = Bridge.paper_example(n_modes=50)
     for alpha, daf in [(0.1, 1.068), (0.5, 1.659), (1.0, 1.501)]:
@@ -42,7 +42,7 @@ def test_moving_force_matches_fryba(alpha, daf_50_modes, paper_bridge):
     # Issue tolerance: max midspan deflection within 0.5 % (measured ~1e-5).
     assert res.max_dynamic[0] == pytest.approx(y_ref.max(), rel=5e-3)
     assert np.max(np.abs(res.midspan_deflection - y_ref)) < 5e-3 * y_ref.max()
-    # DAF against model.md's 50-mode table: 5 modes within 0.2 %.
+    # DAF against docs/model.md §11.1's 50-mode table: 5 modes within 0.2 %.
     assert res.dlf == pytest.approx(daf_50_modes, rel=2e-3)
     assert res.max_static[0] == pytest.approx(P * b.span**3 / (48 * b.flexural_rigidity),
                                               rel=1e-6)
@@ -100,7 +100,7 @@ def test_time_step_convergence(paper_bridge, rough_profile, name, weight, suspen
 
 def test_time_step_convergence_with_lift_off(paper_bridge, severe_profile):
     # With wheels leaving the deck the dynamics are non-smooth and near-chaotic with leaf
-    # springs (model.md §9); halving dt still moves the DLF by less than 0.5 % here
+    # springs (docs/model.md §12.2); halving dt still moves the DLF by less than 0.5 % here
     # (measured 1.3e-4 for the S2, 2.5e-3 for the T5 on this profile).
     for name, weight in (("S2", 70e3), ("T5", 200e3)):
         truck = paper_truck(name, weight)
@@ -150,7 +150,7 @@ def test_lift_off_is_reported():
 
 
 def test_sprung_mass_biggs_case_and_history_frame():
-    # Biggs / Yang & Yau case on an undamped 25 m beam (model.md §6.2 [C]): max midspan
+    # Biggs / Yang & Yau case on an undamped 25 m beam (docs/model.md §11.2 [C]): max midspan
     # 2.407 mm, static 2.206 mm, DAF 1.091; the moving-force equivalent 2.397 mm.
     b = Bridge(span=25.0, flexural_rigidity=2.87e9 * 2.9, mass_per_length=2303.0, n_modes=5,
                damping_ratio=0.0)

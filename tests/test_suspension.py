@@ -1,4 +1,4 @@
-"""Fancher leaf spring: friction band, lock-up, rate independence (model.md §2.2)."""
+"""Fancher leaf spring: friction band, lock-up, rate independence (docs/model.md §2.5)."""
 
 import numpy as np
 import pytest

@@ -29,7 +29,7 @@ def test_tractor_trailer_mass_matrix_is_eq7():
     s1, s2 = v.tractor_wheelbase, v.trailer_wheelbase
     a1, a3, a5 = v.tractor_cg_fraction, v.fifth_wheel_fraction, v.trailer_cg_fraction
     a2, a4, a6 = 1 - a1, 1 - a3, 1 - a5
-    # The paper's c1..c6 (Eq 7, as reconstructed and checked in model.md §1.4).
+    # The paper's c1..c6 (Eq 7, as reconstructed and checked in docs/model.md §2.3).
     c1 = I2 * a4**2 / s2**2 + I1 / s1**2 + a2**2 * m1 + a4**2 * a6**2 * m2
     c2 = I2 * a3 * a4 / s2**2 - I1 / s1**2 + a1 * a2 * m1 + a3 * a4 * a6**2 * m2
     c3 = a4 * a5 * a6 * m2 - I2 * a4 / s2**2
@@ -61,7 +61,7 @@ def test_eq3_equals_trapezoid_eq2_and_limits():
     rho = W / (h * (p + q) / 2)
     assert body_pitch_inertia(W, a, b, c) == pytest.approx(trapezoid_inertia(rho, p, q, h),
                                                             rel=1e-12)
-    # Rectangle limit W (A+B)^2/12; triangle limit W (A+B)^2/18 (model.md §1.2).
+    # Rectangle limit W (A+B)^2/12; triangle limit W (A+B)^2/18 (docs/model.md §2.1).
     assert body_pitch_inertia(W, 2.0, 2.0, 0.5) == pytest.approx(W * 5.0**2 / 12, rel=1e-12)
     assert body_pitch_inertia(W, 1.0, 2.0, 0.0) == pytest.approx(W * 3.0**2 / 18, rel=1e-12)
     with pytest.raises(ValueError, match="trapezoid"):

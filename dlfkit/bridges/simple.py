@@ -16,7 +16,7 @@ deflection under off-centre axles, which feeds back into the tire forces.
 
 The paper's example (100-ft steel girder bridge) gives ``f1 = 3.935 Hz`` from Cantieni's formula
 (Eq 22) and ``EI = 4.867e12 lb in^2``; the mass per length is not stated, so it is taken as the
-value that makes ``EI`` and ``f1`` consistent (model.md §1.7, [C]): ``m = EI (pi / (w1 L^2))^2``.
+value that makes ``EI`` and ``f1`` consistent (docs/model.md §4.2, [C]): ``m = EI (pi / (w1 L^2))^2``.
 """
 
 from __future__ import annotations
@@ -386,7 +386,7 @@ def fryba_midspan_deflection(t, force: float, speed: float, bridge: Bridge) -> n
 
     Each mode ``j`` obeys ``z'' + 2 xi w z' + w^2 z = (2P/(mL)) sin(Omega t)``,
     ``Omega = j pi v / L``, from rest while the force is on the span (``0 <= t <= L/v``), then
-    vibrates freely (model.md §6.1; Frýba's solution with the paper's modal damping). The force
+    vibrates freely (docs/model.md §11.1; Frýba's solution with the paper's modal damping). The force
     enters at ``t = 0``.
 
     Parameters

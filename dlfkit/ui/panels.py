@@ -20,8 +20,8 @@ Controls are built lazily: a panel computes and draws without ipywidgets until `
 
 The scenario helpers :class:`CrossingSettings` (every input of one crossing, SI) and
 :func:`sweep` (a parameter study on common random numbers) are what the panels and notebook 05
-compute with; :func:`dlfkit.bridge.fryba_midspan_deflection` is the closed-form moving-force reference of
-model.md §6.1 that the bridge panel compares the engine with.
+compute with; :func:`dlfkit.bridges.fryba_midspan_deflection` is the closed-form moving-force reference of
+docs/model.md §11.1 that the bridge panel compares the engine with.
 """
 
 from __future__ import annotations

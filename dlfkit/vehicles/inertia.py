@@ -37,7 +37,7 @@ def body_pitch_inertia(mass, a, b, c, *, clip: bool = False) -> float:
 
     ``I = (W/6) [4 (r^2 + r + 1) a b + (2 r^2 + 2 r - 1)(a^2 + b^2)]``, ``r = c / (a + b)``,
     which equals ``(W/6)(4 A B - A^2 - B^2)`` with body ends ``A = a + c``, ``B = b + c`` from
-    the mass centre (model.md §1.2 [D]).
+    the mass centre (docs/model.md §2.1 [D]).
 
     Parameters
     ----------
@@ -50,7 +50,7 @@ def body_pitch_inertia(mass, a, b, c, *, clip: bool = False) -> float:
     clip : bool
         If the mass centre lies outside the middle third of the body (no trapezoid with
         non-negative sides has it), use the nearest valid trapezoid - a triangle,
-        ``W (A + B)^2 / 18`` - instead of raising [A] (model.md §1.2: "clip or reject").
+        ``W (A + B)^2 / 18`` - instead of raising [A] (docs/model.md §2.1).
 
     Returns
     -------

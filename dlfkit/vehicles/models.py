@@ -5,14 +5,14 @@ it into a :class:`VehicleSystem` - mass, stiffness and damping matrices about st
 the contact (tire) elements and the leaf-spring friction elements - which is all that
 :func:`dlfkit.simulate` needs, so a user can add a model by writing another ``system()``.
 
-Conventions (model.md §1.3-1.4 [D]): vehicle displacements are increments from static equilibrium
+Conventions (docs/model.md §1.2 and §2.2-2.3 [D]): vehicle displacements are increments from static equilibrium
 on a flat rigid road, positive upward. Axle group ``k`` runs at ``axle_offsets[k]`` behind the
 front axle. Its tire force increment is ``TF_k = k_t (y_k - u_k) + c_t (y_k' - u_k')`` with ``u_k``
 the upward elevation of the contact point (road profile minus bridge deflection); the load on the
 deck is ``P_k = W_k - TF_k`` with ``W_k`` the static axle-group load, never negative (lift-off).
 
 * :class:`MovingForce` - constant loads, no dynamics (the textbook moving-load problem).
-* :class:`SprungMass` - one mass on a spring and damper over a massless wheel (model.md §6.2).
+* :class:`SprungMass` - one mass on a spring and damper over a massless wheel (docs/model.md §11.2).
 * :class:`RigidTruck` - single-unit truck, Eq 4: body bounce and pitch, two axle groups with hop.
 * :class:`TractorTrailer` - Eqs 5-7: tractor and semitrailer joined at the fifth wheel, 6 DOF.
 * :func:`paper_truck` - the paper's S2, S3, T4, T5 built from Tables 2-3 (see its docstring for
@@ -238,7 +238,7 @@ class RigidTruck(_Vehicle):
                            _tuple_of("tire_damping", self.tire_damping, 2, V.nonnegative))
 
     def body_mass_matrix(self) -> np.ndarray:
-        """Body mass matrix in ``(y1, y2)`` (model.md §1.3, symmetric form of Eq 4) [kg]."""
+        """Body mass matrix in ``(y1, y2)`` (docs/model.md §2.2, symmetric form of Eq 4) [kg]."""
         a1 = self.cg_fraction
         # Body mass centre yc = a2 y1 + a1 y2 and pitch theta = (y1 - y2)/s; kinetic energy
         # m yc'^2/2 + I theta'^2/2 gives the matrix through these two Jacobian rows.

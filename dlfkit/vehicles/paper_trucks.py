@@ -4,7 +4,7 @@ Hwang & Nowak give each truck's gross-weight statistics (Table 2), the share of 
 on each axle group and the axle distances (Table 3), the unsprung weight per axle (p. 87), leaf
 springs (Fancher) and 10,000 lb/in per tire. Everything else is an assumption; each one is a
 field of :class:`TruckAssumptions` with its default and its tag ([P] paper, [A] assumption,
-[R] recalled; model.md §2 and §8). ``paper_truck(name, W, friction_ratio=0.05)`` overrides one.
+[R] recalled; docs/model.md §2.4-2.6 and §12). ``paper_truck(name, W, friction_ratio=0.05)`` overrides one.
 The defaults are the set chosen against Table 5 in ``docs/calibration.md`` (§4's "C9" plus the
 shock absorbers of §7).
 """
@@ -46,9 +46,9 @@ class TruckAssumptions:
         Suspension rate per semitrailer axle [N/m]. Default 6,000 lb/in [A].
     friction_ratio : float
         Leaf-spring friction half-band ``F_c`` over the static sprung load on that spring [-].
-        Default 0.10 [A] (model.md §2.2: 5-15 %).
+        Default 0.10 [A] (docs/model.md §2.5: 5-15 %).
     decay_length : float
-        Leaf-spring ``beta`` [m]. Default 0.25 in [A] (model.md §2.2: 0.05-0.5 in; chosen in
+        Leaf-spring ``beta`` [m]. Default 0.25 in [A] (docs/model.md §2.5: 0.05-0.5 in; chosen in
         docs/calibration.md).
     initial_friction : float
         Leaf-spring start state ``h0 / F_c`` in [-1, 1]. Default 0, the mid-line [A].
@@ -238,7 +238,7 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
     follows from its two sprung loads. A tractor-semitrailer has three sprung loads but four
     unknowns; with the tractor mass centre ``a1`` and fifth wheel ``a3`` assumed, the tractor
     weight is ``(S_F - (1 - a3)(S_F + S_M)) / (a3 - a1)``, the kingpin load the rest of
-    ``S_F + S_M``, and the trailer carries kingpin load plus ``S_R`` (model.md §2.1).
+    ``S_F + S_M``, and the trailer carries kingpin load plus ``S_R`` (docs/model.md §2.4).
     Pitch inertias follow Eq 3 with an overhang ``overhang_ratio`` times the support spacing,
     clipped to a triangular distribution where the mass centre leaves the body's middle third.
     """

@@ -1,6 +1,6 @@
 """Truck suspensions: a linear spring with viscous damper, and Fancher's multi-leaf spring.
 
-Leaf spring (Fancher et al. 1980, SAE 800905; paper p. 85; model.md §2.2 [R]). With ``delta`` the
+Leaf spring (Fancher et al. 1980, SAE 800905; paper p. 85; docs/model.md §2.5 [R]). With ``delta`` the
 spring compression (axle minus body displacement, positive compressing) and ``F`` the spring force
 increment over its static value, the force lies between an upper (loading) envelope
 ``K delta + F_c`` and a lower (unloading) envelope ``K delta - F_c`` and moves exponentially
@@ -68,7 +68,7 @@ class LeafSpring:
         ``beta``, the travel over which the force closes 1/e of its gap to the envelope [m], > 0.
     initial_friction : float
         Start state ``h0 / F_c`` in [-1, 1]: 0 starts on the mid-line between the envelopes
-        (model.md §2.2 [A]), +1 on the loading envelope, -1 on the unloading one. Default 0.
+        (docs/model.md §2.5 [A]), +1 on the loading envelope, -1 on the unloading one. Default 0.
     shock_damping : float
         A viscous shock absorber in parallel with the leaves [N s/m], >= 0. Default 0 (the
         paper's suspensions are leaf springs alone).
