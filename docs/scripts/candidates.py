@@ -1,41 +1,51 @@
 """Table 5 of named configurations (docs/scripts/_common.py CONFIGS), with SE, lift-off, IRI of the
 sampled decks and the trucks' natural frequencies at their mean weight.
 
-Run:  cd /work/main && PYTHONPATH=. /tmp/venv/bin/python docs/scripts/candidates.py NW NP SEED NAME [NAME ...]
-Writes docs/scripts/out/candidates_<NAMES>_<NW>x<NP>_s<SEED>.csv.
+Run (repository root, after `pip install -e .`):
+    python docs/scripts/candidates.py NW NP SEED NAME [NAME ...]     e.g. 30 10 3 C7 C8 C9
+Writes docs/scripts/out/candidates_<NAMES>_<NW>x<NP>_s<SEED>.csv and .txt (with headers).
 """
 import sys
+from pathlib import Path
+
 import pandas as pd
-sys.path.insert(0, "docs/scripts")
-from _common import (TRUCKS, PAPER, config, run, stats, deck_iri, frequencies, fmt_freq,
-                     tire_damping_ratio, Timer)
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import (TRUCKS, PAPER, CONFIGS, Output, config, run, save_csv, stats, deck_iri,  # noqa: E402
+                     frequencies, fmt_freq, usage, Timer)
+
+usage(__doc__)
+if len(sys.argv) < 5:
+    raise SystemExit(__doc__)
 
 NW, NP, SEED = (int(x) for x in sys.argv[1:4])
 names = sys.argv[4:]
+stem = f"candidates_{'-'.join(names)}_{NW}x{NP}_s{SEED}"
+opts = {name: config(name) for name in names}
+out = Output(stem + ".txt", options=opts)
 rows = []
 for name in names:
-    opt, zt = config(name)
+    opt = opts[name]
     iri = None
     with Timer() as T:
         for t in TRUCKS:
             try:
-                fr = run(t, opt, NW, NP, SEED, modify=tire_damping_ratio(zt) if zt else None)
+                fr = run(t, opt, NW, NP, SEED)
             except ValueError as e:
-                print(name, t, "ERROR", e); continue
+                out.print(name, t, "ERROR", e); continue
             if iri is None:
                 iri = deck_iri(fr, opt)
             env, lock = frequencies(t, opt.assumptions)
             rows.append({"config": name, "truck": t, **stats(fr), **iri,
                          "f_envelope": fmt_freq(env), "f_lockup": fmt_freq(lock)})
     g = pd.DataFrame([r for r in rows if r["config"] == name])
-    print(f"\n{name}: {NW}x{NP} seed {SEED} ({T.dt:.0f} s); IRI median {iri['iri_median']:.2f} "
+    out.print(f"\n{name}: {NW}x{NP} seed {SEED} ({T.dt:.0f} s); IRI median {iri['iri_median']:.2f} "
           f"(p10 {iri['iri_p10']:.2f}, p90 {iri['iri_p90']:.2f}) m/km")
     for _, r in g.iterrows():
         pm, ps = PAPER[r.truck]
         ok = abs(r["mean"] - pm) <= 0.03 and abs(r.sd - ps) <= 0.03
-        print(f"  {r.truck}: mean {r['mean']:.3f}±{r.se_mean:.3f} (paper {pm}, {r['mean']-pm:+.3f})"
+        out.print(f"  {r.truck}: mean {r['mean']:.3f}±{r.se_mean:.3f} (paper {pm}, {r['mean']-pm:+.3f})"
               f"  sd {r.sd:.3f}±{r.se_sd:.3f} (paper {ps}, {r.sd-ps:+.3f})  lift {r.lift:.0%}"
-              f"  {'OK' if ok else '--'}  f_env {r.f_envelope} Hz, f_lock {r.f_lockup} Hz",
-              flush=True)
-pd.DataFrame(rows).to_csv(f"docs/scripts/out/candidates_{'-'.join(names)}_{NW}x{NP}_s{SEED}.csv",
-                          index=False)
+              f"  {'OK' if ok else '--'}  f_env {r.f_envelope} Hz, f_lock {r.f_lockup} Hz")
+out.close()
+save_csv(pd.DataFrame(rows), stem + ".csv", options=opts)

@@ -5,30 +5,44 @@ n = 1.92) and n = 1.5 / 2.3 under a chosen reading; reports the dynamic contact-
 axle group (std/static over the run, on the approach + bridge), the lift-off fraction and the
 front-axle position of the first lift-off (x < 0: still on the approach).
 
-Run:  cd /work/main && PYTHONPATH=. /tmp/venv/bin/python docs/scripts/diag_contact.py
+Trucks from the study's base set "literal" (docs/calibration.md §8) with the suspension changes
+named per case; tire damping through TruckAssumptions.tire_damping_ratio.
+
+Run (repository root, after `pip install -e .`):  python docs/scripts/diag_contact.py
+(several minutes: 108 batches of 40 crossings). Writes docs/scripts/out/diag_contact.txt.
 """
 import sys
+import warnings
+from pathlib import Path
+
 import numpy as np
-sys.path.insert(0, "docs/scripts")
-import dlfkit
-from dlfkit.bridges.simple import Bridge
-from dlfkit.vehicles.paper_trucks import paper_truck, TruckAssumptions
-from dlfkit.simulation import simulate, required_profile_range
-from dlfkit.units import KIP, MPH
-from _common import TRUCKS, MEAN_WEIGHT_KIPS, tire_damping_ratio
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import TRUCKS, MEAN_WEIGHT_KIPS, Output, absolute, truck_assumptions, usage  # noqa: E402
+
+from dlfkit import Bridge, RoadProfile, paper_truck, simulate  # noqa: E402
+from dlfkit.simulation import required_profile_range  # noqa: E402
+from dlfkit.units import KIP, MPH  # noqa: E402
+
+usage(__doc__)
+warnings.filterwarnings("ignore", "All-NaN slice", RuntimeWarning)
+
+
+def assumptions(**over):
+    """TruckAssumptions of the base set \"literal\" with ``over`` (study units)."""
+    return truck_assumptions(absolute(over)[0])
+
 
 br = Bridge.paper_example()
 v = 55 * MPH
 NPROF = 40
 
 
-def case(truck, conv, freq, n, A=TruckAssumptions(), zeta_t=0.0, a_cm=0.0098):
+def case(truck, conv, freq, n, A, a_cm=0.0098):
     veh = paper_truck(truck, MEAN_WEIGHT_KIPS[truck] * KIP, A)
-    if zeta_t:
-        veh = tire_damping_ratio(zeta_t)(veh)
     a = a_cm * 1e-4 * ((2 * np.pi) ** (1 - n) if freq == "radians" else 1.0)
     lo, hi = required_profile_range(veh.length, br.span, v, 50.0)
-    prof = dlfkit.RoadProfile.from_psd(a, n, start=lo - 1, end=hi + 1, dx=0.02, convention=conv,
+    prof = RoadProfile.from_psd(a, n, start=lo - 1, end=hi + 1, dx=0.02, convention=conv,
                                        method="fft", n_profiles=NPROF, seed=3).faded_in(10.0)
     res = simulate([veh] * NPROF, br, v, prof, approach_length=50.0)
     F = res.contact_force_all                 # (B, nt, nax)
@@ -44,14 +58,18 @@ def case(truck, conv, freq, n, A=TruckAssumptions(), zeta_t=0.0, a_cm=0.0098):
 
 
 if __name__ == "__main__":
+    CASES = {"leaf": {}, "linear z=0.1": {"suspension": "linear", "damping_ratio": 0.1},
+             "linear z=0.3 + tire z=0.05": {"suspension": "linear", "damping_ratio": 0.3,
+                                            "tire_damping_ratio": 0.05}}
+    out = Output("diag_contact.txt", options={k: absolute(v)[0] for k, v in CASES.items()},
+                 note=f"trucks at their mean weight, {NPROF} profiles per case, 55 mph, seed 3")
     for conv, freq in [("paper", "cycles"), ("one-sided", "radians")]:
-        for label, A, zt in [("leaf", TruckAssumptions(), 0.0),
-                             ("linear z=0.1", TruckAssumptions(suspension="linear"), 0.0),
-                             ("linear z=0.3 + tire z=0.05", TruckAssumptions(suspension="linear",
-                                                                           damping_ratio=0.3), 0.05)]:
+        for label, over in CASES.items():
+            A = assumptions(**over)
             for n in (1.5, 1.92, 2.3):
                 for t in TRUCKS:
-                    cov, lf, xl, dlf = case(t, conv, freq, n, A, zt)
-                    print(f"{conv:9s} {freq:7s} {label:26s} n={n:4.2f} {t}: tire-force CoV "
+                    cov, lf, xl, dlf = case(t, conv, freq, n, A)
+                    out.print(f"{conv:9s} {freq:7s} {label:26s} n={n:4.2f} {t}: tire-force CoV "
                           f"{np.round(cov, 2)}  lift {lf:4.0%}  median x_first_lift {xl:6.1f} m"
-                          f"  mean DLF {dlf:.3f}", flush=True)
+                          f"  mean DLF {dlf:.3f}")
+    out.close()

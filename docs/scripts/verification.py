@@ -1,8 +1,15 @@
-"""The engine verification numbers quoted in the issue note: PYTHONPATH=. python docs/scripts/verification.py"""
+"""The engine verification numbers quoted in the issue note.
+
+Run (repository root, after `pip install -e .`):  python docs/scripts/verification.py
+"""
+import sys
 import numpy as np, dlfkit
 from dlfkit import Bridge, simulate
-from dlfkit.bridges.simple import fryba_midspan_deflection
+from dlfkit.bridges import fryba_midspan_deflection
 from dlfkit.vehicles import MovingForce, SprungMass, paper_truck
+
+if any(a in ("-h", "--help") for a in sys.argv[1:]):
+    print(__doc__.strip()); raise SystemExit(0)
 b = Bridge.paper_example()
 for alpha in (0.1, 0.5, 1.0):
     v = alpha*2*b.natural_frequencies[0]*b.span
