@@ -21,7 +21,7 @@ constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1
   ``speed * dphi/dx`` (the convective part of the deck velocity under a damped tire);
 * ``infl[g, i, k, r]`` - the exact static response ``r`` per newton at axle ``k`` at step ``i``;
 * ``coef[r, m]`` and ``corr[r, m] = coef / w_m^2``: the mode-acceleration method
-  ``R = sum_k P_k infl + sum_m coef z_m - sum_m corr F_m / M_m`` (docs/model.md, "Responses").
+  ``R = sum_k P_k infl + sum_m coef z_m - sum_m corr F_m / M_m`` (docs/model.md §8.2).
 
 ``g`` indexes the distinct axle geometries of a batch (one for a Monte Carlo batch of one truck
 type). The loop runs steps ``[step0, step1)`` of every crossing and keeps its state in arrays,

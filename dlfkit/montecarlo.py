@@ -151,7 +151,7 @@ class SpectrumOptions:
         ``S(gamma) = a gamma^-n`` with gamma in cycles/m as printed (decks of median IRI 6.2 m/km,
         nearly every crossing lifts a wheel); "radians" (default) reads Eqs 15-17 in rad/m with
         the same ``a``, which in cycles/m is ``a (2 pi)^(1 - n) gamma^-n`` [A] (a hypothesis,
-        model.md §9; median IRI 2.9 m/km; chosen in docs/calibration.md).
+        docs/model.md §3.3 and §12.2; median IRI 2.9 m/km; chosen in docs/calibration.md).
     roughness_scale : float
         Factor on every sampled ``a`` [-] (1 = Table 4 as printed); for sensitivity studies.
     dx : float

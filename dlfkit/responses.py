@@ -4,7 +4,7 @@ Each response is a small frozen dataclass naming *what* to compute; the bridge
 (:class:`dlfkit.bridges.BeamBridge`) knows *how*: its exact static influence line
 (:meth:`~dlfkit.bridges.BeamBridge.influence`) and the response of each mode shape
 (:meth:`~dlfkit.bridges.BeamBridge.modal_coefficients`). :func:`dlfkit.simulate` evaluates them
-by the mode-acceleration method (docs/model.md, "Responses"):
+by the mode-acceleration method (docs/model.md §8.2):
 
 ``R(t) = sum_k P_k(t) I_R(x_k(t)) + sum_n r_n (z_n(t) - F_n(t) / (M_n w_n^2))``,
 

@@ -7,7 +7,7 @@ deck, plus ``free_vibration`` seconds if asked.
 
 Responses (:mod:`dlfkit.responses`): any deflection, bending moment, shear or reaction of the
 bridge, by the mode-acceleration method - the exact static response under the instantaneous
-axle forces plus each mode's dynamic part (docs/model.md, "Responses"). The default is the
+axle forces plus each mode's dynamic part (docs/model.md §8). The default is the
 paper's: the deflection at the middle of the first span. The dynamic load factor of a response
 is the extreme of its dynamic history with the sign of the static extreme, over the static
 extreme [P for the midspan deflection], the static history being the exact influence-line
@@ -49,7 +49,7 @@ __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEG
 #: Default time step [s] [P: "the time step used is 0.001 sec"].
 DEFAULT_DT = 0.001
 #: Default approach length before the left support [m] [A]: 50 m (164 ft) lets the start
-#: transient of the paper's trucks decay over about 2 s at highway speed (model.md §4).
+#: transient of the paper's trucks decay over about 2 s at highway speed (docs/model.md §6.3).
 DEFAULT_APPROACH_LENGTH = 50.0
 #: Largest ``w_max dt`` allowed for the highest bridge mode kept: at least four steps per
 #: period. The modes are propagated exactly, but their forcing is sampled at the RK stages.
