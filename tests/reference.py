@@ -230,15 +230,27 @@ class _System:
                  lift_off):
         self.rv = rv
         self.V = float(speed)
-        self.L = float(bridge.span)
         self.N = int(bridge.n_modes)
-        m, ei = float(bridge.mass_per_length), float(bridge.flexural_rigidity)
         self.nvec = np.arange(1, self.N + 1, dtype=float)
-        self.w = self.nvec**2 * np.pi**2 * math.sqrt(ei / (m * self.L**4))
-        xi = np.broadcast_to(np.asarray(bridge.damping_ratio, float), (self.N,))
+        self.tab = None
+        if type(bridge).__name__ == "SimplySupported":
+            # sine modes from the beam's own data (not from dlfkit's mode functions)
+            self.L = float(bridge.span)
+            m, ei = float(bridge.mass_per_length), float(bridge.flexural_rigidity)
+            self.w = self.nvec**2 * np.pi**2 * math.sqrt(ei / (m * self.L**4))
+            self.Mn = 0.5 * m * self.L
+            xi = np.broadcast_to(np.asarray(bridge.damping_ratio, float), (self.N,))
+        else:
+            # any other bridge: its modes tabulated on a fine grid and interpolated linearly
+            # here (the engine evaluates them exactly), frequencies and modal masses as given
+            self.L = float(bridge.length)
+            xg = np.linspace(0.0, self.L, int(np.ceil(self.L / 0.005)) + 1)
+            self.tab = (xg, np.asarray(bridge.mode_shapes(xg)), np.asarray(bridge.mode_slopes(xg)))
+            self.w = np.asarray(bridge.angular_frequencies, float)
+            self.Mn = np.asarray(bridge.modal_masses, float)
+            xi = np.asarray(bridge.damping_ratios, float)
         self.two_xi_w = 2.0 * xi * self.w
         self.w2 = self.w**2
-        self.Mn = 0.5 * m * self.L
         self.kn = self.nvec * np.pi / self.L
         self.x0 = -float(approach_length)
         self.lift_off = bool(lift_off)
@@ -269,7 +281,7 @@ class _System:
         self.freeze_on = np.zeros(rv.W.size, bool)
         self.seg = np.full(rv.W.size, -1, np.int64)
         self.onf = np.full(rv.W.size, -1, np.int64)
-        self._args = self._fast_args()
+        self._args = self._fast_args() if self.tab is None else None
 
     # layout of the state: q (n), qd (n), h (nl), z (N), zd (N)
     def split(self, s):
@@ -317,9 +329,15 @@ class _System:
         rv = self.rv
         x = self.x0 + self.V * t - rv.offsets
         on = np.where(self.onf >= 0, self.onf == 1, (x >= 0.0) & (x <= self.L))
-        arg = np.outer(x, self.kn)                       # (na, N)
-        phi = np.where(on[:, None], np.sin(arg), 0.0)
-        dphi = np.where(on[:, None], np.cos(arg) * self.kn, 0.0)
+        if self.tab is None:
+            arg = np.outer(x, self.kn)                   # (na, N)
+            phi = np.where(on[:, None], np.sin(arg), 0.0)
+            dphi = np.where(on[:, None], np.cos(arg) * self.kn, 0.0)
+        else:
+            xg, shp, slp = self.tab
+            xc = np.clip(x, 0.0, self.L)
+            phi = np.where(on[:, None], np.array([np.interp(xc, xg, f) for f in shp]).T, 0.0)
+            dphi = np.where(on[:, None], np.array([np.interp(xc, xg, f) for f in slp]).T, 0.0)
         v = phi @ z
         vdot = phi @ zd + self.V * (dphi @ z)
         r, rp = self.road(x, np.where(self.seg == -1, self.locate(x), self.seg))
@@ -454,15 +472,18 @@ class _System:
 def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
                        approach_length=25.0, lift_off=True, rtol=1e-10, atol=1e-13,
                        t_eval=None, dt=0.001, max_step=5e-4, method="DOP853",
-                       breakpoints="auto", compiled=True) -> ReferenceResult:
+                       breakpoints="auto", compiled=True, x_out=None) -> ReferenceResult:
     """One crossing by direct integration of the coupled equations with ``solve_ivp``.
 
     Parameters
     ----------
     vehicle : dlfkit vehicle dataclass (MovingForce, SprungMass, RigidTruck, TractorTrailer)
         Only its public fields are read.
-    bridge : dlfkit.Bridge
-        Only span, flexural_rigidity, mass_per_length, damping_ratio and n_modes are read.
+    bridge : dlfkit bridge
+        A simple span: only span, flexural_rigidity, mass_per_length, damping_ratio and n_modes
+        are read (sine modes written here). Any other bridge (ContinuousBeam, ModalBridge): its
+        modes are tabulated every 5 mm and interpolated linearly, with its frequencies, modal
+        masses and damping ratios.
     speed : float
         [m/s].
     profile_x, profile_z : array_like, optional
@@ -485,7 +506,11 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
         Restarting there lets the solver keep long steps instead of shrinking them at every
         kink; the result is the same to within the tolerance (tests check it).
     compiled : bool
-        Use the numba transcription of the right-hand side (default) or the plain numpy one.
+        Use the numba transcription of the right-hand side (default) or the plain numpy one
+        (always the plain one for a bridge other than a simple span).
+    x_out : float, optional
+        Where the deflection is reported on a bridge other than a simple span [m]; default
+        the middle of the first span.
     """
     t0 = time.perf_counter()
     rv = reference_vehicle(vehicle)
@@ -505,7 +530,7 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
     else:
         bps = np.asarray(breakpoints, float)
     edges = np.unique(np.concatenate([[0.0], bps[(bps > 0) & (bps < t_stop)], [t_stop]]))
-    fun = sys.rhs_fast if (compiled and numba is not None) else sys.rhs_plain
+    fun = sys.rhs_fast if (compiled and numba is not None and sys.tab is None) else sys.rhs_plain
     chunked = edges.size > 2
     seg_all, onf_all = sys.pieces(0.5 * (edges[:-1] + edges[1:]))
     s = sys.initial_state()
@@ -533,9 +558,18 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
     # post-processing on the grid
     n, nl, N = sys.n, sys.nl, sys.N
     z = Y[:, 2 * n + nl:2 * n + nl + N]
-    midspan = z @ np.sin(sys.nvec * np.pi / 2.0)
     xk = sys.x0 + float(speed) * t_eval[:, None] - rv.offsets[None, :]
-    static = static_midspan(bridge, xk, rv.W)
+    if sys.tab is None:
+        midspan = z @ np.sin(sys.nvec * np.pi / 2.0)
+        static = static_midspan(bridge, xk, rv.W)
+    else:
+        # deflection at x_out (default mid first span) by plain modal superposition, and its
+        # static curve from the bridge's influence line
+        xo = 0.5 * (bridge.supports[0] + bridge.supports[1]) if x_out is None else float(x_out)
+        xg, shp, _ = sys.tab
+        midspan = z @ np.array([np.interp(xo, xg, f) for f in shp])
+        from dlfkit.responses import Deflection
+        static = np.sum(bridge.influence(Deflection(xo), xk) * rv.W, axis=-1)
     sys.set_piece()
     P = np.array([sys.contact(t, y)[3] for t, y in zip(t_eval, Y)])
     min_P = P.min(axis=0)

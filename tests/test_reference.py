@@ -330,3 +330,58 @@ def test_chaotic_leaf_lift_off_converges_to_reference():
                           approach_length=APPROACH, dt=dt)
     assert eng.lifted_off and ref.lifted.all()
     assert eng.dlf == pytest.approx(ref.dlf, rel=DLF_TOL)
+
+
+# --------------------------------------------------------------------------- other bridges
+@functools.lru_cache(maxsize=None)
+def _continuous_case():
+    from dlfkit.bridges import ContinuousBeam
+    from dlfkit.responses import Deflection, Moment
+    bridge = ContinuousBeam(spans=(20.0, 30.0, 25.0), flexural_rigidity=(1.2e10, 1.6e10, 1.4e10),
+                            mass_per_length=(2400.0, 2700.0, 2500.0), n_modes=6)
+    truck = calibrated_truck("T5", 220e3)
+    px, pz = _continuous_profile(bridge)
+    prof = dlfkit.RoadProfile(px, pz)
+    x_mid = 10.0
+    eng = dlfkit.simulate(truck, bridge, 24.0, prof, approach_length=25.0,
+                          responses=[Deflection(x_mid), Moment(20.0)],
+                          modal_method="displacement")
+    ref = reference_crossing(truck, bridge, 24.0, px, pz, approach_length=25.0, rtol=1e-9,
+                             atol=1e-12, x_out=x_mid)
+    return bridge, truck, eng, ref, prof
+
+
+def _continuous_profile(bridge):
+    return cosine_profile(-60.0, bridge.length + 25.0, dx=0.05, a=0.3e-6, seed=11)
+
+
+def test_truck_on_a_continuous_bridge_matches_reference():
+    """T5 on three unequal spans (per-span EI and m), rough deck: the engine against solve_ivp
+    with its own equations and the bridge's modes tabulated (0.5 % of the peak)."""
+    bridge, truck, eng, ref, prof = _continuous_case()
+    dyn = eng.responses[0]
+    peak = np.abs(ref.midspan).max()
+    assert np.abs(dyn.dynamic - ref.midspan).max() < 5e-3 * peak
+    np.testing.assert_allclose(dyn.static, ref.static, rtol=1e-9, atol=1e-9 * peak)
+    assert dyn.dlf == pytest.approx(ref.dlf, rel=5e-3)
+    np.testing.assert_allclose(eng.contact_force, ref.contact_force, rtol=0,
+                               atol=FORCE_TOL * truck.static_axle_loads.max())
+
+
+def test_pier_moment_on_a_continuous_bridge_matches_reference():
+    """The hogging moment over the first pier: the reference's modal coordinates and contact
+    forces put through the mode-acceleration formula, against the engine (0.5 %)."""
+    from dlfkit.responses import Moment
+    bridge, truck, eng, ref, prof = _continuous_case()
+    m = Moment(20.0)
+    x = ref.t[:, None] * 24.0 - 25.0 - truck.axle_offsets[None, :]
+    P = ref.contact_force
+    c = bridge.modal_coefficients(m)
+    F = np.einsum("tk,ntk->tn", P, bridge.mode_shapes(x))
+    R = (np.sum(P * bridge.influence(m, x), axis=1)
+         + ref.extra["z"] @ c - F @ (c / (bridge.modal_masses * bridge.angular_frequencies**2)))
+    acc = dlfkit.simulate(truck, bridge, 24.0, prof, approach_length=25.0, responses=m)
+    rr = acc.responses[0]
+    assert rr.static_extreme[0] < 0                   # hogging: the DLF compares negatives
+    assert np.abs(rr.dynamic - R).max() < 5e-3 * np.abs(R).max()
+    assert rr.dynamic_extreme[0] == pytest.approx(R.min(), rel=5e-3)
