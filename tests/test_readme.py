@@ -26,3 +26,13 @@ def test_ci_runs_the_readme_commands():
     ci = (ROOT / ".ci" / "run").read_text()
     assert 'pip install -e ".[dev]"' in setup and 'pip install --quiet -e ".[dev]"' in ci
     assert ".venv/bin/python -m pytest" in setup and ".venv/bin/python -m pytest" in ci
+
+
+def test_any_bridge_block_runs_as_written(capsys):
+    code = _block("Any bridge, any response", "python")
+    namespace = {}
+    exec(compile(code, "README any bridge", "exec"), namespace)
+    run = namespace["run"]
+    assert len(run.responses) == 5
+    assert run.responses[2].static_extreme[0] < 0          # the pier moment is hogging
+    assert all(0.9 < r.dlf < 2.0 for r in run.responses)

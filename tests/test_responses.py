@@ -216,3 +216,38 @@ def test_chunked_runs_are_bit_identical(bridge, rough, monkeypatch):
     parts = dlfkit.simulate(truck, bridge, 24.6, rough, responses=[Moment(10.0), Shear(0.0)])
     np.testing.assert_array_equal(full.response_dynamic_all, parts.response_dynamic_all)
     np.testing.assert_array_equal(full.contact_force_all, parts.contact_force_all)
+
+
+def test_modal_bridge_of_the_simple_span_reproduces_it(bridge, rough):
+    """The paper's bridge given as a table of its own modes runs the same crossing (1e-6)."""
+    from dlfkit.bridges import ModalBridge
+    x = np.linspace(0.0, bridge.span, 4001)
+    table = ModalBridge.from_bridge(bridge, x, responses=[Deflection(15.24), Moment(10.0)])
+    truck = paper_truck("T5", 200e3)
+    for modal_method in ("acceleration", "displacement"):
+        a = dlfkit.simulate(truck, bridge, 24.6, rough, responses=[Deflection(15.24), Moment(10.0)],
+                            modal_method=modal_method)
+        b = dlfkit.simulate(truck, table, 24.6, rough, responses=[Deflection(15.24), Moment(10.0)],
+                            modal_method=modal_method)
+        for ra, rb in zip(a.responses, b.responses):
+            assert rb.dlf == pytest.approx(ra.dlf, rel=1e-6 if ra.name.startswith("d") else 1e-4)
+
+
+def test_continuous_two_span_truck_hogging_and_sagging():
+    """Two equal spans: the sagging DLF and the hogging pier moment's DLF, both sensible, and
+    the static pier moment under one axle at mid span 1 equals -3PL/32."""
+    from dlfkit.bridges import ContinuousBeam
+    b = ContinuousBeam(spans=(25.0, 25.0), flexural_rigidity=1.4e10, mass_per_length=2579.0,
+                       n_modes=6)
+    assert b.static_response(Moment(25.0), [12.5], [1e5])[()] == pytest.approx(-3 * 1e5 * 25 / 32)
+    prof = dlfkit.RoadProfile.from_psd(0.3e-6, 1.92, start=-80, end=90, seed=4).faded_in(10.0)
+    res = dlfkit.simulate(paper_truck("T5", 200e3), b, 24.6, prof,
+                          responses=[Moment(12.5), Moment(25.0), Reaction(1)])
+    sag, hog, pier = res.responses
+    assert sag.static_extreme[0] > 0 and hog.static_extreme[0] < 0 < pier.static_extreme[0]
+    for r in res.responses:       # the pier moment is the most sensitive (1.67 on this deck)
+        assert 0.95 < r.dlf < 2.0
+    smooth = dlfkit.simulate(paper_truck("T5", 200e3), b, 24.6,
+                             responses=[Moment(12.5), Moment(25.0), Reaction(1)])
+    for r in smooth.responses:
+        assert r.dlf == pytest.approx(1.0, abs=0.03)
