@@ -22,7 +22,7 @@ from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
 from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 
-__all__ = ["CrossingSettings", "sweep", "truck_properties", "time_step",
+__all__ = ["CrossingSettings", "sweep", "response_study", "truck_properties", "time_step",
            "PAPER_MASS_PER_LENGTH"]
 
 #: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, docs/model.md §4.2 [C]);
@@ -372,3 +372,54 @@ def truck_properties(name: str, gross_weight: float, **assumptions) -> pd.Series
     for i in range(n_body, f_env.size):
         out[f"axle_hop_{i - n_body + 1}_hz"] = f_env[i]
     return pd.Series(out, name=name)
+
+
+def response_study(settings: CrossingSettings, bridges: dict, responses: dict,
+                   n_samples: int = 10, seed: int | None = None) -> pd.DataFrame:
+    """DLF statistics of several responses on several bridges, on common random numbers.
+
+    Every bridge is crossed by the settings' truck at its weight and speed over the same
+    ``n_samples`` profiles (one seed), so rows differ by the bridge and the response only
+    (notebook 05: "which response", "span arrangement").
+
+    Parameters
+    ----------
+    settings : CrossingSettings
+        Truck, weight, speed, road and time step (its own span is not used).
+    bridges : dict
+        Label -> bridge (any :mod:`dlfkit.bridges` model).
+    responses : dict
+        Label -> function ``bridge -> Response`` (a response is placed on each bridge, e.g.
+        ``lambda b: Moment(b.supports[1])`` for the first pier).
+    n_samples : int
+        Crossings per bridge, >= 1.
+    seed : int, optional
+        Profile seed (default ``settings.seed``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (bridge, response): ``bridge``, ``response``, ``name``, ``mean``, ``sd``,
+        ``min``, ``max``, ``static_extreme`` (mean signed static extreme, SI), ``n``.
+    """
+    n_samples = int(n_samples)
+    if n_samples < 1:
+        raise ValueError(f"n_samples must be >= 1, got {n_samples}")
+    v = settings.vehicle()
+    longest = max(b.length for b in bridges.values())
+    lo, hi = required_profile_range(v.length, longest, settings.speed, settings.approach_length)
+    prof = settings.replace(span=longest).profiles(n_samples, seed, start=lo - 1.0, end=hi + 1.0)
+    rows = []
+    for blabel, bridge in bridges.items():
+        resp = [make(bridge) for make in responses.values()]
+        dt = time_step(bridge, v)
+        trucks = v if prof is None or n_samples == 1 else [v] * n_samples
+        res = simulate(trucks, bridge, settings.speed, prof, responses=resp,
+                       approach_length=settings.approach_length, dt=dt, history=False)
+        for rlabel, rr in zip(responses, res.responses):
+            d = np.atleast_1d(rr.dlf_all)
+            rows.append({"bridge": blabel, "response": rlabel, "name": rr.name,
+                         "mean": d.mean(), "sd": d.std(ddof=1) if d.size > 1 else 0.0,
+                         "min": d.min(), "max": d.max(),
+                         "static_extreme": float(np.mean(rr.static_extreme)), "n": d.size})
+    return pd.DataFrame(rows)
