@@ -105,7 +105,9 @@ def _positive_values(name: str, value, unit: str) -> tuple[np.ndarray, bool]:
             raise
     try:
         arr = finite_array(name, value)
-    except (TypeError, ValueError) as exc:
+    except TypeError as exc:
+        raise TypeError(f"{exc}; allowed: finite and > 0 {unit}") from None
+    except ValueError as exc:
         if name in str(exc):
             raise ValueError(f"{exc}; allowed: finite and > 0 {unit}") from None
         raise TypeError(f"{name} must be an array of real numbers [{unit}]: {exc}") from None
