@@ -40,11 +40,21 @@ from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
 __all__ = [
     "dlf_spectrum", "SpectrumResult", "traffic_mix", "mixture_summary", "table5",
     "sample_gross_weights", "sample_roughness", "probability_paper", "DEFAULT_SPEED",
-    "SpectrumOptions",
+    "SpectrumOptions", "check_output_path", "MAX_CROSSINGS", "MAX_STEPS_PER_CROSSING",
+    "MAX_BATCH_SAMPLES", "MAX_SPEED", "SUFFIXES",
 ]
 
 #: Default vehicle speed [m/s]: 55 mph, highway traffic [A] (the paper gives none).
 DEFAULT_SPEED = 55.0 * MPH
+#: Highest speed a spectrum accepts [m/s] (224 mph, beyond any road vehicle).
+MAX_SPEED = 100.0
+#: Most crossings one spectrum may hold [-]. Draws and crossings stream batch by batch, so only
+#: the returned frame grows with the run: about 81 bytes a crossing, 1.6 GB at this limit.
+MAX_CROSSINGS = 20_000_000
+#: Most time steps one crossing may take [-] (distance driven / speed / dt).
+MAX_STEPS_PER_CROSSING = 2_000_000
+#: Most road-profile samples one batch may hold [-] (batch_size x profile points, 8 bytes each).
+MAX_BATCH_SAMPLES = 50_000_000
 #: Seed-sequence keys of the independent random streams.
 _KEY_WEIGHTS, _KEY_ROUGHNESS, _KEY_PROFILE = 0, 1, 2
 _TRUCK_KEY = {name: k for k, name in enumerate(PAPER_TRUCKS)}
@@ -184,19 +194,31 @@ class SpectrumOptions:
     assumptions: TruckAssumptions = field(default_factory=TruckAssumptions)
 
     def __post_init__(self):
-        V.positive("speed", self.speed, "m/s")
-        if self.roughness_per not in ("weight", "profile"):
-            raise ValueError(f"roughness_per must be 'weight' or 'profile', got "
-                             f"{self.roughness_per!r}")
-        if self.convention not in ("paper", "one-sided"):
-            raise ValueError(f"convention must be 'paper' or 'one-sided', got {self.convention!r}")
-        if self.psd_frequency not in ("cycles", "radians"):
-            raise ValueError(f"psd_frequency must be 'cycles' or 'radians', got "
-                             f"{self.psd_frequency!r}")
-        V.nonnegative("roughness_scale", self.roughness_scale)
+        V.in_range("speed", self.speed, 0.0, MAX_SPEED, lo_open=True, unit="m/s")
+        for name, allowed in (("roughness_per", ("weight", "profile")),
+                              ("convention", ("paper", "one-sided")),
+                              ("psd_frequency", ("cycles", "radians"))):
+            val = getattr(self, name)
+            if not isinstance(val, str) or val not in allowed:
+                raise ValueError(f"{name} must be {' or '.join(map(repr, allowed))}, got {val!r}")
+        V.in_range("roughness_scale", self.roughness_scale, 0.0, 1e6)
+        V.in_range("dx", self.dx, 0.0, 1.0, lo_open=True, unit="m")
+        V.positive("dt", self.dt, "s")
         V.nonnegative("approach_length", self.approach_length, "m")
         V.nonnegative("fade_in_length", self.fade_in_length, "m")
-        object.__setattr__(self, "gamma_range", tuple(float(g) for g in self.gamma_range))
+        V.flag("lift_off", self.lift_off)
+        g = self.gamma_range
+        if isinstance(g, (str, bytes)) or np.ndim(g) != 1 or len(g) != 2:
+            raise TypeError(f"gamma_range must be two numbers (low, high) [cycles/m], got {g!r}")
+        lo = V.positive("gamma_range[0]", g[0], "cycles/m")
+        hi = V.positive("gamma_range[1]", g[1], "cycles/m")
+        if not lo < hi:
+            raise ValueError(f"gamma_range must be (low, high) with low < high [cycles/m], "
+                             f"got ({lo:g}, {hi:g})")
+        object.__setattr__(self, "gamma_range", (lo, hi))
+        for name in ("speed", "roughness_scale", "dx", "dt", "approach_length", "fade_in_length"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        object.__setattr__(self, "lift_off", bool(self.lift_off))
         if not isinstance(self.assumptions, TruckAssumptions):
             raise TypeError("assumptions must be a TruckAssumptions")
 
@@ -307,52 +329,73 @@ class SpectrumResult:
         return probability_paper(self.dlf)
 
     def save(self, path) -> Path:
-        """Write to Parquet (``.parquet``) or CSV (any other suffix), parameters included.
+        """Write to Parquet (``.parquet``) or CSV (``.csv``), parameters and row count included.
+
+        The suffix is read case-insensitively (``.PARQUET`` is Parquet); any other is refused.
+        The file is written under a temporary name and renamed, so a failed write never leaves
+        a half-written file under ``path``.
 
         Parameters
         ----------
         path : str or pathlib.Path
-            Destination file.
+            Destination file, ``.parquet`` or ``.csv``.
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``.
         """
-        path = Path(path)
-        meta = json.dumps(self.params)
-        if path.suffix == ".parquet":
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-            table = pa.Table.from_pandas(self.frame, preserve_index=False)
-            table = table.replace_schema_metadata({**(table.schema.metadata or {}),
-                                                   b"dlfkit": meta.encode()})
-            pq.write_table(table, path)
-        else:
-            with open(path, "w", newline="") as fh:
-                fh.write(f"# dlfkit: {meta}\n")
-                self.frame.to_csv(fh, index=False)
+        path = check_output_path(path, "path")
+        params = {**self.params, "rows": int(len(self.frame))}
+        meta = json.dumps(params)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            if path.suffix.lower() == ".parquet":
+                import pyarrow as pa
+                import pyarrow.parquet as pq
+                table = pa.Table.from_pandas(self.frame, preserve_index=False)
+                table = table.replace_schema_metadata({**(table.schema.metadata or {}),
+                                                       b"dlfkit": meta.encode()})
+                pq.write_table(table, tmp)
+            else:
+                with open(tmp, "w", newline="") as fh:
+                    fh.write(f"{_CSV_MARK}{meta}\n")
+                    self.frame.to_csv(fh, index=False, lineterminator="\n")
+            os.replace(tmp, path)
+        except OSError as exc:
+            raise OSError(f"cannot write {path}: {exc.strerror or exc}") from None
+        finally:
+            if tmp.exists():
+                tmp.unlink()
         return path
 
     @classmethod
     def load(cls, path) -> "SpectrumResult":
-        """Read a result written by :meth:`save`.
+        """Read a result written by :meth:`save`, checking it is whole.
+
+        A file dlfkit did not write, a truncated file, a missing column, a non-numeric or
+        missing value or a row count other than the one stored with the parameters raise a
+        ``ValueError`` naming the file and what is wrong.
 
         Parameters
         ----------
         path : str or pathlib.Path
-            A ``.parquet`` or CSV file written by :meth:`save`.
+            A ``.parquet`` or ``.csv`` file written by :meth:`save` (suffix in any case).
+
+        Returns
+        -------
+        SpectrumResult
         """
-        path = Path(path)
-        if path.suffix == ".parquet":
-            import pyarrow.parquet as pq
-            table = pq.read_table(path)
-            params = json.loads(table.schema.metadata[b"dlfkit"].decode())
-            frame = table.to_pandas()
+        path = _suffix_checked(path, "path")
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: no such file")
+        if path.is_dir():
+            raise ValueError(f"{path} is a folder, not a spectrum file")
+        if path.suffix.lower() == ".parquet":
+            frame, params = _read_parquet(path)
         else:
-            with open(path) as fh:
-                first = fh.readline()
-                if not first.startswith("# dlfkit: "):
-                    raise ValueError(f"{path} is not a dlfkit spectrum file (no parameter line)")
-                params = json.loads(first[len("# dlfkit: "):])
-                frame = pd.read_csv(fh)
-        frame["truck"] = frame["truck"].astype(str)
-        return cls(frame, params)
+            frame, params = _read_csv(path)
+        return cls(_checked_frame(frame, params, path), params)
 
     @property
     def options(self) -> SpectrumOptions:
@@ -360,23 +403,223 @@ class SpectrumResult:
         return SpectrumOptions.from_dict(self.params["options"])
 
 
+_CSV_MARK = "# dlfkit: "
+#: File suffixes :meth:`SpectrumResult.save` writes (any letter case).
+SUFFIXES = (".parquet", ".csv")
+#: The columns of a spectrum frame and their kinds (f float, i integer, b boolean, O text).
+_COLUMNS = {"truck": "O", "weight_index": "i", "profile_index": "i", "gross_weight_n": "f",
+            "a_m3": "f", "n": "f", "profile_seed": "i", "max_dynamic_m": "f",
+            "max_static_m": "f", "dlf": "f", "lift_off": "b"}
+
+
+def _suffix_checked(path, name) -> Path:
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"{name} must be a file name (str or pathlib.Path), got {path!r}")
+    if isinstance(path, str) and not path.strip():
+        raise ValueError(f"{name} must be a file name ending in .parquet or .csv, got {path!r}")
+    path = Path(path)
+    if path.suffix.lower() not in SUFFIXES:
+        raise ValueError(f"{name}: {str(path)!r} has suffix {path.suffix!r}; allowed: "
+                         f"{', '.join(SUFFIXES)} (any letter case)")
+    return path
+
+
+def check_output_path(path, name: str = "out") -> Path:
+    """Check that a spectrum can be written to ``path`` before any work is done.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Destination file, ``.parquet`` or ``.csv`` (any letter case).
+    name : str
+        How the caller calls it in messages (``"out"``, ``"--out"``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a Path.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` when the suffix is neither, the path is a folder, its folder is
+        missing or not a folder, or nothing can be written there.
+    """
+    import tempfile
+    path = _suffix_checked(path, name)
+    if path.is_dir():
+        raise ValueError(f"{name}: {path} is a folder; give a file name ending in .parquet or "
+                         f".csv")
+    parent = path.parent
+    if not parent.exists():
+        raise ValueError(f"{name}: folder {parent} does not exist (create it first)")
+    if not parent.is_dir():
+        raise ValueError(f"{name}: {parent} is not a folder")
+    try:
+        with tempfile.NamedTemporaryFile(dir=parent, prefix=".dlfkit-write-test-"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{name}: cannot write in folder {parent} "
+                         f"({exc.strerror or exc})") from None
+    if path.exists() and not os.access(path, os.W_OK):
+        raise ValueError(f"{name}: {path} exists and is not writable")
+    return path
+
+
+def _params_from_text(text, path) -> dict:
+    try:
+        params = json.loads(text)
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: the dlfkit parameters are damaged ({exc})") from None
+    if not isinstance(params, dict) or not isinstance(params.get("truck"), str) \
+            or not isinstance(params.get("options"), dict):
+        raise ValueError(f"{path}: the dlfkit parameters lack the truck or the options")
+    return params
+
+
+def _read_parquet(path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    try:
+        table = pq.read_table(path)
+    except (pa.ArrowException, OSError, ValueError) as exc:
+        raise ValueError(f"{path} is not a readable Parquet file (truncated or not Parquet: "
+                         f"{exc})") from None
+    meta = table.schema.metadata or {}
+    if b"dlfkit" not in meta:
+        raise ValueError(f"{path} was not written by dlfkit (no dlfkit parameters in its "
+                         f"metadata)")
+    return table.to_pandas(), _params_from_text(meta[b"dlfkit"].decode("utf-8", "replace"), path)
+
+
+def _read_csv(path):
+    try:
+        with open(path, newline="") as fh:
+            first = fh.readline()
+            if not first.startswith(_CSV_MARK):
+                raise ValueError(f"{path} is not a dlfkit spectrum file (no '{_CSV_MARK.strip()}'"
+                                 f" parameter line)")
+            params = _params_from_text(first[len(_CSV_MARK):], path)
+            body = fh.read()
+    except UnicodeDecodeError:
+        raise ValueError(f"{path} is not a dlfkit spectrum file (not text)") from None
+    if not body.endswith("\n"):
+        raise ValueError(f"{path} is truncated (its last row is cut short)")
+    import io
+    try:
+        frame = pd.read_csv(io.StringIO(body))
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as exc:
+        raise ValueError(f"{path}: cannot read the rows ({exc})") from None
+    return frame, params
+
+
+def _checked_frame(frame, params, path) -> pd.DataFrame:
+    missing = [c for c in _COLUMNS if c not in frame.columns]
+    if missing:
+        raise ValueError(f"{path} lacks the columns {missing}")
+    rows = params.get("rows")
+    if rows is not None and rows != len(frame):
+        raise ValueError(f"{path} holds {len(frame)} rows but was written with {rows} "
+                         f"(truncated or edited)")
+    if len(frame) == 0:
+        raise ValueError(f"{path} holds no crossings")
+    for col, kind in _COLUMNS.items():
+        s = frame[col]
+        if s.isna().any():
+            raise ValueError(f"{path}: column {col!r} has missing values (row "
+                             f"{int(np.flatnonzero(s.isna().to_numpy())[0])})")
+        if kind == "f" and s.dtype.kind not in "fi":
+            raise ValueError(f"{path}: column {col!r} must be numbers, got {s.dtype}")
+        if kind == "i" and s.dtype.kind not in "iu":
+            raise ValueError(f"{path}: column {col!r} must be whole numbers, got {s.dtype}")
+        if kind == "b" and s.dtype.kind != "b":
+            raise ValueError(f"{path}: column {col!r} must be True/False, got {s.dtype}")
+        if kind in "fi" and not np.isfinite(s.to_numpy(dtype=float)).all():
+            raise ValueError(f"{path}: column {col!r} has non-finite values")
+    frame["truck"] = frame["truck"].astype(str)
+    return frame
+
+
 # ---------------------------------------------------------------------------------------------
-# The Monte Carlo run
+# The Monte Carlo run: draws streamed batch by batch
 # ---------------------------------------------------------------------------------------------
-def _draws(truck, n_weights, n_profiles, seed, opt):
-    ss = lambda *key: np.random.SeedSequence(seed, spawn_key=key)
-    weights = sample_gross_weights(truck, n_weights,
+class _TruncatedStream:
+    """The values :func:`_truncated` keeps, as an endless sequence read in ascending windows.
+
+    A generator's normal and exponential draws do not depend on how they are chunked, so the
+    first ``n`` values kept here equal ``_truncated(draw, lo, hi, n, rng)`` for every ``n``;
+    only the values of the current window are held.
+    """
+
+    _CHUNK = 1 << 16
+
+    def __init__(self, draw, lo, hi, rng):
+        self._draw, self._lo, self._hi, self._rng = draw, lo, hi, rng
+        self._start = 0               # index of _buf[0] in the sequence
+        self._buf = np.empty(0)
+
+    def take(self, i0: int, i1: int) -> np.ndarray:
+        """Values ``i0 .. i1-1``; ``i0`` must not be below the ``i0`` of an earlier call."""
+        if i0 < self._start:
+            raise RuntimeError("_TruncatedStream is read in ascending order only")
+        while True:
+            drop = min(i0 - self._start, self._buf.size)
+            self._buf, self._start = self._buf[drop:], self._start + drop
+            have = self._start + self._buf.size
+            if have >= i1:
+                return self._buf[i0 - self._start:i1 - self._start]
+            x = self._draw(self._rng, min(self._CHUNK, max(16, 2 * (i1 - have))))
+            self._buf = np.concatenate([self._buf, x[(x >= self._lo) & (x <= self._hi)]])
+
+
+class _Draws:
+    """Weights, roughness and profile seeds of any rows of a run, streamed in row order.
+
+    Row ``r`` is crossing ``(i, j) = divmod(r, n_profiles)``; the values are those of the
+    whole-run sampling (:func:`sample_gross_weights`, :func:`sample_roughness` on the
+    ``SeedSequence(seed, spawn_key=...)`` streams), whatever rows are asked for and in what
+    windows, with memory of one window.
+    """
+
+    def __init__(self, truck, n_weights, n_profiles, seed, opt):
+        self.truck, self.n_profiles, self.seed, self.opt = truck, n_profiles, seed, opt
+        ss = lambda *key: np.random.SeedSequence(seed, spawn_key=key)
+        row = load_table("gross_weight").loc[truck]
+        self._w = _TruncatedStream(lambda g, k: g.normal(row.mean_kips, row.sd_kips, k),
+                                   row.min_kips, row.max_kips,
                                    np.random.default_rng(ss(_KEY_WEIGHTS, _TRUCK_KEY[truck])))
-    n_rough = n_weights if opt.roughness_per == "weight" else n_weights * n_profiles
-    a, idx = sample_roughness(n_rough, np.random.default_rng(ss(_KEY_ROUGHNESS)))
-    if opt.roughness_per == "weight":
-        a, idx = np.repeat(a, n_profiles), np.repeat(idx, n_profiles)
-    wi, pj = np.divmod(np.arange(n_weights * n_profiles), n_profiles)
-    a_used = coefficient_per_cycle(a * opt.roughness_scale, idx, opt.psd_frequency)
-    return pd.DataFrame({
-        "truck": truck, "weight_index": wi, "profile_index": pj,
-        "gross_weight_n": weights[wi], "a_m3": a_used, "n": idx,
-        "profile_seed": [_profile_seed(seed, i, j) for i, j in zip(wi, pj)]})
+        t4 = load_table("roughness")
+        ra, rn = t4.loc["a"], t4.loc["n"]
+        rng = np.random.default_rng(ss(_KEY_ROUGHNESS))      # as in sample_roughness
+        ga, gn = (np.random.default_rng(s) for s in np.random.SeedSequence(
+            rng.integers(2**63)).spawn(2))
+        self._a = _TruncatedStream(lambda g, k: g.exponential(ra["mean"], k), ra["min"],
+                                   ra["max"], ga)
+        self._n = _TruncatedStream(lambda g, k: g.normal(rn["mean"], rn["sd"], k), rn["min"],
+                                   rn["max"], gn)
+
+    def rows(self, r0: int, r1: int) -> pd.DataFrame:
+        """The input columns of rows ``r0 .. r1-1`` (index from 0)."""
+        wi, pj = np.divmod(np.arange(r0, r1), self.n_profiles)
+        w0, w1 = int(wi[0]), int(wi[-1]) + 1
+        weights = self._w.take(w0, w1) * KIP
+        if self.opt.roughness_per == "weight":
+            k, at = (w0, w1), wi - w0
+        else:
+            k, at = (r0, r1), np.arange(r1 - r0)
+        a = (self._a.take(*k) * CM2_PER_CYCLE_PER_M)[at]
+        idx = self._n.take(*k)[at]
+        a_used = coefficient_per_cycle(a * self.opt.roughness_scale, idx,
+                                       self.opt.psd_frequency)
+        return pd.DataFrame({
+            "truck": self.truck, "weight_index": wi, "profile_index": pj,
+            "gross_weight_n": weights[wi - w0], "a_m3": a_used, "n": idx,
+            "profile_seed": [_profile_seed(self.seed, i, j) for i, j in zip(wi, pj)]})
+
+
+def _draws(truck, n_weights, n_profiles, seed, opt):
+    """All the input rows of a run at once (for small runs and tests)."""
+    return _Draws(truck, n_weights, n_profiles, seed, opt).rows(0, n_weights * n_profiles)
 
 
 def _progress(total, enabled):
@@ -388,11 +631,83 @@ def _progress(total, enabled):
     return tqdm(total=total, unit="crossing", desc="DLF spectrum")
 
 
+class _Partial:
+    """The unfinished output of a run: folder ``<out>.partial`` next to ``out``.
+
+    It holds ``run.json`` (the run's parameters, format ``dlfkit-partial-1``) and one Parquet
+    file per finished batch, ``rows-<first>-<end>.parquet`` (rows ``first .. end-1`` with every
+    output column), each written under a temporary name and renamed, so a file present is
+    whole. When the run ends the result is written to ``out`` and the folder removed.
+    """
+
+    FORMAT = "dlfkit-partial-1"
+
+    def __init__(self, out: Path):
+        self.out = out
+        self.dir = out.with_name(out.name + ".partial")
+
+    def start(self, params: dict, resume: bool) -> list[tuple[int, int, Path]]:
+        """Create the folder, or on resume check it is this run's; return the batches done."""
+        run = self.dir / "run.json"
+        if self.dir.exists():
+            if not resume:
+                raise ValueError(f"out: {self.dir} holds an unfinished run; resume it with "
+                                 f"resume=True (dlfkit spectrum --resume) or delete that folder")
+            try:
+                stored = json.loads(run.read_text())
+            except (OSError, ValueError) as exc:
+                raise ValueError(f"out: {run} is damaged ({exc}); delete {self.dir}") from None
+            if stored.get("format") != self.FORMAT or stored.get("params") != params:
+                diff = sorted(k for k in set(params) | set(stored.get("params", {}))
+                              if params.get(k) != stored.get("params", {}).get(k))
+                raise ValueError(f"out: {self.dir} is a different run (differs in {diff}); "
+                                 f"resume with the same arguments or delete that folder")
+        else:
+            self.dir.mkdir()
+            self._write_text(run, json.dumps({"format": self.FORMAT, "params": params}))
+        done = []
+        for f in sorted(self.dir.glob("rows-*-*.parquet")):
+            try:
+                r0, r1 = (int(x) for x in f.stem.split("-")[1:3])
+            except ValueError:
+                continue
+            done.append((r0, r1, f))
+        return done
+
+    def _write_text(self, path, text):
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+
+    def add(self, r0: int, r1: int, rows: pd.DataFrame) -> None:
+        """Keep the finished rows ``r0 .. r1-1``."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        path = self.dir / f"rows-{r0:012d}-{r1:012d}.parquet"
+        tmp = path.with_name(path.name + ".tmp")
+        pq.write_table(pa.Table.from_pandas(rows, preserve_index=False), tmp)
+        os.replace(tmp, path)
+
+    def finish(self, result: "SpectrumResult") -> None:
+        """Write the whole result to ``out`` and remove the folder."""
+        import shutil
+        result.save(self.out)
+        shutil.rmtree(self.dir)
+
+
+_OUTPUT_COLUMNS = ("max_dynamic_m", "max_static_m", "dlf", "lift_off")
+
+
 def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
                  bridge: Bridge | None = None, seed: int = 0, executor: Executor | None = None,
                  batch_size: int = 250, progress: bool | None = None,
-                 options: SpectrumOptions | None = None, **option_overrides) -> SpectrumResult:
+                 options: SpectrumOptions | None = None, out=None, resume: bool = False,
+                 **option_overrides) -> SpectrumResult:
     """DLF spectrum of one truck type by Monte Carlo over weights and road profiles.
+
+    Draws and crossings stream batch by batch: the working memory is that of one batch (per
+    worker), whatever the number of crossings; only the returned frame (about 81 bytes a
+    crossing) grows with the run, up to :data:`MAX_CROSSINGS`.
 
     Parameters
     ----------
@@ -401,7 +716,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     n_weights : int
         Gross weights drawn from Table 2 [-], >= 1. Default 50 [P].
     n_profiles : int
-        Road profiles per weight [-], >= 1. Default 20 [P].
+        Road profiles per weight [-], >= 1. Default 20 [P]. ``n_weights * n_profiles`` must
+        not exceed :data:`MAX_CROSSINGS`.
     bridge : Bridge, optional
         Default :meth:`Bridge.paper_example`.
     seed : int
@@ -409,78 +725,245 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     executor : concurrent.futures.Executor, optional
         Where batches run. None runs them in this process, where each batch is already spread
         over all cores by the compiled kernel (on one machine this beats a process pool, which
-        would pay the start-up of every worker). Give a ``ProcessPoolExecutor`` or a Dask
-        ``client.get_executor()`` to spread batches over processes or machines.
+        would pay the start-up of every worker). Give a ``ProcessPoolExecutor`` with a
+        ``spawn`` or ``forkserver`` context, or a Dask ``client.get_executor()``, to spread
+        batches over processes or machines; a ``fork`` pool is refused (docs/executors.md).
     batch_size : int
-        Crossings per batch [-], >= 1. Memory grows with it, results do not change.
+        Crossings per batch [-], in [1, 1000000]. Memory grows with it, results do not change.
     progress : bool, optional
         Show a progress bar; None shows one outside pytest for more than one crossing.
     options : SpectrumOptions, optional
         Speed, roughness reading, approach, truck assumptions, ...
+    out : str or pathlib.Path, optional
+        Write the result to this ``.parquet`` or ``.csv`` file. It is checked before any
+        crossing runs; finished batches are kept as they come in the folder
+        ``<out>.partial`` (see :class:`_Partial`), so an interrupted run loses nothing, and
+        ``out`` is written and the folder removed at the end.
+    resume : bool
+        Finish the unfinished run of ``out`` (same arguments): only the missing batches run
+        and the result equals an uninterrupted run bit for bit. If ``out`` is already
+        complete it is loaded and returned. Default False.
     **option_overrides
         Fields of :class:`SpectrumOptions` to replace, e.g. ``speed=20.0``.
 
     Returns
     -------
     SpectrumResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C, after the finished batches are on disk (with ``out``); the message says how
+        to resume.
     """
-    if truck not in PAPER_TRUCKS:
+    if not isinstance(truck, str) or truck not in PAPER_TRUCKS:
         raise ValueError(f"truck must be one of {PAPER_TRUCKS}, got {truck!r}")
-    for name, val in (("n_weights", n_weights), ("n_profiles", n_profiles),
-                      ("batch_size", batch_size)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 1:
-            raise ValueError(f"{name} must be a whole number >= 1, got {val!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a whole number >= 0, got {seed!r}")
-    if executor is not None and not isinstance(executor, Executor):
-        raise TypeError("executor must be a concurrent.futures.Executor (for Dask: "
-                        "client.get_executor())")
+    n_weights = V.integer("n_weights", n_weights, 1)
+    n_profiles = V.integer("n_profiles", n_profiles, 1)
+    batch_size = V.integer("batch_size", batch_size, 1, 1_000_000)
+    seed = V.integer("seed", seed, 0)
+    if n_weights * n_profiles > MAX_CROSSINGS:
+        raise ValueError(f"n_weights x n_profiles = {n_weights * n_profiles:,} crossings; the "
+                         f"limit is {MAX_CROSSINGS:,} (MAX_CROSSINGS: the result frame takes "
+                         f"~81 bytes a crossing): split the run over seeds")
+    if progress is not None:
+        V.flag("progress", progress)
+    resume = V.flag("resume", resume)
+    _check_executor(executor)
+    if options is not None and not isinstance(options, SpectrumOptions):
+        raise TypeError(f"options must be a SpectrumOptions, got {type(options).__name__}")
+    V.check_keywords("dlf_spectrum", option_overrides,
+                     [f.name for f in dataclasses.fields(SpectrumOptions)])
     opt = dataclasses.replace(options or SpectrumOptions(), **option_overrides)
-    bridge = bridge or Bridge.paper_example()
-    frame = _draws(truck, int(n_weights), int(n_profiles), int(seed), opt)
+    if bridge is None:
+        bridge = Bridge.paper_example()
+    elif not isinstance(bridge, Bridge):
+        raise TypeError(f"bridge must be a dlfkit Bridge, got {type(bridge).__name__}")
+    if resume and out is None:
+        raise ValueError("resume=True needs out= (the file of the run to finish)")
+    out = None if out is None else check_output_path(out, "out")
     # Axle spacings do not depend on the weight: one truck gives the profile extent.
-    length = paper_truck(truck, frame["gross_weight_n"].iloc[0], opt.assumptions).length
-    tasks = []
-    for start in range(0, len(frame), batch_size):
-        part = frame.iloc[start:start + batch_size]
-        tasks.append({"truck": truck, "bridge": bridge, "options": opt,
-                      "vehicle_length": length, "part": part})
-    outputs = _execute(tasks, executor, _progress(len(frame), progress))
-    mx = np.concatenate([o["max_dynamic"] for o in outputs])
-    ms = np.concatenate([o["max_static"] for o in outputs])
-    frame["max_dynamic_m"], frame["max_static_m"] = mx, ms
-    frame["dlf"] = mx / ms
-    frame["lift_off"] = np.concatenate([o["lift_off"] for o in outputs])
+    draws = _Draws(truck, n_weights, n_profiles, seed, opt)
+    length = paper_truck(truck, draws.rows(0, 1)["gross_weight_n"].iloc[0],
+                         opt.assumptions).length
+    _check_sizes(opt, bridge, length, batch_size)
+    n = n_weights * n_profiles
     from . import __version__
-    params = {"truck": truck, "n_weights": int(n_weights), "n_profiles": int(n_profiles),
-              "seed": int(seed), "options": opt.to_dict(), "dlfkit_version": __version__,
+    params = {"truck": truck, "n_weights": n_weights, "n_profiles": n_profiles,
+              "seed": seed, "options": opt.to_dict(), "dlfkit_version": __version__,
               "bridge": {"span": bridge.span, "flexural_rigidity": bridge.flexural_rigidity,
                          "mass_per_length": bridge.mass_per_length,
-                         "damping_ratio": bridge.damping_ratio, "n_modes": bridge.n_modes}}
-    timing = {k: float(sum(o["timing"][k] for o in outputs)) for k in outputs[0]["timing"]}
-    return SpectrumResult(frame, params, timing)
+                         "damping_ratio": bridge.damping_ratio, "n_modes": bridge.n_modes},
+              "rows": n}
+    params = json.loads(json.dumps(params))
+    partial = None
+    done = []
+    if out is not None:
+        if resume and out.exists() and not _Partial(out).dir.exists():
+            old = SpectrumResult.load(out)
+            if old.params != params:
+                raise ValueError(f"out: {out} holds a different run; resume with the same "
+                                 f"arguments")
+            return old
+        partial = _Partial(out)
+        done = partial.start(params, resume)
 
+    # Every column filled batch by batch (no copy of the whole run at the end).
+    cols = {"weight_index": np.empty(n, np.int64), "profile_index": np.empty(n, np.int64),
+            "gross_weight_n": np.empty(n), "a_m3": np.empty(n), "n": np.empty(n),
+            "profile_seed": np.empty(n, np.int64), "max_dynamic_m": np.empty(n),
+            "max_static_m": np.empty(n), "dlf": np.empty(n), "lift_off": np.empty(n, bool)}
+    filled = np.zeros(n, bool)
+    for r0, r1, f in done:
+        rows = _read_batch(f, r0, r1)
+        for c in cols:
+            cols[c][r0:r1] = rows[c].to_numpy()
+        filled[r0:r1] = True
 
-def _execute(tasks, executor, bar):
-    """Run tasks in order, here or on an executor, updating a progress bar as they finish."""
-    out = [None] * len(tasks)
+    def tasks():
+        for r0, r1 in _missing_batches(filled, batch_size):
+            yield {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
+                   "part": draws.rows(r0, r1), "rows": (r0, r1)}
+
+    timing = {}
+    bar = _progress(n, progress)
+    if bar is not None and filled.any():
+        bar.update(int(filled.sum()))
+
+    def finished(task, result):
+        r0, r1 = task["rows"]
+        part = task["part"]
+        for c in ("weight_index", "profile_index", "gross_weight_n", "a_m3", "n",
+                  "profile_seed"):
+            cols[c][r0:r1] = part[c].to_numpy()
+        mx, ms = result["max_dynamic"], result["max_static"]
+        cols["max_dynamic_m"][r0:r1], cols["max_static_m"][r0:r1] = mx, ms
+        cols["dlf"][r0:r1] = mx / ms
+        cols["lift_off"][r0:r1] = result["lift_off"]
+        filled[r0:r1] = True
+        if partial is not None:
+            partial.add(r0, r1, _frame(truck, {c: v[r0:r1] for c, v in cols.items()}))
+        for k, v in result["timing"].items():
+            timing[k] = timing.get(k, 0.0) + float(v)
+        if bar is not None:
+            bar.update(r1 - r0)
+
     try:
-        if executor is None:
-            for k, t in enumerate(tasks):
-                out[k] = _run_batch(t)
-                if bar is not None:
-                    bar.update(len(t["part"]))
+        _execute(tasks(), executor, finished)
+    except KeyboardInterrupt:
+        kept = int(filled.sum())
+        if partial is not None:
+            msg = (f"interrupted: {kept:,} of {n:,} crossings are kept in {partial.dir}; "
+                   f"finish with the same call and resume=True (dlfkit spectrum ... --out "
+                   f"{out} --resume)")
         else:
-            from concurrent.futures import as_completed
-            futures = {executor.submit(_run_batch, t): k for k, t in enumerate(tasks)}
-            for f in as_completed(futures):
-                out[futures[f]] = f.result()
-                if bar is not None:
-                    bar.update(len(tasks[futures[f]]["part"]))
+            msg = (f"interrupted after {kept:,} of {n:,} crossings; nothing was kept (give "
+                   f"out=PATH, or --out, to keep finished batches and resume)")
+        raise KeyboardInterrupt(msg) from None
     finally:
         if bar is not None:
             bar.close()
-    return out
+    result = SpectrumResult(_frame(truck, cols), params, timing)
+    if partial is not None:
+        partial.finish(result)
+    return result
+
+
+def _frame(truck, cols) -> pd.DataFrame:
+    """The frame of some rows: the input columns, then the outputs."""
+    order = ("weight_index", "profile_index", "gross_weight_n", "a_m3", "n", "profile_seed",
+             "max_dynamic_m", "max_static_m", "dlf", "lift_off")
+    return pd.DataFrame({"truck": truck, **{c: cols[c] for c in order}}, copy=False)
+
+
+def _read_batch(path, r0, r1) -> pd.DataFrame:
+    import pyarrow.parquet as pq
+    try:
+        rows = pq.read_table(path).to_pandas()
+    except Exception as exc:   # noqa: BLE001 - any damage: say which file
+        raise ValueError(f"out: the kept batch {path} is damaged ({exc}); delete it and resume "
+                         f"(it will be run again)") from None
+    if len(rows) != r1 - r0 or any(c not in rows for c in _COLUMNS):
+        raise ValueError(f"out: the kept batch {path} is incomplete; delete it and resume")
+    return rows
+
+
+def _missing_batches(filled: np.ndarray, batch_size: int):
+    """Row ranges not yet done, in order, cut in batches of at most ``batch_size``."""
+    todo = np.flatnonzero(~filled)
+    if todo.size == 0:
+        return
+    breaks = np.flatnonzero(np.diff(todo) > 1)
+    starts = np.r_[todo[0], todo[breaks + 1]]
+    ends = np.r_[todo[breaks] + 1, todo[-1] + 1]
+    for s, e in zip(starts, ends):
+        for r0 in range(int(s), int(e), batch_size):
+            yield r0, min(r0 + batch_size, int(e))
+
+
+def _check_sizes(opt: SpectrumOptions, bridge: Bridge, length: float, batch_size: int):
+    """Refuse runs whose crossings would take unbounded time or memory."""
+    lo, hi = required_profile_range(length, bridge.span, opt.speed, opt.approach_length)
+    steps = (hi - lo) / opt.speed / opt.dt
+    if steps > MAX_STEPS_PER_CROSSING:
+        raise ValueError(f"speed {opt.speed:g} m/s with dt {opt.dt:g} s takes {steps:,.0f} time "
+                         f"steps per crossing; the limit is {MAX_STEPS_PER_CROSSING:,} (raise "
+                         f"speed or dt, or shorten approach_length)")
+    samples = batch_size * ((hi - lo + 2.0) / opt.dx + 1)
+    if samples > MAX_BATCH_SAMPLES:
+        raise ValueError(f"batch_size {batch_size} x {(hi - lo + 2.0) / opt.dx:,.0f} profile "
+                         f"points (dx {opt.dx:g} m) exceeds {MAX_BATCH_SAMPLES:,} samples per "
+                         f"batch: lower batch_size or raise dx")
+
+
+def _check_executor(executor):
+    """Refuse what is not an Executor, and process pools that fork (docs/executors.md)."""
+    if executor is None:
+        return
+    if not isinstance(executor, Executor):
+        raise TypeError("executor must be a concurrent.futures.Executor (for Dask: "
+                        "client.get_executor())")
+    from concurrent.futures import ProcessPoolExecutor
+    if isinstance(executor, ProcessPoolExecutor):
+        ctx = getattr(executor, "_mp_context", None)
+        method = ctx.get_start_method() if ctx is not None else None
+        if method == "fork":
+            raise ValueError(
+                "executor: a ProcessPoolExecutor that forks dies (BrokenProcessPool) once the "
+                "compiled kernel's threads have started in this process; use "
+                "ProcessPoolExecutor(mp_context=multiprocessing.get_context('spawn')) "
+                "(or 'forkserver'), a Dask client.get_executor(), or executor=None")
+
+
+def _execute(tasks, executor, finished, window: int | None = None):
+    """Run tasks here or on an executor, calling ``finished(task, result)`` as each ends.
+
+    Tasks are taken from the iterator lazily: at most ``window`` are in flight, so the draws of
+    a long run are never all in memory. On any exception (Ctrl-C included) the tasks not yet
+    started are cancelled and the exception propagates.
+    """
+    if executor is None:
+        for t in tasks:
+            finished(t, _run_batch(t))
+        return
+    from concurrent.futures import FIRST_COMPLETED, wait
+    if window is None:
+        window = 2 * max(1, int(getattr(executor, "_max_workers", 0) or os.cpu_count() or 1))
+    pending = {}
+    try:
+        for t in tasks:
+            pending[executor.submit(_run_batch, t)] = t
+            while len(pending) >= window:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for f in done:
+                    finished(pending.pop(f), f.result())
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for f in done:
+                finished(pending.pop(f), f.result())
+    finally:
+        for f in pending:
+            f.cancel()
 
 
 # ---------------------------------------------------------------------------------------------
