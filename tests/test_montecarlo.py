@@ -161,7 +161,7 @@ def test_cli_spectrum_runs_and_writes(tmp_path):
     (("spectrum", "--truck", "S9"), "invalid choice"),
     (("spectrum", "--truck", "S2", "--weights", "0"), "must be >= 1"),
     (("spectrum", "--truck", "S2", "--seed", "-4", "--quiet"), "seed must be"),
-    (("spectrum", "--truck", "S2", "--speed-mph", "-5", "--quiet"), "speed must be > 0"),
+    (("spectrum", "--truck", "S2", "--speed-mph", "-5", "--quiet"), "--speed-mph must be > 0 mph"),
     (("crossing", "--speed-mph", "abc"), "invalid float"),
 ])
 def test_cli_bad_options_exit_2_without_traceback(args, message):

@@ -22,8 +22,50 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+class _OptionError(ValueError):
+    """A bad option value; the message starts with the option as the user typed it."""
+
+
+def _check(args, attr, unit="", lo=None, hi=None, *, lo_open=False, why=""):
+    """Check a numeric option in the unit the user typed it; return it."""
+    option = "--" + attr.replace("_", "-")
+    v = getattr(args, attr)
+    u = f" {unit}" if unit else ""
+    if not np.isfinite(v):
+        raise _OptionError(f"{option} must be finite{f' (in {unit})' if unit else ''}, got {v}")
+    if lo is not None and (v <= lo if lo_open else v < lo):
+        raise _OptionError(f"{option} must be {'>' if lo_open else '>='} {lo:g}{u}, got {v:g}")
+    if hi is not None and v > hi:
+        raise _OptionError(f"{option} must be <= {hi:g}{u}{why}, got {v:g}")
+    return v
+
+
+def _check_scenario(args):
+    """The options of :func:`_add_scenario_options`, in their own units."""
+    _check(args, "speed_mph", "mph", 0.0, lo_open=True)
+    if args.speed_mph < MIN_SPEED_MPH:
+        raise _OptionError(f"--speed-mph must be >= {MIN_SPEED_MPH:g} mph (slower crossings "
+                           f"take millions of time steps), got {args.speed_mph:g}")
+    _check(args, "speed_mph", "mph", hi=MAX_SPEED_MPH, why=" (beyond any road vehicle)")
+    _check(args, "approach", "m", 0.0, MAX_APPROACH_M)
+    _check(args, "fade_in", "m", 0.0, MAX_APPROACH_M)
+
+
+#: Option limits of the command line, in its units.
+MIN_SPEED_MPH, MAX_SPEED_MPH, MAX_APPROACH_M, MAX_BATCH, MAX_MODES = 1.0, 220.0, 500.0, 10000, 100
+
+
 def _crossing(args) -> int:
     import dlfkit
+
+    _check_scenario(args)
+    _check(args, "gross_weight_kips", "kips", 0.0, 500.0, lo_open=True)
+    _check(args, "roughness", "cm^2/(c/m)", 0.0, 1.0,
+           why=" (Table 4's largest is 0.06)")
+    _check(args, "index", "", 0.0, 5.0, lo_open=True)
+    _check(args, "batch", "", 1, MAX_BATCH, why=" (run larger samples with 'dlfkit spectrum')")
+    _check(args, "modes", "", 1, MAX_MODES)
+    _check(args, "seed", "", 0)
     from dlfkit.units import KIP, MPH
     from dlfkit.vehicles import paper_truck
 
@@ -62,10 +104,18 @@ def _spectrum(args) -> int:
     from contextlib import ExitStack
 
     import dlfkit
-    from dlfkit.montecarlo import SpectrumOptions
+    from dlfkit.montecarlo import SpectrumOptions, check_output_path
     from dlfkit.vehicles.paper_trucks import TruckAssumptions
     from dlfkit.units import MPH
 
+    _check_scenario(args)
+    _check(args, "seed", "", 0)
+    if args.resume and not args.out:
+        raise _OptionError("--resume needs --out (the file of the run to finish)")
+    if args.out:                      # before any crossing runs
+        check_output_path(args.out, "--out")
+    if args.workers > 1 and args.dask:
+        raise _OptionError("--workers and --dask exclude each other")
     opt = SpectrumOptions(speed=args.speed_mph * MPH, convention=args.convention,
                           psd_frequency=args.psd_frequency, roughness_per=args.roughness_per,
                           approach_length=args.approach, fade_in_length=args.fade_in,
@@ -74,18 +124,29 @@ def _spectrum(args) -> int:
     with ExitStack() as stack:
         executor = None
         if args.dask:
-            from dask.distributed import Client
-            client = stack.enter_context(Client(args.dask))
+            try:
+                from dask.distributed import Client
+            except ImportError:
+                raise _OptionError("--dask needs dask.distributed (pip install "
+                                   "'dask[distributed]')") from None
+            try:
+                client = stack.enter_context(Client(args.dask, timeout=10))
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise _OptionError(f"--dask: cannot reach {args.dask} ({exc})") from None
             executor = client.get_executor()
         elif args.workers > 1:
+            import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
-            executor = stack.enter_context(ProcessPoolExecutor(args.workers))
+            # spawn: forked workers die once the kernel's threads run here (docs/executors.md)
+            executor = stack.enter_context(ProcessPoolExecutor(
+                args.workers, mp_context=multiprocessing.get_context("spawn")))
         spec = dlfkit.dlf_spectrum(args.truck, args.weights, args.profiles, seed=args.seed,
                                    options=opt, executor=executor, batch_size=args.batch_size,
-                                   progress=not args.quiet)
+                                   progress=not args.quiet, out=args.out or None,
+                                   resume=args.resume)
     print(spec.summary().to_string())
     if args.out:
-        print(f"written {spec.save(args.out)}")
+        print(f"written {args.out}")
     return 0
 
 
@@ -105,9 +166,17 @@ def _positive_int(text):
     return v
 
 
+def _whole(text):
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+
+
 def _add_scenario_options(p):
     """Options shared by ``crossing`` and ``spectrum``: speed, road reading, suspension."""
-    p.add_argument("--speed-mph", type=float, default=55.0, help="speed [mph] (default 55)")
+    p.add_argument("--speed-mph", type=float, default=55.0,
+                   help=f"speed [mph], {MIN_SPEED_MPH:g} to {MAX_SPEED_MPH:g} (default 55)")
     p.add_argument("--convention", choices=["paper", "one-sided"], default="paper",
                    help="profile amplitudes sqrt(4 S dg) (paper, default) or sqrt(2 S dg)")
     p.add_argument("--psd-frequency", choices=["cycles", "radians"], default="radians",
@@ -116,7 +185,8 @@ def _add_scenario_options(p):
     p.add_argument("--suspension", choices=["leaf", "linear"], default="leaf",
                    help="leaf springs (default) or linear springs with dampers")
     p.add_argument("--approach", type=float, default=50.0,
-                   help="approach length before the bridge [m] (default 50)")
+                   help=f"approach length before the bridge [m], 0 to {MAX_APPROACH_M:g} "
+                        f"(default 50)")
     p.add_argument("--fade-in", type=float, default=10.0,
                    help="the profile rises from flat over this length at its start [m] "
                         "(default 10)")
@@ -141,9 +211,12 @@ def build_parser() -> argparse.ArgumentParser:
                         "smooth deck)")
     c.add_argument("--index", type=float, default=1.92,
                    help="PSD exponent n [-] (default 1.92, Table 4's mean)")
-    c.add_argument("--modes", type=int, default=5, help="bridge modes kept (default 5)")
-    c.add_argument("--batch", type=int, default=1, help="number of crossings (default 1)")
-    c.add_argument("--seed", type=int, default=1, help="random seed of the profiles (default 1)")
+    c.add_argument("--modes", type=_whole, default=5,
+                   help=f"bridge modes kept, 1 to {MAX_MODES} (default 5)")
+    c.add_argument("--batch", type=_whole, default=1,
+                   help=f"number of crossings, 1 to {MAX_BATCH} (default 1)")
+    c.add_argument("--seed", type=_whole, default=1,
+                   help="random seed of the profiles, >= 0 (default 1)")
     c.set_defaults(func=_crossing)
 
     m = sub.add_parser("spectrum", help="DLF spectrum of one truck type by Monte Carlo",
@@ -156,8 +229,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="gross weights drawn from Table 2 (default 50)")
     m.add_argument("--profiles", type=_positive_int, default=20,
                    help="road profiles per weight (default 20)")
-    m.add_argument("--seed", type=int, default=0, help="root random seed, >= 0 (default 0)")
-    m.add_argument("--out", help="write the crossings to this .parquet or .csv file")
+    m.add_argument("--seed", type=_whole, default=0, help="root random seed, >= 0 (default 0)")
+    m.add_argument("--out", help="write the crossings to this .parquet or .csv file (checked "
+                                 "before the run; finished batches are kept in OUT.partial "
+                                 "until it ends)")
+    m.add_argument("--resume", action="store_true",
+                   help="finish the interrupted run of --out (same options): only the missing "
+                        "batches run")
     _add_scenario_options(m)
     m.add_argument("--roughness-per", choices=["weight", "profile"], default="weight",
                    help="draw a, n once per weight (default) or per profile")
@@ -178,8 +256,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "reference of the test suite.")
     b.add_argument("--weights", type=_positive_int, default=50, help="weights per truck (50)")
     b.add_argument("--profiles", type=_positive_int, default=20, help="profiles per weight (20)")
-    b.add_argument("--seed", type=int, default=1, help="root random seed (default 1)")
-    b.add_argument("--reference", type=int, default=2,
+    b.add_argument("--seed", type=_whole, default=1, help="root random seed (default 1)")
+    b.add_argument("--reference", type=_whole, default=2,
                    help="crossings per truck re-run with solve_ivp (default 2; 0 skips)")
     b.set_defaults(func=_bench)
 
@@ -197,12 +275,24 @@ def main(argv=None) -> int:
         Command-line arguments without the program name; default ``sys.argv[1:]``.
     """
     parser = build_parser()
-    args = parser.parse_args(argv)
     try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:            # argparse: usage + message printed, status 2 (0: --help)
+        return int(exc.code or 0)
+    try:
+        if args.command == "bench":
+            _check(args, "seed", "", 0)
+            _check(args, "reference", "", 0, 1000)
         return args.func(args)
     except (ValueError, TypeError) as exc:   # bad values: one clear line, no traceback
         print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:                   # a file or folder the user named
+        print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        print(f"dlfkit {args.command}: {exc or 'interrupted'}", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover
