@@ -139,7 +139,7 @@ def integer(name: str, value, lo: int | None = None, hi: int | None = None) -> i
     else:
         raise TypeError(f"{name} must be {what}, got {value!r} ({type(value).__name__})")
     if (lo is not None and out < lo) or (hi is not None and out > hi):
-        raise ValueError(f"{name} must be {what[2:]}, got {out}")
+        raise ValueError(f"{name} must be {rng.strip()}, got {out}")
     return out
 
 

@@ -34,7 +34,8 @@ from .bridges import Bridge
 from .data import load_table
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 from .road import RoadProfile, coefficient_per_cycle
-from .simulation import DEFAULT_APPROACH_LENGTH, DEFAULT_DT, required_profile_range, simulate
+from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
+                         required_profile_range, simulate)
 from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
 
 __all__ = [
@@ -216,6 +217,9 @@ class SpectrumOptions:
             raise ValueError(f"gamma_range must be (low, high) with low < high [cycles/m], "
                              f"got ({lo:g}, {hi:g})")
         object.__setattr__(self, "gamma_range", (lo, hi))
+        if not self.dx < 0.5 / hi:
+            raise ValueError(f"dx must be < 1/(2 gamma_range[1]) = {0.5 / hi:.6g} m (the "
+                             f"Nyquist limit of the profile), got dx={float(self.dx):g}")
         for name in ("speed", "roughness_scale", "dx", "dt", "approach_length", "fade_in_length"):
             object.__setattr__(self, name, float(getattr(self, name)))
         object.__setattr__(self, "lift_off", bool(self.lift_off))
@@ -786,7 +790,7 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     draws = _Draws(truck, n_weights, n_profiles, seed, opt)
     length = paper_truck(truck, draws.rows(0, 1)["gross_weight_n"].iloc[0],
                          opt.assumptions).length
-    _check_sizes(opt, bridge, length, batch_size)
+    _check_sizes(opt, bridge, truck, length, batch_size)
     n = n_weights * n_profiles
     from . import __version__
     params = {"truck": truck, "n_weights": n_weights, "n_profiles": n_profiles,
@@ -901,7 +905,8 @@ def _missing_batches(filled: np.ndarray, batch_size: int):
             yield r0, min(r0 + batch_size, int(e))
 
 
-def _check_sizes(opt: SpectrumOptions, bridge: Bridge, length: float, batch_size: int):
+def _check_sizes(opt: SpectrumOptions, bridge: Bridge, truck: str, length: float,
+                 batch_size: int):
     """Refuse runs whose crossings would take unbounded time or memory."""
     lo, hi = required_profile_range(length, bridge.span, opt.speed, opt.approach_length)
     steps = (hi - lo) / opt.speed / opt.dt
@@ -909,6 +914,13 @@ def _check_sizes(opt: SpectrumOptions, bridge: Bridge, length: float, batch_size
         raise ValueError(f"speed {opt.speed:g} m/s with dt {opt.dt:g} s takes {steps:,.0f} time "
                          f"steps per crossing; the limit is {MAX_STEPS_PER_CROSSING:,} (raise "
                          f"speed or dt, or shorten approach_length)")
+    # The engine's time-step limit, for the lightest and heaviest truck Table 2 allows.
+    row = load_table("gross_weight").loc[truck]
+    limit = min(largest_time_step(bridge, paper_truck(truck, w * KIP, opt.assumptions))
+                for w in (row.min_kips, row.max_kips))
+    if opt.dt > limit:
+        raise ValueError(f"dt {opt.dt:g} s is too coarse for this bridge ({bridge.n_modes} "
+                         f"modes) and truck: need dt <= {limit:.3g} s")
     samples = batch_size * ((hi - lo + 2.0) / opt.dx + 1)
     if samples > MAX_BATCH_SAMPLES:
         raise ValueError(f"batch_size {batch_size} x {(hi - lo + 2.0) / opt.dx:,.0f} profile "
