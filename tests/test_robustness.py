@@ -487,16 +487,3 @@ def test_cli_interrupt_says_how_to_resume(bridge, tmp_path, capsys, monkeypatch)
     assert main(argv + ["--resume"]) == 0
     ref = dlf_spectrum("S2", 1, 2, seed=3, approach_length=5.0, progress=False)
     np.testing.assert_array_equal(SpectrumResult.load(out).dlf, ref.dlf)
-
-
-def test_case_count():
-    """How many bad or extreme inputs the suite tries (reported in issue #10)."""
-    hyp = 7 * 25 + 4           # hypothesis examples: FAST tests x 25, SLOW x 4
-    listed = (len(JUNK) * 4 + 9 + 12 + 9 + len(OPTION_CASES) + len(CALL_JUNK) + 5
-              + len(_BAD_FILE_KINDS) + len(CLI_BAD) + 2 + 2 + 1 + 1 + 1)
-    assert listed > 200 and hyp > 150
-
-
-_BAD_FILE_KINDS = ["foreign.parquet", "foreign.csv", "empty.csv", "empty.parquet", "junk.parquet",
-                   "junk.csv", "cut.parquet", "midrow.csv", "rowless.csv", "nocol.csv", "nan.csv",
-                   "text.csv", "badjson.csv", "folder.csv", "missing.csv"]
