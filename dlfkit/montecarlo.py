@@ -30,7 +30,7 @@ import pandas as pd
 from scipy import stats
 
 from . import _validate as V
-from .bridges import Bridge
+from .bridges import BeamBridge, Bridge
 from .data import load_table
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 from .road import RoadProfile, coefficient_per_cycle
@@ -257,7 +257,7 @@ def _profile_seed(seed: int, i: int, j: int) -> int:
 def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
                      vehicle_length: float) -> RoadProfile:
     """The road profiles of some crossings, each from its own seed, faded in at the start."""
-    lo, hi = required_profile_range(vehicle_length, bridge.span, opt.speed, opt.approach_length)
+    lo, hi = required_profile_range(vehicle_length, bridge.length, opt.speed, opt.approach_length)
     # Each profile from its own seed: the draws do not depend on how crossings are batched.
     prof = RoadProfile.from_psd(part["a_m3"].to_numpy(), part["n"].to_numpy(), start=lo - 1.0,
                                 end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
@@ -283,9 +283,12 @@ def _run_batch(task: dict) -> dict:
     profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
     t2 = time.perf_counter()
     res = simulate(trucks, bridge, opt.speed, profiles, approach_length=opt.approach_length,
-                   dt=opt.dt, lift_off=opt.lift_off, history=False)
+                   dt=opt.dt, lift_off=opt.lift_off, history=False,
+                   responses=task.get("responses"))
     t3 = time.perf_counter()
     return {"max_dynamic": res.max_dynamic, "max_static": res.max_static,
+            "dlf_by_response": ({f"dlf_{r.name}": r.dlf_all for r in res.responses}
+                                if task.get("responses") else {}),
             "lift_off": np.isfinite(res.lift_off_time).any(axis=1),
             "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2}}
 
@@ -706,7 +709,7 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
                  bridge: Bridge | None = None, seed: int = 0, executor: Executor | None = None,
                  batch_size: int = 250, progress: bool | None = None,
                  options: SpectrumOptions | None = None, out=None, resume: bool = False,
-                 **option_overrides) -> SpectrumResult:
+                 responses=None, **option_overrides) -> SpectrumResult:
     """DLF spectrum of one truck type by Monte Carlo over weights and road profiles.
 
     Draws and crossings stream batch by batch: the working memory is that of one batch (per
@@ -722,8 +725,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     n_profiles : int
         Road profiles per weight [-], >= 1. Default 20 [P]. ``n_weights * n_profiles`` must
         not exceed :data:`MAX_CROSSINGS`.
-    bridge : Bridge, optional
-        Default :meth:`Bridge.paper_example`.
+    bridge : BeamBridge, optional
+        Any :mod:`dlfkit.bridges` model. Default :meth:`Bridge.paper_example`.
     seed : int
         Root seed [-], >= 0. Same seed and options, same result, on any executor.
     executor : concurrent.futures.Executor, optional
@@ -747,6 +750,10 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
         Finish the unfinished run of ``out`` (same arguments): only the missing batches run
         and the result equals an uninterrupted run bit for bit. If ``out`` is already
         complete it is loaded and returned. Default False.
+    responses : Response or sequence of Response, optional
+        Bridge responses (:mod:`dlfkit.responses`); the frame gets a column ``dlf_<name>`` for
+        each, and ``max_dynamic_m``, ``max_static_m``, ``dlf`` are the first one's (in its
+        unit). Default the paper's midspan deflection, without extra columns.
     **option_overrides
         Fields of :class:`SpectrumOptions` to replace, e.g. ``speed=20.0``.
 
@@ -781,8 +788,11 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     opt = dataclasses.replace(options or SpectrumOptions(), **option_overrides)
     if bridge is None:
         bridge = Bridge.paper_example()
-    elif not isinstance(bridge, Bridge):
-        raise TypeError(f"bridge must be a dlfkit Bridge, got {type(bridge).__name__}")
+    elif not isinstance(bridge, BeamBridge):
+        raise TypeError(f"bridge must be a dlfkit bridge (dlfkit.Bridge or a dlfkit.bridges "
+                        f"model), got {type(bridge).__name__}")
+    resp = None if responses is None else bridge.check_responses(responses)
+    extra = [] if resp is None else [f"dlf_{r.name}" for r in resp]
     if resume and out is None:
         raise ValueError("resume=True needs out= (the file of the run to finish)")
     out = None if out is None else check_output_path(out, "out")
@@ -795,10 +805,9 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     from . import __version__
     params = {"truck": truck, "n_weights": n_weights, "n_profiles": n_profiles,
               "seed": seed, "options": opt.to_dict(), "dlfkit_version": __version__,
-              "bridge": {"span": bridge.span, "flexural_rigidity": bridge.flexural_rigidity,
-                         "mass_per_length": bridge.mass_per_length,
-                         "damping_ratio": bridge.damping_ratio, "n_modes": bridge.n_modes},
-              "rows": n}
+              "bridge": _bridge_params(bridge), "rows": n}
+    if resp is not None:
+        params["responses"] = [r.name for r in resp]
     params = json.loads(json.dumps(params))
     partial = None
     done = []
@@ -816,7 +825,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     cols = {"weight_index": np.empty(n, np.int64), "profile_index": np.empty(n, np.int64),
             "gross_weight_n": np.empty(n), "a_m3": np.empty(n), "n": np.empty(n),
             "profile_seed": np.empty(n, np.int64), "max_dynamic_m": np.empty(n),
-            "max_static_m": np.empty(n), "dlf": np.empty(n), "lift_off": np.empty(n, bool)}
+            "max_static_m": np.empty(n), "dlf": np.empty(n), "lift_off": np.empty(n, bool),
+            **{c: np.empty(n) for c in extra}}
     filled = np.zeros(n, bool)
     for r0, r1, f in done:
         rows = _read_batch(f, r0, r1)
@@ -827,7 +837,7 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     def tasks():
         for r0, r1 in _missing_batches(filled, batch_size):
             yield {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
-                   "part": draws.rows(r0, r1), "rows": (r0, r1)}
+                   "part": draws.rows(r0, r1), "rows": (r0, r1), "responses": resp}
 
     timing = {}
     bar = _progress(n, progress)
@@ -844,6 +854,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
         cols["max_dynamic_m"][r0:r1], cols["max_static_m"][r0:r1] = mx, ms
         cols["dlf"][r0:r1] = mx / ms
         cols["lift_off"][r0:r1] = result["lift_off"]
+        for c, v in result["dlf_by_response"].items():
+            cols[c][r0:r1] = v
         filled[r0:r1] = True
         if partial is not None:
             partial.add(r0, r1, _frame(truck, {c: v[r0:r1] for c, v in cols.items()}))
@@ -877,7 +889,20 @@ def _frame(truck, cols) -> pd.DataFrame:
     """The frame of some rows: the input columns, then the outputs."""
     order = ("weight_index", "profile_index", "gross_weight_n", "a_m3", "n", "profile_seed",
              "max_dynamic_m", "max_static_m", "dlf", "lift_off")
-    return pd.DataFrame({"truck": truck, **{c: cols[c] for c in order}}, copy=False)
+    extra = [c for c in cols if c.startswith("dlf_")]        # one per response, if asked
+    return pd.DataFrame({"truck": truck, **{c: cols[c] for c in (*order, *extra)}}, copy=False)
+
+
+def _bridge_params(bridge) -> dict:
+    """What identifies the bridge of a run (stored with the result, compared on resume)."""
+    if isinstance(bridge, Bridge):
+        return {"span": bridge.span, "flexural_rigidity": bridge.flexural_rigidity,
+                "mass_per_length": bridge.mass_per_length,
+                "damping_ratio": bridge.damping_ratio, "n_modes": bridge.n_modes}
+    return {"type": type(bridge).__name__, "length": float(bridge.length),
+            "supports": [float(x) for x in bridge.supports], "n_modes": int(bridge.n_modes),
+            "frequencies_hz": [float(f) for f in bridge.natural_frequencies],
+            "damping_ratios": [float(x) for x in bridge.damping_ratios]}
 
 
 def _read_batch(path, r0, r1) -> pd.DataFrame:
@@ -908,7 +933,7 @@ def _missing_batches(filled: np.ndarray, batch_size: int):
 def _check_sizes(opt: SpectrumOptions, bridge: Bridge, truck: str, length: float,
                  batch_size: int):
     """Refuse runs whose crossings would take unbounded time or memory."""
-    lo, hi = required_profile_range(length, bridge.span, opt.speed, opt.approach_length)
+    lo, hi = required_profile_range(length, bridge.length, opt.speed, opt.approach_length)
     steps = (hi - lo) / opt.speed / opt.dt
     if steps > MAX_STEPS_PER_CROSSING:
         raise ValueError(f"speed {opt.speed:g} m/s with dt {opt.dt:g} s takes {steps:,.0f} time "

@@ -179,3 +179,22 @@ def test_cli_crossing_runs():
     r = _cli("crossing", "--truck", "S2", "--gross-weight-kips", "15.26", "--batch", "2")
     assert r.returncode == 0, r.stderr
     assert "crossings: 2" in r.stdout and "DLF mean" in r.stdout
+
+
+def test_spectrum_over_any_bridge_and_responses(tmp_path):
+    """dlf_spectrum on two continuous spans with moment and shear columns; the first
+    response's DLF is the frame's `dlf`; the run saves, loads and is seed-reproducible."""
+    from dlfkit.bridges import ContinuousBeam
+    from dlfkit.responses import Moment, Shear
+    b = ContinuousBeam(spans=(25.0, 25.0), flexural_rigidity=1.4e10, mass_per_length=2579.0)
+    resp = [Moment(12.5), Moment(25.0), Shear(25.0, side="left")]
+    s = dlfkit.dlf_spectrum("S2", 3, 2, seed=4, bridge=b, responses=resp, batch_size=4)
+    f = s.to_frame()
+    cols = ["dlf_moment@12.5m", "dlf_moment@25m", "dlf_shear@25m-"]
+    assert all(c in f for c in cols)
+    np.testing.assert_array_equal(f["dlf"], f["dlf_moment@12.5m"])
+    assert (f[cols] > 0.8).all().all() and (f["max_static_m"] > 0).all()
+    again = dlfkit.dlf_spectrum("S2", 3, 2, seed=4, bridge=b, responses=resp, batch_size=1)
+    pd.testing.assert_frame_equal(f, again.to_frame())
+    path = s.save(tmp_path / "cont.parquet")
+    pd.testing.assert_frame_equal(dlfkit.SpectrumResult.load(path).to_frame(), f)
