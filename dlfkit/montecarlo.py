@@ -33,7 +33,7 @@ from . import _validate as V
 from .bridges import BeamBridge, Bridge
 from .data import load_table
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
-from .road import RoadProfile, coefficient_per_cycle
+from .road import DEFAULT_FADE_IN_LENGTH, DEFAULT_GAMMA_RANGE, RoadProfile, coefficient_per_cycle
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
                          required_profile_range, simulate)
 from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
@@ -184,12 +184,12 @@ class SpectrumOptions:
     speed: float = DEFAULT_SPEED
     roughness_per: str = "weight"
     convention: str = "paper"
-    gamma_range: tuple = (0.05, 3.0)
+    gamma_range: tuple = DEFAULT_GAMMA_RANGE
     psd_frequency: str = "radians"
     roughness_scale: float = 1.0
     dx: float = 0.02
     approach_length: float = DEFAULT_APPROACH_LENGTH
-    fade_in_length: float = 10.0
+    fade_in_length: float = DEFAULT_FADE_IN_LENGTH
     dt: float = DEFAULT_DT
     lift_off: bool = True
     assumptions: TruckAssumptions = field(default_factory=TruckAssumptions)

@@ -62,7 +62,20 @@ import scipy.signal
 
 from dlfkit._validate import as_float, finite_array, in_range, nonnegative, positive
 
-__all__ = ["coefficient_per_cycle", "RoadProfile", "iri", "psd_estimate", "profile_variance", "ISO8608_CLASSES"]
+__all__ = ["coefficient_per_cycle", "RoadProfile", "iri", "psd_estimate", "profile_variance",
+           "ISO8608_CLASSES", "DEFAULT_GAMMA_RANGE", "DEFAULT_FADE_IN_LENGTH", "TABLE4_MEAN_A",
+           "TABLE4_MEAN_N"]
+
+#: Band of the PSD ``a gamma^-n``, gamma_a to gamma_b [cycles/m] [A] (20 m to 0.33 m
+#: wavelength; docs/model.md §3.2). The one home of this default.
+DEFAULT_GAMMA_RANGE = (0.05, 3.0)
+#: Length over which a random profile rises from flat at the start of the approach [m] [A]
+#: (:meth:`RoadProfile.faded_in`; docs/model.md §6.3): the truck starts in equilibrium.
+DEFAULT_FADE_IN_LENGTH = 10.0
+#: Table 4's mean PSD coefficient, 0.0098 cm^2/(c/m), in SI [m^3] [P].
+TABLE4_MEAN_A = 0.0098e-4
+#: Table 4's mean PSD exponent [-] [P].
+TABLE4_MEAN_N = 1.92
 
 #: ISO 8608 road classes: class letter -> (lower bound, geometric mean, upper bound) of the
 #: one-sided displacement PSD ``G_d(n0)`` at ``n0 = 0.1`` cycles/m [m^3]
@@ -212,7 +225,7 @@ def coefficient_per_cycle(a, n, psd_frequency="cycles"):
     return float(out) if out.ndim == 0 else out
 
 
-def profile_variance(a, n, gamma_range=(0.05, 3.0), convention="paper"):
+def profile_variance(a, n, gamma_range=DEFAULT_GAMMA_RANGE, convention="paper"):
     """Theoretical variance of a profile generated from ``S = a gamma^-n`` [m^2].
 
     Closed form of the integral of Eq 17 over the band: for one-sided
@@ -580,7 +593,7 @@ class RoadProfile:
         return cls(x, np.zeros_like(x))
 
     @classmethod
-    def from_psd(cls, a, n, *, start, end, dx=0.02, gamma_range=(0.05, 3.0), convention="paper",
+    def from_psd(cls, a, n, *, start, end, dx=0.02, gamma_range=DEFAULT_GAMMA_RANGE, convention="paper",
                  method="cosine", n_frequencies=None, n_profiles=1, seed=None) -> "RoadProfile":
         """Random profiles with the PSD ``S(gamma) = a gamma^-n`` (Eqs 8-17).
 

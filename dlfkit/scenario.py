@@ -16,10 +16,11 @@ import numpy as np
 import pandas as pd
 
 from .bridges.simple import PAPER_SPAN, Bridge
-from .road import ISO8608_CLASSES, RoadProfile, coefficient_per_cycle
+from .road import (DEFAULT_FADE_IN_LENGTH, DEFAULT_GAMMA_RANGE, ISO8608_CLASSES, TABLE4_MEAN_A,
+                   TABLE4_MEAN_N, RoadProfile, coefficient_per_cycle)
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
                          required_profile_range, simulate)
-from .units import CM2_PER_CYCLE_PER_M, KIP, MPH
+from .units import KIP, MPH
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 
 __all__ = ["CrossingSettings", "sweep", "response_study", "truck_properties", "time_step",
@@ -113,12 +114,12 @@ class CrossingSettings:
     damping_ratio: float = 0.02
     n_modes: int = 5
     roughness: str = "psd"
-    a: float = 0.0098 * CM2_PER_CYCLE_PER_M
-    n: float = 1.92
+    a: float = TABLE4_MEAN_A
+    n: float = TABLE4_MEAN_N
     iso_class: str = "B"
     convention: str = "paper"
     psd_frequency: str = "radians"
-    gamma_range: tuple = (0.05, 3.0)
+    gamma_range: tuple = DEFAULT_GAMMA_RANGE
     seed: int = 1
     suspension: str = "leaf"
     friction_ratio: float = TruckAssumptions.friction_ratio
@@ -128,7 +129,7 @@ class CrossingSettings:
     spring_rate_drive: float = TruckAssumptions.spring_rate_drive
     spring_rate_trailer: float = TruckAssumptions.spring_rate_trailer
     approach_length: float = DEFAULT_APPROACH_LENGTH
-    fade_in_length: float = 10.0
+    fade_in_length: float = DEFAULT_FADE_IN_LENGTH
     mass_per_length: float = PAPER_MASS_PER_LENGTH
     extra_assumptions: dict = field(default_factory=dict)
 

@@ -206,11 +206,14 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--gross-weight-kips", type=float, default=44.41,
                    help="gross weight [kips] (default 44.41, Table 2's T5 mean)")
     _add_scenario_options(c)
-    c.add_argument("--roughness", type=float, default=0.0098,
-                   help="PSD coefficient a [cm^2/(c/m)] (default 0.0098, Table 4's mean; 0 for a "
-                        "smooth deck)")
-    c.add_argument("--index", type=float, default=1.92,
-                   help="PSD exponent n [-] (default 1.92, Table 4's mean)")
+    from dlfkit.road import TABLE4_MEAN_A, TABLE4_MEAN_N
+    from dlfkit.units import CM2_PER_CYCLE_PER_M
+    a_mean = TABLE4_MEAN_A / CM2_PER_CYCLE_PER_M
+    c.add_argument("--roughness", type=float, default=a_mean,
+                   help=f"PSD coefficient a [cm^2/(c/m)] (default {a_mean:g}, Table 4's mean; 0 "
+                        "for a smooth deck)")
+    c.add_argument("--index", type=float, default=TABLE4_MEAN_N,
+                   help=f"PSD exponent n [-] (default {TABLE4_MEAN_N:g}, Table 4's mean)")
     c.add_argument("--modes", type=_whole, default=5,
                    help=f"bridge modes kept, 1 to {MAX_MODES} (default 5)")
     c.add_argument("--batch", type=_whole, default=1,
