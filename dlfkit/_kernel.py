@@ -59,7 +59,7 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
     # One function, no calls with array arguments inside the time loop: numba reference-counts
     # arrays passed to a function, and those atomic updates dominated the run time before.
     vidx, pidx, gidx = idx
-    AK, AC, Gc, Gl, cdof, kt, ct, W, offs, lb, la, fc, beta = veh
+    AK, AC, Gc, Gl, Cc, kt, ct, W, offs, Lm, fc, beta = veh
     elev, px0, pdx = road
     phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh = brg
     Sq, Sqd, Sz, Szd, Sh = state
@@ -79,7 +79,7 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
     qs = np.empty(n); qds = np.empty(n); zs = np.empty(nm); zds = np.empty(nm)
     kq = np.empty((4, n)); kv = np.empty((4, n)); kz = np.empty((4, nm))
     p = np.empty(nc); ex = np.empty(nc)
-    AKv, ACv, Gcv, Glv = AK[iv], AC[iv], Gc[iv], Gl[iv]
+    AKv, ACv, Gcv, Glv, Ccv, Lmv = AK[iv], AC[iv], Gc[iv], Gl[iv], Cc[iv], Lm[iv]
     ktv, ctv, Wv, offv, fcv, bev = kt[iv], ct[iv], W[iv], offs[iv], fc[iv], beta[iv]
     phg, vphg, infg = phi_t[ig], vphi_t[ig], infl_t[ig]
     el = elev[ip]
@@ -91,7 +91,10 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
     for step in range(step0, step1):
         t = step * dt
         for l in range(nl):
-            d0[l] = q[la[l]] - q[lb[l]]
+            acc = 0.0
+            for i in range(n):
+                acc += Lmv[l, i] * q[i]
+            d0[l] = acc
         for s in range(4):
             # ---- the stage state: vehicle by RK4, bridge through the modal propagators
             cs = c_stage[s]
@@ -149,9 +152,11 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
                 w = f - j0
                 u = el[j0] * (1.0 - w) + el[j0 + 1] * w - v
                 ud = speed * (el[j0 + 1] - el[j0]) / dxp - vdot
-                d = cdof[k]
-                y = qs[d] if d >= 0 else 0.0
-                yd = qds[d] if d >= 0 else 0.0
+                y = 0.0
+                yd = 0.0
+                for i in range(n):
+                    y += Ccv[k, i] * qs[i]
+                    yd += Ccv[k, i] * qds[i]
                 tf = ktv[k] * (y - u) + ctv[k] * (yd - ud)
                 e = 0.0
                 if lift_off and tf > Wv[k]:
@@ -161,13 +166,15 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
                     p[k] = pk
                     ex[k] = e
                 fk = ktv[k] * u + ctv[k] * ud + e
-                if d >= 0:
-                    for i in range(n):
-                        kq[s, i] += Gcv[i, k] * fk
+                for i in range(n):
+                    kq[s, i] += Gcv[i, k] * fk
                 for m in range(nm):
                     kz[s, m] += pk * phg[jj, k, m] * inv_mass[m]
             for l in range(nl):
-                hl = _leaf_map(h[l], qs[la[l]] - qs[lb[l]] - d0[l], fcv[l], bev[l])
+                stroke = -d0[l]
+                for i in range(n):
+                    stroke += Lmv[l, i] * qs[i]
+                hl = _leaf_map(h[l], stroke, fcv[l], bev[l])
                 for i in range(n):
                     kq[s, i] += Glv[i, l] * hl
             if s == 0:
@@ -213,7 +220,10 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
                      + dt / 6.0 * (E[m, 1, 1] * kz[0, m] + 2.0 * Eh[m, 1, 1] * g23 + kz[3, m]))
         # leaf friction: exact map over the step's stroke (monotone within one short step)
         for l in range(nl):
-            h[l] = _leaf_map(h[l], q[la[l]] - q[lb[l]] - d0[l], fcv[l], bev[l])
+            stroke = -d0[l]
+            for i in range(n):
+                stroke += Lmv[l, i] * q[i]
+            h[l] = _leaf_map(h[l], stroke, fcv[l], bev[l])
     for i in range(n):
         Sq[b, i] = q[i]
         Sqd[b, i] = qd[i]

@@ -136,16 +136,14 @@ def _stack(systems: list[VehicleSystem]) -> dict:
             continue
         Minv = np.linalg.inv(s.mass)
         AK[i], AC[i] = Minv @ s.stiffness, Minv @ s.damping
-        for k, d in enumerate(s.contact_dof):
-            if d >= 0:
-                Gc[i, :, k] = Minv[:, d]
-        for l, (b, a) in enumerate(zip(s.leaf_body_dof, s.leaf_axle_dof)):
-            Gl[i, :, l] = Minv[:, b] - Minv[:, a]   # +h on the body, -h on the axle
+        Gc[i] = Minv @ s.contact_matrix.T          # a tire force on its row's DOFs
+        Gl[i] = -Minv @ s.leaf_matrix.T            # +h on the body, -h on the axle
     get = lambda name: np.array([getattr(s, name) for s in systems], dtype=float).reshape(B, -1)
-    return dict(AK=AK, AC=AC, Gc=Gc, Gl=Gl, cdof=s0.contact_dof.astype(np.int64),
+    return dict(AK=AK, AC=AC, Gc=Gc, Gl=Gl,
+                Cc=np.ascontiguousarray([s.contact_matrix for s in systems]).reshape(B, nc, n),
+                Lm=np.ascontiguousarray([s.leaf_matrix for s in systems]).reshape(B, nl, n),
                 kt=get("tire_stiffness"), ct=get("tire_damping"), W=get("static_loads"),
-                offs=get("axle_offsets"), lb=s0.leaf_body_dof.astype(np.int64),
-                la=s0.leaf_axle_dof.astype(np.int64), fc=get("leaf_friction").reshape(B, nl),
+                offs=get("axle_offsets"), fc=get("leaf_friction").reshape(B, nl),
                 beta=get("leaf_decay_length").reshape(B, nl),
                 h0=get("leaf_initial").reshape(B, nl))
 
@@ -434,8 +432,8 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     out = (np.zeros((B, rec, nr)), np.zeros((B, rec, nc)), np.zeros((B, rec, n)),
            np.zeros((B, rec, nl)), np.full((B, nr), -np.inf), np.full((B, nr), np.inf),
            np.full((B, nc), -1, np.int64), np.full((B, nc), np.inf))
-    veh = (st["AK"], st["AC"], st["Gc"], st["Gl"], st["cdof"], st["kt"], st["ct"], st["W"],
-           st["offs"], st["lb"], st["la"], st["fc"], st["beta"])
+    veh = (st["AK"], st["AC"], st["Gc"], st["Gl"], st["Cc"], st["kt"], st["ct"], st["W"],
+           st["offs"], st["Lm"], st["fc"], st["beta"])
     brg = (phi, vphi, infl_k, coef, corr, 1.0 / bridge.modal_masses,
            bridge.modal_propagators(dt), bridge.modal_propagators(dt / 2))
     idx = (vidx, pidx, g_of_vehicle[vidx])

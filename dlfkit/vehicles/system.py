@@ -18,6 +18,13 @@ __all__ = ["VehicleSystem"]
 class VehicleSystem:
     """Linear matrices about static equilibrium plus contact and leaf-friction elements.
 
+    Contacts and leaf springs are rows of matrices over the degrees of freedom, so any vehicle
+    - a walking-beam tandem whose axles ride a pitching beam, several vehicles in a convoy -
+    is a new ``system()`` and nothing else: the tire of contact ``k`` deflects with
+    ``y_k = contact_matrix[k] @ q``, and leaf spring ``l`` strokes (compresses) with
+    ``delta_l = leaf_matrix[l] @ q``. The older single-DOF form (``contact_dof``,
+    ``leaf_body_dof``, ``leaf_axle_dof``) is accepted and turned into these rows.
+
     Attributes
     ----------
     kind : str
@@ -27,18 +34,25 @@ class VehicleSystem:
     mass, stiffness, damping : numpy.ndarray
         ``(n, n)`` matrices [kg], [N/m], [N s/m]; stiffness includes the tires on rigid ground
         and the leaf-spring envelope rates.
-    contact_dof : numpy.ndarray of int
-        DOF index carrying each tire, ``-1`` for a force without dynamics.
     axle_offsets : numpy.ndarray
-        Distance of each axle group behind the front axle [m].
+        Distance of each contact (axle) behind the front axle [m].
     static_loads : numpy.ndarray
-        Static load ``W_k`` of each axle group on the road [N].
+        Static load ``W_k`` of each contact on the road [N].
     tire_stiffness, tire_damping : numpy.ndarray
-        Per axle group [N/m], [N s/m].
-    leaf_body_dof, leaf_axle_dof : numpy.ndarray of int
-        DOFs joined by each leaf spring (the friction element acts between them).
+        Per contact [N/m], [N s/m].
+    contact_matrix : numpy.ndarray
+        ``(n_contacts, n)``: the tire deflection of contact ``k`` is ``contact_matrix[k] @ q``
+        (a zero row: a force without dynamics).
+    leaf_matrix : numpy.ndarray
+        ``(n_leaf, n)``: the compression of leaf spring ``l``; its friction force ``h`` acts
+        as the generalized force ``-h * leaf_matrix[l]``.
     leaf_friction, leaf_decay_length, leaf_initial : numpy.ndarray
         ``F_c`` [N], ``beta`` [m] and start state ``h0`` [N] of each leaf spring.
+    contact_vehicle : numpy.ndarray of int
+        Which vehicle of a convoy each contact belongs to (all 0 for one vehicle).
+    contact_dof, leaf_body_dof, leaf_axle_dof : numpy.ndarray of int, optional
+        The single-DOF form, where it applies: the DOF carrying each tire (-1: none; -2: a
+        combination, see ``contact_matrix``), and the two DOFs each leaf spring joins.
     """
 
     kind: str
@@ -46,16 +60,46 @@ class VehicleSystem:
     mass: np.ndarray
     stiffness: np.ndarray
     damping: np.ndarray
-    contact_dof: np.ndarray
     axle_offsets: np.ndarray
     static_loads: np.ndarray
     tire_stiffness: np.ndarray
     tire_damping: np.ndarray
-    leaf_body_dof: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
-    leaf_axle_dof: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    contact_matrix: np.ndarray | None = None
+    leaf_matrix: np.ndarray | None = None
     leaf_friction: np.ndarray = field(default_factory=lambda: np.zeros(0))
     leaf_decay_length: np.ndarray = field(default_factory=lambda: np.ones(0))
     leaf_initial: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    contact_vehicle: np.ndarray | None = None
+    contact_dof: np.ndarray | None = None
+    leaf_body_dof: np.ndarray | None = None
+    leaf_axle_dof: np.ndarray | None = None
+
+    def __post_init__(self):
+        n, nc = len(self.dof_names), np.size(self.static_loads)
+        if self.contact_matrix is None:
+            if self.contact_dof is None:
+                raise ValueError("give contact_matrix (or contact_dof)")
+            C = np.zeros((nc, n))
+            for k, d in enumerate(np.asarray(self.contact_dof, int)):
+                if d >= 0:
+                    C[k, d] = 1.0
+            object.__setattr__(self, "contact_matrix", C)
+        C = np.asarray(self.contact_matrix, float).reshape(nc, n)
+        object.__setattr__(self, "contact_matrix", C)
+        if self.contact_dof is None:
+            object.__setattr__(self, "contact_dof", np.array([_single(row) for row in C], int))
+        nl = np.size(self.leaf_friction)
+        if self.leaf_matrix is None:
+            Lm = np.zeros((nl, n))
+            if nl:
+                for l, (b, a) in enumerate(zip(np.asarray(self.leaf_body_dof, int),
+                                               np.asarray(self.leaf_axle_dof, int))):
+                    Lm[l, a], Lm[l, b] = 1.0, -1.0      # compression = y_axle - y_body
+            object.__setattr__(self, "leaf_matrix", Lm)
+        object.__setattr__(self, "leaf_matrix",
+                           np.asarray(self.leaf_matrix, float).reshape(nl, n))
+        if self.contact_vehicle is None:
+            object.__setattr__(self, "contact_vehicle", np.zeros(nc, int))
 
     @property
     def n_dof(self) -> int:
@@ -64,7 +108,7 @@ class VehicleSystem:
 
     @property
     def n_contacts(self) -> int:
-        """Number of axle groups (contact points)."""
+        """Number of contacts (axles, or lumped axle groups)."""
         return self.static_loads.size
 
     @property
@@ -74,17 +118,13 @@ class VehicleSystem:
 
     def layout(self) -> tuple:
         """What must agree for two systems to run in one batch."""
-        return (self.kind, self.dof_names, tuple(self.contact_dof), tuple(self.leaf_body_dof),
-                tuple(self.leaf_axle_dof))
+        return (self.kind, self.dof_names, self.contact_matrix.shape, self.leaf_matrix.shape)
 
     def small_amplitude_stiffness(self) -> np.ndarray:
         """Stiffness with every leaf spring locked up (``K + F_c / beta``) [N/m]."""
         K = self.stiffness.copy()
-        for b, a, fc, beta in zip(self.leaf_body_dof, self.leaf_axle_dof, self.leaf_friction,
-                                  self.leaf_decay_length):
-            d = np.zeros(self.n_dof)
-            d[a], d[b] = 1.0, -1.0
-            K += (fc / beta) * np.outer(d, d)
+        for row, fc, beta in zip(self.leaf_matrix, self.leaf_friction, self.leaf_decay_length):
+            K += (fc / beta) * np.outer(row, row)
         return K
 
     def natural_frequencies(self, leaf: str = "envelope") -> np.ndarray:
@@ -103,3 +143,13 @@ class VehicleSystem:
         K = self.stiffness if leaf == "envelope" else self.small_amplitude_stiffness()
         w2 = np.linalg.eigvals(np.linalg.solve(self.mass, K)).real
         return np.sort(np.sqrt(np.maximum(w2, 0.0))) / (2.0 * np.pi)
+
+
+def _single(row) -> int:
+    """The DOF a contact row picks alone (-1 none, -2 a combination of DOFs)."""
+    nz = np.flatnonzero(row)
+    if nz.size == 0:
+        return -1
+    if nz.size == 1 and row[nz[0]] == 1.0:
+        return int(nz[0])
+    return -2
