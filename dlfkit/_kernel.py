@@ -82,9 +82,7 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
     AKv, ACv, Gcv, Glv, Ccv, Lmv = AK[iv], AC[iv], Gc[iv], Gl[iv], Cc[iv], Lm[iv]
     ktv, ctv, Wv, offv, fcv, bev = kt[iv], ct[iv], W[iv], offs[iv], fc[iv], beta[iv]
     phg, vphg, infg = phi_t[ig], vphi_t[ig], infl_t[ig]
-    el = elev[ip]
-    n_el = el.shape[0]
-    x0p, dxp = px0[ip], pdx[ip]
+    n_el = elev.shape[1]
     hh = 0.5 * dt
     c_stage = (0.0, hh, hh, dt)
     j_stage = (0, 1, 1, 2)
@@ -142,16 +140,20 @@ def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, st
                 if need_dphi:
                     for m in range(nm):
                         vdot += phg[jj, k, m] * zds[m] + vphg[jj, k, m] * zs[m]
-                # road elevation and slope: linear interpolation on the uniform grid
-                f = (xk - x0p) / dxp
+                # road elevation and slope: linear interpolation on the uniform grid of the
+                # profile under this contact (its lane)
+                ipk = ip[k]
+                dxp = pdx[ipk]
+                f = (xk - px0[ipk]) / dxp
                 j0 = int(math.floor(f))
                 if j0 < 0:
                     j0 = 0
                 elif j0 > n_el - 2:
                     j0 = n_el - 2
                 w = f - j0
-                u = el[j0] * (1.0 - w) + el[j0 + 1] * w - v
-                ud = speed * (el[j0 + 1] - el[j0]) / dxp - vdot
+                e0, e1 = elev[ipk, j0], elev[ipk, j0 + 1]
+                u = e0 * (1.0 - w) + e1 * w - v
+                ud = speed * (e1 - e0) / dxp - vdot
                 y = 0.0
                 yd = 0.0
                 for i in range(n):
@@ -239,7 +241,8 @@ def run_chunk(idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1
               lift_off, need_dphi, record):
     """Advance every crossing of a batch over steps ``[step0, step1)``.
 
-    Each crossing reads its vehicle, profile and geometry through ``idx = (vidx, pidx, gidx)``
+    Each crossing reads its vehicle, profiles (one per contact: its lane) and geometry through
+    ``idx = (vidx, pidx, gidx)``, ``pidx`` of shape ``(B, n_contacts)``
     and writes only its own rows of ``state`` and ``out``.
     """
     for b in prange(idx[0].shape[0]):

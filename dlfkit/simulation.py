@@ -145,17 +145,18 @@ def _stack(systems: list[VehicleSystem]) -> dict:
                 kt=get("tire_stiffness"), ct=get("tire_damping"), W=get("static_loads"),
                 offs=get("axle_offsets"), fc=get("leaf_friction").reshape(B, nl),
                 beta=get("leaf_decay_length").reshape(B, nl),
-                h0=get("leaf_initial").reshape(B, nl))
+                h0=get("leaf_initial").reshape(B, nl),
+                lane=np.array([s.contact_lane for s in systems], dtype=np.int64).reshape(B, nc))
 
 
-def _uniform_profiles(profile, lo, hi):
-    """Profiles as a uniform-grid array (n_profiles, n) with start and spacing."""
+def _uniform_profile(profile, lo, hi, name="profile"):
+    """One RoadProfile as a uniform-grid array (n_profiles, n) with start and spacing."""
     if profile is None:
         return np.zeros((1, 2)), np.array([lo - 1.0]), np.array([hi - lo + 2.0])
     if not isinstance(profile, RoadProfile):
-        raise TypeError(f"profile must be a RoadProfile or None, got {type(profile).__name__}")
+        raise TypeError(f"{name} must be a RoadProfile or None, got {type(profile).__name__}")
     if not profile.covers(lo, hi):
-        raise ValueError(f"profile covers x in [{profile.start:.2f}, {profile.end:.2f}] m but the "
+        raise ValueError(f"{name} covers x in [{profile.start:.2f}, {profile.end:.2f}] m but the "
                          f"axles drive over [{lo:.2f}, {hi:.2f}] m; extend it or shorten "
                          "approach_length / free_vibration")
     x = profile.x
@@ -168,8 +169,38 @@ def _uniform_profiles(profile, lo, hi):
         elev = np.stack([np.interp(xu, x, e) for e in elev])
         x = xu
     n = elev.shape[0]
-    return (np.ascontiguousarray(elev), np.full(n, float(x[0])),
-            np.full(n, float(x[1] - x[0])))
+    return elev, np.full(n, float(x[0])), np.full(n, float(x[1] - x[0]))
+
+
+def _lane_profiles(profile, n_lanes, lo, hi):
+    """Every lane's profiles stacked in one array, and where each lane's rows start.
+
+    ``profile`` is one RoadProfile (every lane drives it) or a sequence of one per lane.
+    Returns ``(elev, px0, pdx, first_row, rows_per_lane)``.
+    """
+    if isinstance(profile, (list, tuple)):
+        if len(profile) != n_lanes:
+            raise ValueError(f"profile must be one RoadProfile or one per lane: the vehicles use "
+                             f"{n_lanes} lane(s), got {len(profile)} profiles")
+        parts = [_uniform_profile(p, lo, hi, f"profile[{i}]") for i, p in enumerate(profile)]
+    else:
+        parts = [_uniform_profile(profile, lo, hi)]
+    rows = [p[0].shape[0] for p in parts]
+    counts = {r for r in rows if r > 1}
+    if len(counts) > 1:
+        raise ValueError(f"the lanes' profiles must hold 1 or the same number of profiles, got "
+                         f"{rows}")
+    width = max(p[0].shape[1] for p in parts)
+    # pad the shorter grids with their last sample (never read: each covers the path)
+    elev = np.concatenate([np.pad(p[0], ((0, 0), (0, width - p[0].shape[1])), mode="edge")
+                           for p in parts])
+    first = np.cumsum([0] + rows[:-1])
+    if len(parts) == 1:
+        first = np.zeros(n_lanes, int)
+        rows = rows * n_lanes
+    return (np.ascontiguousarray(elev), np.concatenate([p[1] for p in parts]),
+            np.concatenate([p[2] for p in parts]), np.asarray(first, np.int64),
+            np.asarray(rows, np.int64))
 
 
 def _bridge_dt_limit(bridge: BeamBridge) -> float:
@@ -247,8 +278,9 @@ def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):
     for b in range(B):
         iv, ip = vidx[b], pidx[b]
         xk = x_front0 - st["offs"][iv]
-        r = np.interp(xk, px0[ip] + pdx[ip] * np.arange(elev.shape[1]), elev[ip])
-        # M^-1 K q0 = M^-1 (sum_k e_k k_t r_k) - M^-1 D h0, i.e. A_K q0 = G_c (k_t r) + G_l h0
+        grid = np.arange(elev.shape[1])
+        r = np.array([np.interp(x, px0[p] + pdx[p] * grid, elev[p]) for x, p in zip(xk, ip)])
+        # M^-1 K q0 = M^-1 (sum_k C_k^T k_t r_k) - M^-1 L^T h0, i.e. A_K q0 = G_c (k_t r) + G_l h0
         rhs = st["Gc"][iv] @ (st["kt"][iv] * r) + st["Gl"][iv] @ st["h0"][iv]
         q0[b] = np.linalg.solve(st["AK"][iv], rhs)
     return q0
@@ -337,10 +369,11 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         The bridge: :class:`dlfkit.Bridge` (simple span) or any :mod:`dlfkit.bridges` model.
     speed : float
         Vehicle speed [m/s], > 0 (55 mph = 24.6 m/s).
-    profile : RoadProfile, optional
+    profile : RoadProfile or sequence of RoadProfile, optional
         Road elevation [m] against x [m] from the left end of the deck, one or several
-        profiles; it must cover every axle's path (:func:`required_profile_range`). None means
-        a smooth road.
+        profiles (a batch); it must cover every axle's path (:func:`required_profile_range`).
+        None means a smooth road. For a :class:`~dlfkit.vehicles.Convoy` whose vehicles use
+        several lanes, one RoadProfile per lane (each of 1 or B profiles).
     responses : Response or sequence of Response, optional
         What to compute (:mod:`dlfkit.responses`: ``Deflection(x)``, ``Moment(x)``,
         ``Shear(x, side)``, ``Reaction(i)``). Default the paper's: the deflection at the middle
@@ -404,8 +437,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
                          f"{free_vibration:g} s, dt={dt:g} s); at most {MAX_STEPS:,} are run: "
                          "raise the speed or dt, or shorten the approach / free vibration")
     lo, hi = required_profile_range(length, L, speed, approach_length, free_vibration)
-    elev, px0, pdx = _uniform_profiles(profile, lo, hi)
-    nv, npf = vehicle_of.size, elev.shape[0]
+    lanes = st["lane"][0]
+    n_lanes = int(lanes.max()) + 1
+    elev, px0, pdx, first_row, lane_rows = _lane_profiles(profile, n_lanes, lo, hi)
+    nv, npf = vehicle_of.size, int(lane_rows.max())
     if nv != 1 and npf != 1 and nv != npf:
         raise ValueError(f"a batch pairs vehicles with profiles: got {nv} vehicles and {npf} "
                          "profiles (give 1 of either, or as many of both)")
@@ -418,7 +453,9 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
                          f"{MAX_HISTORY_BYTES / 1024**3:.0f} GiB); pass history=False to keep "
                          "only the extremes, or run fewer crossings per call")
     vidx = vehicle_of[np.arange(B) % nv].astype(np.int64)        # sample -> distinct vehicle
-    pidx = (np.arange(B) % npf if npf > 1 else np.zeros(B)).astype(np.int64)
+    # the profile under each contact of each crossing: its lane's row for this sample
+    sample = np.arange(B)[:, None] % lane_rows[lanes][None, :]
+    pidx = np.ascontiguousarray(first_row[lanes][None, :] + sample, dtype=np.int64)
 
     x_front0 = -approach_length
     geoms, g_of_vehicle = _geometries(st["offs"])

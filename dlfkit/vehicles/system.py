@@ -50,6 +50,8 @@ class VehicleSystem:
         ``F_c`` [N], ``beta`` [m] and start state ``h0`` [N] of each leaf spring.
     contact_vehicle : numpy.ndarray of int
         Which vehicle of a convoy each contact belongs to (all 0 for one vehicle).
+    contact_lane : numpy.ndarray of int
+        Which lane (road profile) each contact runs on (all 0 for one vehicle).
     contact_dof, leaf_body_dof, leaf_axle_dof : numpy.ndarray of int, optional
         The single-DOF form, where it applies: the DOF carrying each tire (-1: none; -2: a
         combination, see ``contact_matrix``), and the two DOFs each leaf spring joins.
@@ -70,6 +72,7 @@ class VehicleSystem:
     leaf_decay_length: np.ndarray = field(default_factory=lambda: np.ones(0))
     leaf_initial: np.ndarray = field(default_factory=lambda: np.zeros(0))
     contact_vehicle: np.ndarray | None = None
+    contact_lane: np.ndarray | None = None
     contact_dof: np.ndarray | None = None
     leaf_body_dof: np.ndarray | None = None
     leaf_axle_dof: np.ndarray | None = None
@@ -98,8 +101,9 @@ class VehicleSystem:
             object.__setattr__(self, "leaf_matrix", Lm)
         object.__setattr__(self, "leaf_matrix",
                            np.asarray(self.leaf_matrix, float).reshape(nl, n))
-        if self.contact_vehicle is None:
-            object.__setattr__(self, "contact_vehicle", np.zeros(nc, int))
+        for name in ("contact_vehicle", "contact_lane"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(nc, int))
 
     @property
     def n_dof(self) -> int:
@@ -118,7 +122,8 @@ class VehicleSystem:
 
     def layout(self) -> tuple:
         """What must agree for two systems to run in one batch."""
-        return (self.kind, self.dof_names, self.contact_matrix.shape, self.leaf_matrix.shape)
+        return (self.kind, self.dof_names, self.contact_matrix.shape, self.leaf_matrix.shape,
+                tuple(self.contact_lane))
 
     def small_amplitude_stiffness(self) -> np.ndarray:
         """Stiffness with every leaf spring locked up (``K + F_c / beta``) [N/m]."""
