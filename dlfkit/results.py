@@ -125,6 +125,8 @@ class SimulationResult:
         Deck length [m].
     modal_method : str
         "acceleration" or "displacement" (see :func:`dlfkit.simulate`).
+    contact_vehicle : numpy.ndarray of int
+        The vehicle (of a convoy) each contact belongs to, ``(n_axles,)``.
     """
 
     t: np.ndarray
@@ -151,6 +153,7 @@ class SimulationResult:
     n_modes: int
     span: float
     modal_method: str = "acceleration"
+    contact_vehicle: np.ndarray | None = None
 
     # ------------------------------------------------------------ responses
     def _response(self, r: int) -> ResponseResult:
@@ -266,6 +269,20 @@ class SimulationResult:
     def leaf_friction_force(self):
         """Friction part of each leaf-spring force [N]."""
         return _one(_need(self.leaf_friction_force_all))
+
+    def vehicle_contact_force(self, vehicle: int):
+        """Contact forces of one vehicle of a convoy [N], its axles front first.
+
+        Parameters
+        ----------
+        vehicle : int
+            Vehicle index in the convoy (0 = the front one).
+        """
+        cv = np.zeros(self.static_loads.shape[1], int) if self.contact_vehicle is None \
+            else self.contact_vehicle
+        if not 0 <= vehicle <= cv.max():
+            raise ValueError(f"vehicle must be in 0..{cv.max()}, got {vehicle}")
+        return _one(_need(self.contact_force_all)[:, :, cv == vehicle])
 
     def static_loads_of(self, i: int) -> np.ndarray:
         """Static axle-group loads of crossing ``i`` [N].

@@ -500,7 +500,8 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         lift_off_time=np.where(lift >= 0, lift * dt, np.nan), min_contact_force=minp,
         static_loads=st["W"][vidx], dof_names=systems[0].dof_names, kind=systems[0].kind,
         speed=speed, dt=dt, approach_length=approach_length, free_vibration=free_vibration,
-        n_modes=bridge.n_modes, span=L, modal_method=modal_method)
+        n_modes=bridge.n_modes, span=L, modal_method=modal_method,
+        contact_vehicle=systems[0].contact_vehicle)
 
 
 def _flag(name, value) -> bool:

@@ -28,42 +28,10 @@ import pandas as pd
 
 from .. import _validate as V
 from ..units import G
-from .suspension import LeafSpring, LinearSuspension
+from .axles import AxleGroup, assemble, check_suspension, lumped_groups
 from .system import VehicleSystem
 
-__all__ = ["MovingForce", "SprungMass", "RigidTruck", "TractorTrailer"]
-
-
-def _suspension_matrices(n, body, axle, suspensions, tire_k, tire_c):
-    """Assemble K, C of suspensions between body[i] and axle[i] DOFs plus tires on axle DOFs."""
-    K = np.zeros((n, n))
-    C = np.zeros((n, n))
-    leaf = []
-    for i, (b, a, s) in enumerate(zip(body, axle, suspensions)):
-        d = np.zeros(n)
-        d[a], d[b] = 1.0, -1.0          # compression = y_axle - y_body
-        K += s.stiffness * np.outer(d, d)
-        C += s.damping * np.outer(d, d)
-        if isinstance(s, LeafSpring):
-            leaf.append((b, a, s.friction, s.decay_length, s.initial_friction * s.friction))
-        K[a, a] += tire_k[i]
-        C[a, a] += tire_c[i]
-    return K, C, leaf
-
-
-def _leaf_arrays(leaf):
-    if not leaf:
-        return dict()
-    b, a, fc, beta, h0 = map(np.array, zip(*leaf))
-    return dict(leaf_body_dof=b.astype(int), leaf_axle_dof=a.astype(int),
-                leaf_friction=fc.astype(float), leaf_decay_length=beta.astype(float),
-                leaf_initial=h0.astype(float))
-
-
-def _check_suspension(name, s):
-    if not isinstance(s, (LinearSuspension, LeafSpring)):
-        raise TypeError(f"{name} must be LinearSuspension or LeafSpring, got {type(s).__name__}")
-    return s
+__all__ = ["MovingForce", "SprungMass", "RigidTruck", "TractorTrailer", "Convoy"]
 
 
 def _tuple_of(name, values, n, check):
@@ -99,8 +67,22 @@ class _Vehicle:
         """Front to last axle group [m]."""
         return float(self.axle_offsets.max())
 
+    def axle_loads(self) -> np.ndarray:
+        """Static load of each individual axle (each contact), front first [N]."""
+        return self.system().static_loads
+
+    def axle_positions(self) -> np.ndarray:
+        """Each individual axle's distance behind the front axle [m]."""
+        return self.system().axle_offsets
+
     def natural_frequencies(self, leaf: str = "envelope") -> np.ndarray:
-        """Linearized natural frequencies on a rigid road [Hz] (see VehicleSystem)."""
+        """Linearized natural frequencies on a rigid road [Hz] (see VehicleSystem).
+
+        Parameters
+        ----------
+        leaf : {"envelope", "lockup"}
+            Leaf springs at their envelope rate or locked up.
+        """
         return self.system().natural_frequencies(leaf)
 
     def to_frame(self) -> pd.DataFrame:
@@ -202,23 +184,29 @@ class RigidTruck(_Vehicle):
     cg_fraction : float
         ``a1``: front axle to body mass centre over ``s`` [-], in (0, 1).
     axle_masses : tuple of 2 float
-        Unsprung mass of the front and rear axle group [kg], > 0.
+        Unsprung mass of the front and rear axle group [kg], > 0 (lumped groups; give this or
+        ``axle_groups``).
     suspensions : tuple of 2 LinearSuspension or LeafSpring
-        Front and rear suspension.
+        Front and rear suspension (of the whole group).
     tire_stiffness : tuple of 2 float
-        Tire stiffness of each axle group, all its tires together [N/m], > 0.
+        Tire stiffness of each axle group, all its tires together [N/m], > 0 (lumped groups).
     tire_damping : tuple of 2 float
         Tire damping of each group [N s/m], >= 0. Default 0 (the paper's tires are springs).
+    axle_groups : tuple of 2 AxleGroup, optional
+        The front and rear groups with their own axles (walking beams, independent axles;
+        :class:`~dlfkit.vehicles.AxleGroup`); ``axle_spacing`` then runs to the rear group's
+        centre. Instead of ``axle_masses``, ``tire_stiffness`` and ``tire_damping``.
     """
 
     body_mass: float
     pitch_inertia: float
     axle_spacing: float
     cg_fraction: float
-    axle_masses: tuple
-    suspensions: tuple
-    tire_stiffness: tuple
+    axle_masses: tuple | None = None
+    suspensions: tuple | None = None
+    tire_stiffness: tuple | None = None
     tire_damping: tuple = (0.0, 0.0)
+    axle_groups: tuple | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "body_mass", V.positive("body_mass", self.body_mass, "kg"))
@@ -228,14 +216,7 @@ class RigidTruck(_Vehicle):
                            V.positive("axle_spacing", self.axle_spacing, "m"))
         object.__setattr__(self, "cg_fraction", V.in_range("cg_fraction", self.cg_fraction,
                                                            0.0, 1.0, lo_open=True, hi_open=True))
-        object.__setattr__(self, "axle_masses",
-                           _tuple_of("axle_masses", self.axle_masses, 2, V.positive))
-        object.__setattr__(self, "suspensions",
-                           _tuple_of("suspensions", self.suspensions, 2, _check_suspension))
-        object.__setattr__(self, "tire_stiffness",
-                           _tuple_of("tire_stiffness", self.tire_stiffness, 2, V.positive))
-        object.__setattr__(self, "tire_damping",
-                           _tuple_of("tire_damping", self.tire_damping, 2, V.nonnegative))
+        _check_groups(self, 2)
 
     def body_mass_matrix(self) -> np.ndarray:
         """Body mass matrix in ``(y1, y2)`` (docs/model.md §2.2, symmetric form of Eq 4) [kg]."""
@@ -247,21 +228,12 @@ class RigidTruck(_Vehicle):
         return self.body_mass * np.outer(jc, jc) + self.pitch_inertia * np.outer(jt, jt)
 
     def system(self) -> VehicleSystem:
-        """Compile to a :class:`VehicleSystem` with DOFs ``(y1, y2, y3, y4)``."""
-        M = np.zeros((4, 4))
-        M[:2, :2] = self.body_mass_matrix()
-        M[2, 2], M[3, 3] = self.axle_masses
-        K, C, leaf = _suspension_matrices(4, (0, 1), (2, 3), self.suspensions,
-                                          self.tire_stiffness, self.tire_damping)
-        a1 = self.cg_fraction
+        """Compile to a :class:`VehicleSystem`: DOFs ``(y1, y2)`` then each group's own."""
+        a1, s = self.cg_fraction, self.axle_spacing
         sprung = self.body_mass * G * np.array([1.0 - a1, a1])
-        return VehicleSystem(
-            kind="RigidTruck", dof_names=("body_front", "body_rear", "axle_front", "axle_rear"),
-            mass=M, stiffness=K, damping=C, contact_dof=np.array([2, 3]),
-            axle_offsets=np.array([0.0, self.axle_spacing]),
-            static_loads=sprung + G * np.array(self.axle_masses),
-            tire_stiffness=np.array(self.tire_stiffness),
-            tire_damping=np.array(self.tire_damping), **_leaf_arrays(leaf))
+        return assemble("RigidTruck", ("body_front", "body_rear"), self.body_mass_matrix(),
+                        lambda g, x: np.array([1.0 - x / s, x / s]), (0.0, s), sprung,
+                        self.axle_groups, self.suspensions, ("front", "rear"))
 
 
 @dataclass(frozen=True)
@@ -289,13 +261,18 @@ class TractorTrailer(_Vehicle):
     trailer_cg_fraction : float
         ``a5``: kingpin to trailer mass centre over ``s2`` [-], in (0, 1).
     axle_masses : tuple of 3 float
-        Unsprung mass of the front, drive and trailer axle group [kg], > 0.
+        Unsprung mass of the front, drive and trailer axle group [kg], > 0 (lumped groups;
+        give this or ``axle_groups``).
     suspensions : tuple of 3 LinearSuspension or LeafSpring
-        Front, drive, trailer suspension.
+        Front, drive, trailer suspension (of the whole group).
     tire_stiffness : tuple of 3 float
-        Tire stiffness per axle group, all its tires [N/m], > 0.
+        Tire stiffness per axle group, all its tires [N/m], > 0 (lumped groups).
     tire_damping : tuple of 3 float
         Tire damping per group [N s/m], >= 0. Default 0.
+    axle_groups : tuple of 3 AxleGroup, optional
+        The front, drive and trailer groups with their own axles
+        (:class:`~dlfkit.vehicles.AxleGroup`); the wheelbases then run to the group centres.
+        Instead of ``axle_masses``, ``tire_stiffness`` and ``tire_damping``.
     """
 
     tractor_mass: float
@@ -307,10 +284,11 @@ class TractorTrailer(_Vehicle):
     tractor_cg_fraction: float
     fifth_wheel_fraction: float
     trailer_cg_fraction: float
-    axle_masses: tuple
-    suspensions: tuple
-    tire_stiffness: tuple
+    axle_masses: tuple | None = None
+    suspensions: tuple | None = None
+    tire_stiffness: tuple | None = None
     tire_damping: tuple = (0.0, 0.0, 0.0)
+    axle_groups: tuple | None = None
 
     def __post_init__(self):
         for name, unit in (("tractor_mass", "kg"), ("trailer_mass", "kg"),
@@ -325,14 +303,7 @@ class TractorTrailer(_Vehicle):
         if abs(a3 - self.tractor_cg_fraction) < 1e-9:
             raise ValueError("fifth_wheel_fraction must differ from tractor_cg_fraction")
         object.__setattr__(self, "fifth_wheel_fraction", a3)
-        object.__setattr__(self, "axle_masses",
-                           _tuple_of("axle_masses", self.axle_masses, 3, V.positive))
-        object.__setattr__(self, "suspensions",
-                           _tuple_of("suspensions", self.suspensions, 3, _check_suspension))
-        object.__setattr__(self, "tire_stiffness",
-                           _tuple_of("tire_stiffness", self.tire_stiffness, 3, V.positive))
-        object.__setattr__(self, "tire_damping",
-                           _tuple_of("tire_damping", self.tire_damping, 3, V.nonnegative))
+        _check_groups(self, 3)
 
     def body_mass_matrix(self) -> np.ndarray:
         """Body mass matrix in ``(y1, y2, y3)`` (Eq 7's c1..c6) [kg]."""
@@ -357,24 +328,138 @@ class TractorTrailer(_Vehicle):
         return self.trailer_mass * G * (1.0 - self.trailer_cg_fraction)
 
     def system(self) -> VehicleSystem:
-        """Compile to a :class:`VehicleSystem` with DOFs ``(y1, ..., y6)``."""
-        M = np.zeros((6, 6))
-        M[:3, :3] = self.body_mass_matrix()
-        M[3, 3], M[4, 4], M[5, 5] = self.axle_masses
-        K, C, leaf = _suspension_matrices(6, (0, 1, 2), (3, 4, 5), self.suspensions,
-                                          self.tire_stiffness, self.tire_damping)
+        """Compile to a :class:`VehicleSystem`: DOFs ``(y1, y2, y3)`` then each group's own."""
         a1, a3, a5 = self.tractor_cg_fraction, self.fifth_wheel_fraction, self.trailer_cg_fraction
+        s1, s2 = self.tractor_wheelbase, self.trailer_wheelbase
         p0 = self.kingpin_load
         w1 = self.tractor_mass * G
         sprung = np.array([w1 * (1 - a1) + p0 * (1 - a3), w1 * a1 + p0 * a3,
                            self.trailer_mass * G * a5])
-        s1 = self.tractor_wheelbase
+        xk = a3 * s1
+        kingpin = np.array([1.0 - a3, a3, 0.0])
+
+        def body_row(group, x):
+            # front and drive groups hang from the tractor, the trailer group from the trailer
+            # (a line through the kingpin and the trailer group centre)
+            if group < 2:
+                return np.array([1.0 - x / s1, x / s1, 0.0])
+            f = (x - xk) / s2
+            return (1.0 - f) * kingpin + f * np.array([0.0, 0.0, 1.0])
+
+        return assemble("TractorTrailer", ("tractor_front", "tractor_rear", "trailer"),
+                        self.body_mass_matrix(), body_row, (0.0, s1, xk + s2), sprung,
+                        self.axle_groups, self.suspensions, ("front", "drive", "trailer"))
+
+
+def _check_groups(vehicle, n: int) -> None:
+    """Validate the suspensions and either ``axle_groups`` or the lumped per-group values."""
+    object.__setattr__(vehicle, "suspensions",
+                       _tuple_of("suspensions", vehicle.suspensions, n, check_suspension))
+    if vehicle.axle_groups is not None:
+        if vehicle.axle_masses is not None or vehicle.tire_stiffness is not None:
+            raise ValueError("give axle_groups or axle_masses / tire_stiffness / tire_damping, "
+                             "not both")
+        groups = tuple(vehicle.axle_groups)
+        if len(groups) != n or not all(isinstance(g, AxleGroup) for g in groups):
+            raise ValueError(f"axle_groups must be {n} dlfkit.vehicles.AxleGroup objects, "
+                             f"front first")
+        object.__setattr__(vehicle, "axle_groups", groups)
+        return
+    if vehicle.axle_masses is None or vehicle.tire_stiffness is None:
+        raise ValueError("give axle_groups, or axle_masses and tire_stiffness (lumped groups)")
+    object.__setattr__(vehicle, "axle_masses",
+                       _tuple_of("axle_masses", vehicle.axle_masses, n, V.positive))
+    object.__setattr__(vehicle, "tire_stiffness",
+                       _tuple_of("tire_stiffness", vehicle.tire_stiffness, n, V.positive))
+    object.__setattr__(vehicle, "tire_damping",
+                       _tuple_of("tire_damping", vehicle.tire_damping, n, V.nonnegative))
+    object.__setattr__(vehicle, "axle_groups", lumped_groups(
+        vehicle.axle_masses, vehicle.tire_stiffness, vehicle.tire_damping))
+
+
+@dataclass(frozen=True)
+class Convoy(_Vehicle):
+    """Several vehicles on the bridge at once, at one speed (e.g. two trucks following).
+
+    Simulated like any vehicle, also in batches (convoys of one layout). The DLF is against
+    the convoy's own static curve (all its axles' static loads); the result gives each
+    vehicle's contact forces (``SimulationResult.vehicle_contact_force``).
+
+    Parameters
+    ----------
+    vehicles : sequence of vehicle models
+        Front vehicle first.
+    spacing : sequence of float
+        ``d_i``: from the front axle of vehicle ``i`` to the front axle of vehicle ``i + 1``
+        behind it [m], one fewer than ``vehicles``; each must exceed vehicle ``i``'s length
+        (front to last axle), or the vehicles would overlap.
+    lanes : sequence of int, optional
+        The lane (road profile) of each vehicle, from 0: trucks in two lanes over one girder
+        line each run on their own profile (give ``simulate`` one profile per lane). Default
+        all in lane 0.
+    """
+
+    vehicles: tuple
+    spacing: tuple = ()
+    lanes: tuple | None = None
+
+    def __post_init__(self):
+        vs = tuple(self.vehicles)
+        if not vs:
+            raise ValueError("vehicles must hold at least one vehicle")
+        for i, v in enumerate(vs):
+            if not hasattr(v, "system") or isinstance(v, Convoy):
+                raise TypeError(f"vehicles[{i}] must be a dlfkit vehicle model (not a Convoy), "
+                                f"got {type(v).__name__}")
+        d = V.finite_array("spacing", self.spacing, ndim=(0, 1)).ravel()
+        if d.size != len(vs) - 1:
+            raise ValueError(f"spacing needs {len(vs) - 1} values (one per following vehicle), "
+                             f"got {d.size}")
+        for i, (gap, v) in enumerate(zip(d, vs[:-1])):
+            if gap <= v.length:
+                raise ValueError(f"spacing[{i}] = {gap:g} m must exceed vehicles[{i}]'s length "
+                                 f"{v.length:g} m (front to last axle): the vehicles would "
+                                 "overlap")
+        lanes = (0,) * len(vs) if self.lanes is None else tuple(self.lanes)
+        if len(lanes) != len(vs) or any(isinstance(x, bool) or int(x) != x or x < 0
+                                        for x in lanes):
+            raise ValueError(f"lanes must be {len(vs)} whole numbers >= 0, got {self.lanes!r}")
+        object.__setattr__(self, "vehicles", vs)
+        object.__setattr__(self, "spacing", tuple(float(x) for x in d))
+        object.__setattr__(self, "lanes", tuple(int(x) for x in lanes))
+
+    @property
+    def front_axles(self) -> np.ndarray:
+        """Each vehicle's front axle behind the convoy's front axle [m]."""
+        return np.concatenate([[0.0], np.cumsum(self.spacing)])
+
+    def system(self) -> VehicleSystem:
+        """The vehicles' systems side by side (block-diagonal), contacts shifted in place."""
+        systems = [v.system() for v in self.vehicles]
+        n = sum(s.n_dof for s in systems)
+        M, K, C = (np.zeros((n, n)) for _ in range(3))
+        names, contacts, leaf_rows = [], [], []
+        at = 0
+        for i, s in enumerate(systems):
+            sl = slice(at, at + s.n_dof)
+            M[sl, sl], K[sl, sl], C[sl, sl] = s.mass, s.stiffness, s.damping
+            names += [f"v{i}.{name}" for name in s.dof_names]
+            for row in s.contact_matrix:
+                r = np.zeros(n); r[sl] = row; contacts.append(r)
+            for row in s.leaf_matrix:
+                r = np.zeros(n); r[sl] = row; leaf_rows.append(r)
+            at += s.n_dof
+        cat = lambda name: np.concatenate([getattr(s, name) for s in systems])
         return VehicleSystem(
-            kind="TractorTrailer",
-            dof_names=("tractor_front", "tractor_rear", "trailer", "axle_front", "axle_drive",
-                       "axle_trailer"),
-            mass=M, stiffness=K, damping=C, contact_dof=np.array([3, 4, 5]),
-            axle_offsets=np.array([0.0, s1, a3 * s1 + self.trailer_wheelbase]),
-            static_loads=sprung + G * np.array(self.axle_masses),
-            tire_stiffness=np.array(self.tire_stiffness),
-            tire_damping=np.array(self.tire_damping), **_leaf_arrays(leaf))
+            kind="Convoy[" + ",".join(s.kind for s in systems) + "]", dof_names=tuple(names),
+            mass=M, stiffness=K, damping=C, contact_matrix=np.array(contacts).reshape(-1, n),
+            axle_offsets=np.concatenate([s.axle_offsets + x0
+                                         for s, x0 in zip(systems, self.front_axles)]),
+            static_loads=cat("static_loads"), tire_stiffness=cat("tire_stiffness"),
+            tire_damping=cat("tire_damping"), leaf_matrix=np.array(leaf_rows).reshape(-1, n),
+            leaf_friction=cat("leaf_friction"), leaf_decay_length=cat("leaf_decay_length"),
+            leaf_initial=cat("leaf_initial"),
+            contact_vehicle=np.concatenate([np.full(s.n_contacts, i)
+                                            for i, s in enumerate(systems)]),
+            contact_lane=np.concatenate([np.full(s.n_contacts, lane)
+                                         for s, lane in zip(systems, self.lanes)]))

@@ -20,6 +20,7 @@ from .. import _validate as V
 from ..data import load_table
 from .suspension import LeafSpring, LinearSuspension
 from ..units import FT, G, INCH, LB, LB_PER_IN
+from .axles import ARRANGEMENTS, AxleGroup
 from .inertia import body_pitch_inertia
 from .models import RigidTruck, TractorTrailer
 
@@ -87,6 +88,17 @@ class TruckAssumptions:
         Tractor body mass centre behind the front axle over ``s1`` [-]. Default 0.40 [A].
     fifth_wheel_fraction : float
         Fifth wheel behind the front axle over ``s1`` [-]. Default 1.0, over the drive group [A].
+    tandems : {"lumped", "walking_beam", "independent"}
+        How a group of several axles is modelled (:class:`~dlfkit.vehicles.AxleGroup`).
+        Default "lumped", the paper's one model "axle" per group [P]; "walking_beam" puts each
+        axle's tires at its own place on a pitching beam, "independent" gives each axle its own
+        DOF and a share of the group's suspension [A] (docs/model.md §2.7, the effect on Table 5
+        in docs/calibration.md).
+    tandem_spread : float
+        Front to rear axle of a tandem [m] (axles evenly spread about the group centre).
+        Default 4.25 ft (1.30 m) [A], a usual tandem spacing; not used when lumped.
+    tandem_load_sharing : float
+        With ``tandems="independent"``: the equalizing link's share in [0, 1] [-]. Default 0 [A].
     """
 
     suspension: str = "leaf"
@@ -110,6 +122,9 @@ class TruckAssumptions:
     overhang_ratio: float = 0.25
     tractor_cg_fraction: float = 0.40
     fifth_wheel_fraction: float = 1.0
+    tandems: str = "lumped"
+    tandem_spread: float = 4.25 * FT
+    tandem_load_sharing: float = 0.0
 
     def __post_init__(self):
         if self.suspension not in ("leaf", "linear"):
@@ -138,6 +153,10 @@ class TruckAssumptions:
             raise ValueError(f"t4_axles must be 3 whole numbers >= 1 adding up to 4, got "
                              f"{self.t4_axles!r}")
         object.__setattr__(self, "t4_axles", t4)
+        if self.tandems not in ARRANGEMENTS:
+            raise ValueError(f"tandems must be one of {ARRANGEMENTS}, got {self.tandems!r}")
+        V.positive("tandem_spread", self.tandem_spread, "m")
+        V.in_range("tandem_load_sharing", self.tandem_load_sharing, 0.0, 1.0)
 
     def table(self):
         """The assumptions as a DataFrame: name, value (SI), default."""
@@ -256,19 +275,43 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
     susp = _suspensions(A, lay["positions"], lay["axles"], sprung)
     tires = _tires(A, lay["positions"], lay["axles"])
     tire_c = tuple(2.0 * A.tire_damping_ratio * np.sqrt(k * m) for k, m in zip(tires, axle_mass))
+    groups = _groups(A, lay["axles"], axle_mass, tires, tire_c)
     if name.startswith("S"):
         s = lay["distances"][0]
         body = sprung.sum() / G
         a1 = sprung[1] / sprung.sum()
         inertia = body_pitch_inertia(body, a1 * s, (1 - a1) * s, A.overhang_ratio * s, clip=True)
+        if groups is not None:
+            return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s,
+                              cg_fraction=a1, suspensions=susp, axle_groups=groups)
         return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
                           axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires,
                           tire_damping=tire_c)
     return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c,
-                            lay["distances"])
+                            lay["distances"], groups)
 
 
-def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c, distances):
+def _groups(A: TruckAssumptions, axles, axle_mass, tires, tire_c):
+    """Axle groups with their own axles (None: the paper's lumped groups, built as before)."""
+    if A.tandems == "lumped" or max(axles) == 1:
+        return None
+    out = []
+    for n, m, k, c in zip(axles, axle_mass, tires, tire_c):
+        if n == 1:
+            out.append(AxleGroup(m, k, c))
+            continue
+        e = A.tandem_spread * (np.arange(n) / (n - 1) - 0.5)
+        # per axle: the group's tires and damping shared; a walking beam's pitch inertia is
+        # that of its axles as point masses at their places [A]
+        out.append(AxleGroup(m, k / n, c / n, axle_offsets=tuple(e),
+                             pitch_inertia=m * float(np.mean(e * e)), arrangement=A.tandems,
+                             load_sharing=A.tandem_load_sharing
+                             if A.tandems == "independent" else 0.0))
+    return tuple(out)
+
+
+def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c, distances,
+                     groups=None):
     s1, span2 = distances
     a1, a3 = A.tractor_cg_fraction, A.fifth_wheel_fraction
     sF, sM, sR = sprung
@@ -285,8 +328,11 @@ def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c, distanc
     s2 = span2 + (1.0 - a3) * s1
     i1 = body_pitch_inertia(w1 / G, a1 * s1, (1 - a1) * s1, A.overhang_ratio * s1, clip=True)
     i2 = body_pitch_inertia(w2 / G, a5 * s2, (1 - a5) * s2, A.overhang_ratio * s2, clip=True)
-    return TractorTrailer(
-        tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1, trailer_inertia=i2,
-        tractor_wheelbase=s1, trailer_wheelbase=s2, tractor_cg_fraction=a1,
-        fifth_wheel_fraction=a3, trailer_cg_fraction=a5, axle_masses=axle_mass,
-        suspensions=susp, tire_stiffness=tires, tire_damping=tire_c)
+    common = dict(tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1,
+                  trailer_inertia=i2, tractor_wheelbase=s1, trailer_wheelbase=s2,
+                  tractor_cg_fraction=a1, fifth_wheel_fraction=a3, trailer_cg_fraction=a5,
+                  suspensions=susp)
+    if groups is not None:
+        return TractorTrailer(**common, axle_groups=groups)
+    return TractorTrailer(**common, axle_masses=axle_mass, tire_stiffness=tires,
+                          tire_damping=tire_c)
