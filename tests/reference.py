@@ -111,9 +111,16 @@ class RefVehicle:
     W: np.ndarray
     offsets: np.ndarray
     leaf: np.ndarray = field(default=None)  # bool per spring
+    contact_rows: np.ndarray = field(default=None)   # (n_contacts, n): tire deflection rows
 
     def __post_init__(self):
         self.leaf = np.array([sp[4] > 0 or sp[6] != 0 for sp in self.springs], bool)
+        if self.contact_rows is None:
+            rows = np.zeros((self.W.size, self.mass.shape[0]))
+            for k, d in enumerate(self.contact_dof):
+                if d >= 0:
+                    rows[k, d] = 1.0
+            self.contact_rows = rows
 
     @property
     def n_dof(self):
@@ -154,6 +161,9 @@ def reference_vehicle(vehicle) -> RefVehicle:
         W = np.array([m1 * G * (1.0 - a1) + mf * G, m1 * G * a1 + mr * G])
         return RefVehicle(M, springs, np.array([2, 3]), np.asarray(vehicle.tire_stiffness, float),
                           np.asarray(vehicle.tire_damping, float), W, np.array([0.0, s]))
+    if getattr(vehicle, "axle_groups", None) is not None and any(
+            len(g.axle_offsets) > 1 for g in vehicle.axle_groups):
+        return _walking_beam_vehicle(vehicle)
     if name == "TractorTrailer":
         v = vehicle
         m1, m2, i1, i2 = v.tractor_mass, v.trailer_mass, v.tractor_inertia, v.trailer_inertia
@@ -171,6 +181,62 @@ def reference_vehicle(vehicle) -> RefVehicle:
                           np.asarray(v.tire_damping, float), W,
                           np.array([0.0, s1, a3 * s1 + s2]))
     raise TypeError(f"reference solver does not know vehicle type {name}")
+
+
+def _walking_beam_vehicle(v) -> RefVehicle:
+    """A tractor-semitrailer or single unit whose tandems are walking beams, in own terms.
+
+    DOFs: the body DOFs of Eq 4 / Eq 7, then per group its bounce ``y_g`` (at the group
+    centre, under the body point the suspension acts on) and, for a walking beam, its pitch
+    ``theta_g``; axle ``j`` of a beam deflects its tires by ``y_g + e_j theta_g``. A beam's
+    static axle loads follow from its moment balance about the centre (suspension and beam
+    weight act there): ``P_1 = W e_2 / (e_2 - e_1)``, ``P_2 = -W e_1 / (e_2 - e_1)``.
+    """
+    groups = v.axle_groups
+    for g in groups:
+        if g.arrangement not in ("lumped", "walking_beam") or len(g.axle_offsets) > 2:
+            raise TypeError("the reference knows lumped groups and two-axle walking beams")
+    if type(v).__name__ == "TractorTrailer":
+        m1, m2, i1, i2 = v.tractor_mass, v.trailer_mass, v.tractor_inertia, v.trailer_inertia
+        s1, s2 = v.tractor_wheelbase, v.trailer_wheelbase
+        a1, a3, a5 = v.tractor_cg_fraction, v.fifth_wheel_fraction, v.trailer_cg_fraction
+        Mb = tractor_trailer_mass_matrix(m1, m2, i1, i2, s1, s2, a1, a3, a5, 1.0, 1.0, 1.0)[:3, :3]
+        p0 = m2 * G * (1.0 - a5)
+        group_w = [m1 * G * (1.0 - a1) + p0 * (1.0 - a3), m1 * G * a1 + p0 * a3, m2 * G * a5]
+        centres = [0.0, s1, a3 * s1 + s2]
+    else:
+        m1, iy, s, a1 = v.body_mass, v.pitch_inertia, v.axle_spacing, v.cg_fraction
+        Mb = rigid_truck_mass_matrix(m1, iy, s, a1, 1.0, 1.0)[:2, :2]
+        group_w = [m1 * G * (1.0 - a1), m1 * G * a1]
+        centres = [0.0, s]
+    nb = Mb.shape[0]
+    n = nb + sum(2 if len(g.axle_offsets) == 2 else 1 for g in groups)
+    M = np.zeros((n, n))
+    M[:nb, :nb] = Mb
+    springs, rows, kt, ct, W, offs = [], [], [], [], [], []
+    at = nb
+    for gi, g in enumerate(groups):
+        load = group_w[gi] + g.mass * G
+        M[at, at] = g.mass
+        springs.append((gi, at) + _susp(v.suspensions[gi]))
+        if len(g.axle_offsets) == 1:
+            r = np.zeros(n); r[at] = 1.0
+            rows.append(r); kt.append(g.tire_stiffness); ct.append(g.tire_damping)
+            W.append(load); offs.append(centres[gi])
+            at += 1
+            continue
+        M[at + 1, at + 1] = g.pitch_inertia
+        e1, e2 = g.axle_offsets
+        for e, share in ((e1, e2 / (e2 - e1)), (e2, -e1 / (e2 - e1))):
+            r = np.zeros(n); r[at], r[at + 1] = 1.0, e
+            rows.append(r); kt.append(g.tire_stiffness); ct.append(g.tire_damping)
+            W.append(load * share); offs.append(centres[gi] + e)
+        at += 2
+    offs = np.array(offs)
+    order = np.argsort(offs, kind="stable")
+    return RefVehicle(M, springs, np.full(len(W), -2), np.array(kt)[order], np.array(ct)[order],
+                      np.array(W)[order], offs[order] - offs[order[0]],
+                      contact_rows=np.array(rows)[order])
 
 
 def static_midspan(bridge, positions, loads):
@@ -267,8 +333,10 @@ class _System:
         self.leaf_idx = np.flatnonzero(rv.leaf)
         self.nl = self.leaf_idx.size
         self.cd = rv.contact_dof
-        self.has_dof = self.cd >= 0
+        self.rows = rv.contact_rows
+        self.has_dof = np.any(self.rows != 0, axis=1)
         self.cdv = self.cd[self.has_dof]
+        self.unit_rows = bool(np.all(self.cd >= -1))    # every tire on one DOF (compiled RHS)
         if profile_x is None:
             self.px = np.array([-1e9, 1e9])
             self.pz = np.zeros(2)
@@ -281,7 +349,7 @@ class _System:
         self.freeze_on = np.zeros(rv.W.size, bool)
         self.seg = np.full(rv.W.size, -1, np.int64)
         self.onf = np.full(rv.W.size, -1, np.int64)
-        self._args = self._fast_args() if self.tab is None else None
+        self._args = self._fast_args() if self.tab is None and self.unit_rows else None
 
     # layout of the state: q (n), qd (n), h (nl), z (N), zd (N)
     def split(self, s):
@@ -345,7 +413,8 @@ class _System:
         ud = self.V * rp - vdot
         TF = np.zeros(rv.W.size)
         hd = self.has_dof
-        TF[hd] = rv.kt[hd] * (q[self.cdv] - u[hd]) + rv.ct[hd] * (qd[self.cdv] - ud[hd])
+        y, yd = self.rows @ q, self.rows @ qd
+        TF[hd] = rv.kt[hd] * (y[hd] - u[hd]) + rv.ct[hd] * (yd[hd] - ud[hd])
         if self.lift_off:
             TFe = np.minimum(TF, rv.W)
         else:
@@ -362,7 +431,7 @@ class _System:
         n, nl = self.n, self.nl
         if n:
             f = np.zeros(n)
-            np.subtract.at(f, self.cdv, TFe[self.has_dof])
+            f -= self.rows.T @ np.where(self.has_dof, TFe, 0.0)
             if self.sb.size:
                 delta = q[self.sa] - q[self.sb]
                 ddot = qd[self.sa] - qd[self.sb]
@@ -412,9 +481,8 @@ class _System:
         x = self.x0 - rv.offsets
         r, _ = self.road(x)
         for k in np.flatnonzero(self.has_dof):
-            d = self.cd[k]
-            K[d, d] += rv.kt[k]
-            b[d] += rv.kt[k] * r[k]
+            K += rv.kt[k] * np.outer(self.rows[k], self.rows[k])
+            b += rv.kt[k] * r[k] * self.rows[k]
         for (ib, ia, kk, c, fc, beta, h0) in rv.springs:
             K[ib, ib] += kk
             K[ia, ia] += kk
@@ -530,7 +598,8 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
     else:
         bps = np.asarray(breakpoints, float)
     edges = np.unique(np.concatenate([[0.0], bps[(bps > 0) & (bps < t_stop)], [t_stop]]))
-    fun = sys.rhs_fast if (compiled and numba is not None and sys.tab is None) else sys.rhs_plain
+    fun = (sys.rhs_fast if (compiled and numba is not None and sys.tab is None and sys.unit_rows)
+           else sys.rhs_plain)
     chunked = edges.size > 2
     seg_all, onf_all = sys.pieces(0.5 * (edges[:-1] + edges[1:]))
     s = sys.initial_state()

@@ -452,11 +452,11 @@ class Convoy(_Vehicle):
         cat = lambda name: np.concatenate([getattr(s, name) for s in systems])
         return VehicleSystem(
             kind="Convoy[" + ",".join(s.kind for s in systems) + "]", dof_names=tuple(names),
-            mass=M, stiffness=K, damping=C, contact_matrix=np.array(contacts).reshape(-1, n),
+            mass=M, stiffness=K, damping=C, contact_matrix=np.array(contacts).reshape(len(contacts), n),
             axle_offsets=np.concatenate([s.axle_offsets + x0
                                          for s, x0 in zip(systems, self.front_axles)]),
             static_loads=cat("static_loads"), tire_stiffness=cat("tire_stiffness"),
-            tire_damping=cat("tire_damping"), leaf_matrix=np.array(leaf_rows).reshape(-1, n),
+            tire_damping=cat("tire_damping"), leaf_matrix=np.array(leaf_rows).reshape(len(leaf_rows), n),
             leaf_friction=cat("leaf_friction"), leaf_decay_length=cat("leaf_decay_length"),
             leaf_initial=cat("leaf_initial"),
             contact_vehicle=np.concatenate([np.full(s.n_contacts, i)
