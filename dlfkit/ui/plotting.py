@@ -30,8 +30,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from bokeh.models import (ColumnDataSource, FactorRange, FixedTicker, HoverTool, Range1d,
-                          Whisker)
+from bokeh.models import (ColumnDataSource, FactorRange, FixedTicker, HoverTool, LabelSet,
+                          Legend, Range1d, Whisker)
 from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 from scipy import stats
@@ -41,11 +41,20 @@ __all__ = [
     "probability_ticks", "source_of", "set_units", "line_figure", "deflection_figure",
     "multi_line_figure", "psd_figure", "mode_shape_figure", "hysteresis_figure",
     "probability_paper_figure", "band_figure", "category_figure", "add_points",
-    "notebook_output", "inline_resources", "BOKEH_COMPONENTS",
+    "notebook_output", "inline_resources", "BOKEH_COMPONENTS", "MIN_WIDTH", "MAX_WIDTH",
+    "LEGEND_PLACE", "finish_figure", "legend_inside", "psd_view_range", "probability_range",
+    "format_number", "tidy_tables",
 ]
 
-#: Default figure width [px] (fixed: figures inside widget boxes do not stretch).
+#: Nominal figure width [px]: the width a figure starts at; it then stretches to its container
+#: between :data:`MIN_WIDTH` and :data:`MAX_WIDTH` (bokeh ``sizing_mode="stretch_width"``).
 FIG_WIDTH = 640
+#: Narrowest a figure gets [px] (two side by side fit a 900 px notebook column).
+MIN_WIDTH = 360
+#: Widest a figure gets [px] (a wide report page does not blow a plot up to the screen).
+MAX_WIDTH = 980
+#: Where legends go: outside the plot frame, to the ``"right"`` (default) or ``"below"``.
+LEGEND_PLACE = "right"
 #: Default figure height [px].
 FIG_HEIGHT = 300
 #: Colours of successive series.
@@ -75,9 +84,58 @@ def _spec(fig, **spec):
 def _new_figure(title, x_label, x_unit, y_label, y_unit, width, height, **kw):
     fig = figure(title=title, width=int(width), height=int(height), tools=_TOOLS,
                  x_axis_label=_label(x_label, x_unit), y_axis_label=_label(y_label, y_unit),
-                 **kw)
+                 sizing_mode="stretch_width", min_width=min(MIN_WIDTH, int(width)),
+                 max_width=max(MAX_WIDTH, int(width)), **kw)
     fig.toolbar.logo = None
     return fig
+
+
+def finish_figure(fig, place: str | None = None):
+    """Move every legend of ``fig`` out of the plot frame; clicking an entry hides its glyphs.
+
+    Every builder of this module calls it last, and :func:`add_points` again, so no legend
+    covers data. Idempotent.
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        The figure; modified and returned.
+    place : {"right", "below"}, optional
+        Side panel for the legend; default :data:`LEGEND_PLACE`, or the place the figure was
+        finished with before.
+    """
+    spec = fig.tags[0] if fig.tags and isinstance(fig.tags[0], dict) else None
+    place = place or (spec or {}).get("legend_place") or LEGEND_PLACE
+    if place not in ("right", "below"):
+        raise ValueError(f"place must be 'right' or 'below', got {place!r}")
+    for lg in [r for r in fig.center if isinstance(r, Legend)]:
+        fig.center = [r for r in fig.center if r is not lg]
+        fig.add_layout(lg, place)
+    for lg in fig.legend:
+        lg.location = "top_left" if place == "right" else "center"
+        lg.orientation = "vertical" if place == "right" else "horizontal"
+        lg.click_policy = "hide"
+        lg.border_line_alpha = 0.0
+        lg.label_text_font_size = "9pt"
+        lg.spacing, lg.padding, lg.margin = 0, 4, 4
+    if spec is not None:
+        spec["legend_place"] = place
+    return fig
+
+
+def _place(legend_location):
+    return legend_location if legend_location in ("right", "below") else None
+
+
+def legend_inside(fig) -> bool:
+    """True when a legend of ``fig`` sits inside its plot frame (what :func:`finish_figure` undoes).
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        Any bokeh figure.
+    """
+    return any(isinstance(r, Legend) for r in fig.center)
 
 
 def _hover(fig, spec) -> None:
@@ -146,6 +204,98 @@ def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None) -> N
     _hover(fig, spec)
 
 
+# ------------------------------------------------------------------------------ plot ranges
+def psd_view_range(band, psd=None) -> tuple[float, float, float, float]:
+    """The PSD plot window: the band of interest +- one decade in frequency, and the PSD there.
+
+    A PSD estimate spans 20 or more decades (down to round-off beyond the band); the window
+    keeps the band readable instead of a strip.
+
+    Parameters
+    ----------
+    band : (float, float)
+        Lowest and highest spatial frequency of the band [c/m] (any frequency unit).
+    psd : (array_like, array_like), optional
+        ``(gamma, S)`` pairs [c/m], [any PSD unit] whose values inside the window set the y
+        range; without it the y range is left to bokeh (returned as NaN).
+
+    Returns
+    -------
+    (x_lo, x_hi, y_lo, y_hi) : tuple of float
+        Window [c/m] and PSD range [PSD unit] (y NaN when not known).
+    """
+    lo, hi = float(band[0]), float(band[1])
+    if not (0 < lo < hi):
+        raise ValueError(f"band must be 0 < low < high, got {band!r}")
+    x_lo, x_hi = lo / 10.0, hi * 10.0
+    y_lo = y_hi = float("nan")
+    if psd is not None:
+        g, S = (np.asarray(a, dtype=float) for a in psd)
+        keep = (g >= x_lo) & (g <= x_hi) & (S > 0) & np.isfinite(S)
+        inside = (g >= lo) & (g <= hi) & (S > 0) & np.isfinite(S)
+        if inside.any():
+            # the band's own values set the range; outside it a decade of margin each way
+            y_lo = max(float(S[keep].min()), float(S[inside].min()) / 10.0) / 2.0
+            y_hi = float(S[keep].max()) * 2.0
+    return x_lo, x_hi, y_lo, y_hi
+
+
+def set_psd_range(fig, target_gamma, target_psd, gamma=None, psd=None) -> None:
+    """Clip a :func:`psd_figure` to its target band +- a decade (see :func:`psd_view_range`).
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        A PSD figure; its x and y ranges are set (nothing happens without a target).
+    target_gamma, target_psd : array_like
+        The target spectrum; its frequency extent is the band [c/m], [PSD unit].
+    gamma, psd : array_like, optional
+        The estimate, also considered for the y range.
+    """
+    t = _positive_pairs(np.asarray(target_gamma if target_gamma is not None else [], float),
+                        np.asarray(target_psd if target_psd is not None else [], float))
+    if t["x"].size < 2:
+        return
+    g, S = t["x"], t["psd"]
+    if gamma is not None and psd is not None and np.size(gamma):
+        e = _positive_pairs(gamma, psd)
+        g, S = np.concatenate([g, e["x"]]), np.concatenate([S, e["psd"]])
+    x_lo, x_hi, y_lo, y_hi = psd_view_range((t["x"].min(), t["x"].max()), (g, S))
+    fig.x_range = Range1d(x_lo, x_hi)
+    if np.isfinite(y_lo):
+        fig.y_range = Range1d(y_lo, y_hi)
+
+
+def probability_range(z) -> tuple[float, float]:
+    """The y range of probability paper: 0.05 % ... 99.95 %, widened to the extreme samples.
+
+    Parameters
+    ----------
+    z : array_like
+        Standard normal quantiles of the plotted points [-].
+    """
+    z = np.asarray(z, dtype=float)
+    z = z[np.isfinite(z)]
+    lo, hi = float(stats.norm.ppf(0.0005)), float(stats.norm.ppf(0.9995))
+    if z.size:
+        lo, hi = min(lo, float(z.min()) - 0.25), max(hi, float(z.max()) + 0.25)
+    return lo, hi
+
+
+def set_probability_range(fig, z) -> None:
+    """Set a probability-paper figure's y range to :func:`probability_range` of ``z``.
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        A :func:`probability_paper_figure`.
+    z : array_like
+        The points' standard normal quantiles [-].
+    """
+    lo, hi = probability_range(z)
+    fig.y_range = Range1d(lo, hi)
+
+
 # ------------------------------------------------------------------ probability paper support
 def plotting_positions(n: int, method: str = "hazen") -> np.ndarray:
     """Plotting positions of the sorted sample of size ``n`` [-].
@@ -202,9 +352,11 @@ def line_figure(x, series: Mapping[str, Sequence[float]], *,
     markers : bool
         Draw markers instead of lines (discrete values such as natural frequencies).
     legend_location : str
-        Bokeh legend location ("top_left", "bottom_right", ...).
+        ``"right"`` or ``"below"``: the side of the plot frame the legend goes to; any other
+        (a bokeh inside location such as "top_left") means :data:`LEGEND_PLACE`. Legends never
+        sit inside the frame.
     width, height : int
-        Size [px].
+        Nominal size [px]; the width stretches to the container (see :data:`MIN_WIDTH`).
     name : str
         Name of the data source.
     """
@@ -230,13 +382,11 @@ def line_figure(x, series: Mapping[str, Sequence[float]], *,
         else:
             fig.line("x", k, source=src, color=color, line_width=2,
                      line_dash=dashes.get(k, "solid"), legend_label=legend.get(k, k))
-    fig.legend.click_policy = "hide"
-    fig.legend.location = legend_location
     spec = dict(kind="line", x_label=x_label, x_unit=x_unit, y_label=y_label, y_unit=y_unit,
                 series={k: legend.get(k, k) for k in series})
     _spec(fig, **spec)
     _hover(fig, spec)
-    return fig
+    return finish_figure(fig, _place(legend_location))
 
 
 def deflection_figure(position, dynamic, static, *, length_unit: str = "m",
@@ -291,12 +441,11 @@ def multi_line_figure(xs: Sequence, ys: Sequence, labels: Sequence[str], *, titl
                       x_axis_type=x_axis_type, y_axis_type=y_axis_type)
     src = ColumnDataSource(data, name=name)
     fig.multi_line("xs", "ys", source=src, color="color", line_width=2, legend_field="label")
-    fig.legend.location = "top_left"
     spec = dict(kind="multi_line", x_label=x_label, x_unit=x_unit, y_label=y_label,
                 y_unit=y_unit)
     _spec(fig, **spec)
     _hover(fig, spec)
-    return fig
+    return finish_figure(fig)
 
 
 def multi_line_data(xs, ys, labels) -> dict:
@@ -356,13 +505,13 @@ def psd_figure(gamma, psd, target_gamma=None, target_psd=None, *, psd_unit: str 
     tgt = ColumnDataSource(psd_data(target_gamma, target_psd), name="target")
     fig.line("x", "psd", source=tgt, color=PALETTE[3], line_width=2.5, line_dash="dashed",
              legend_label="target a γ^-n")
-    fig.legend.location = "bottom_left"
     spec = dict(kind="psd", x_label="spatial frequency", x_unit=frequency_unit, y_label="PSD",
                 y_unit=psd_unit, x_format="{0.000}", y_format="{0.00e}")
     _spec(fig, **spec)
     fig.add_tools(HoverTool(tooltips=[(_label("γ", frequency_unit), "@x{0.000}"),
                                       (_label("PSD", psd_unit), "@psd{0.00e}")]))
-    return fig
+    set_psd_range(fig, target_gamma, target_psd, gamma, psd)
+    return finish_figure(fig)
 
 
 def mode_shape_figure(x, shapes, frequencies, *, length_unit: str = "m",
@@ -484,7 +633,8 @@ def probability_paper_figure(samples, *, x_label: str = "DLF", x_unit: str = "",
     width, height : int
         Size [px].
     legend_location : str
-        Bokeh legend location (the lower right is empty for rising curves).
+        ``"right"`` or ``"below"`` (the side of the frame for the legend); other values mean
+        :data:`LEGEND_PLACE`.
     """
     fig = _new_figure(title, x_label, x_unit, "probability", "%", width, height)
     src = ColumnDataSource(probability_paper_data(samples), name="points")
@@ -494,15 +644,14 @@ def probability_paper_figure(samples, *, x_label: str = "DLF", x_unit: str = "",
     fig.yaxis.ticker = FixedTicker(ticks=list(ticks))
     fig.yaxis.major_label_overrides = labels
     fig.yaxis.axis_label = "non-exceedance probability [%] (normal scale)"
-    fig.y_range = Range1d(stats.norm.ppf(0.0005), stats.norm.ppf(0.9995))
+    fig.y_range = Range1d(*probability_range(src.data["z"]))
     fig.ygrid.ticker = FixedTicker(ticks=list(ticks))
-    fig.legend.location = legend_location
-    fig.legend.click_policy = "hide"
     spec = dict(kind="probability", x_label=x_label, x_unit=x_unit, y_label="probability",
                 y_unit="%")
     _spec(fig, **spec)
     _hover(fig, spec)
-    return fig
+    set_probability_range(fig, src.data["z"])
+    return finish_figure(fig, _place(legend_location))
 
 
 def band_data(x, mean, sd) -> dict:
@@ -533,12 +682,11 @@ def band_figure(x, mean, sd, *, title: str = "", x_label: str = "x", x_unit: str
               legend_label="mean ± sd")
     fig.line("x", "mean", source=src, color=PALETTE[0], line_width=2, legend_label="mean")
     fig.scatter("x", "mean", source=src, color=PALETTE[0], size=6)
-    fig.legend.location = "top_left"
     spec = dict(kind="band", x_label=x_label, x_unit=x_unit, y_label=y_label, y_unit=y_unit,
                 series={"mean": "mean", "sd": "sd"})
     _spec(fig, **spec)
     _hover(fig, spec)
-    return fig
+    return finish_figure(fig)
 
 
 def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
@@ -574,11 +722,11 @@ def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
     _spec(fig, **spec)
     fig.add_tools(HoverTool(tooltips=[("", "@x"), ("mean", "@mean{0.000}"),
                                       ("sd", "@sd{0.000}")]))
-    return fig
+    return finish_figure(fig)
 
 
 def add_points(fig, x, y, label: str, *, color: str | None = None, marker: str = "circle",
-               size: int = 9, name: str | None = None):
+               size: int = 9, name: str | None = None, labels: Sequence[str] | None = None):
     """Add scatter markers to a figure (e.g. simulated DLFs on the code curves of Fig 1).
 
     Parameters
@@ -597,12 +745,23 @@ def add_points(fig, x, y, label: str, *, color: str | None = None, marker: str =
         Marker size [px].
     name : str, optional
         Source name (default ``label``).
+    labels : sequence of str, optional
+        A text beside each marker (e.g. the truck of each simulated DLF); column ``text``.
     """
     x, y = np.atleast_1d(_array("x", np.atleast_1d(x))), _array("y", np.atleast_1d(y))
     color = color or PALETTE[(len(fig.renderers) + 2) % len(PALETTE)]
-    src = ColumnDataSource({"x": x, "y": y}, name=name or label)
+    data = {"x": x, "y": y}
+    if labels is not None:
+        labels = [str(t) for t in labels]
+        if len(labels) != x.size:
+            raise ValueError(f"{len(labels)} labels for {x.size} points")
+        data["text"] = labels
+    src = ColumnDataSource(data, name=name or label)
     fig.scatter("x", "y", source=src, marker=marker, size=size, color=color, legend_label=label)
-    return fig
+    if labels is not None:
+        fig.add_layout(LabelSet(x="x", y="y", text="text", source=src, x_offset=7, y_offset=-6,
+                                text_font_size="8pt", text_color=color))
+    return finish_figure(fig)
 
 
 #: BokehJS bundles the figures here need (core plus widgets, for the summary Div); the GL,
@@ -616,11 +775,54 @@ def inline_resources():
     return Resources(mode="inline", components=list(BOKEH_COMPONENTS))
 
 
-def notebook_output() -> None:
+def notebook_output(tables: bool = True) -> None:
     """Load BokehJS into the running notebook from inline resources (works offline, no CDN).
 
     Static figures are then shown with ``bokeh.io.show(fig)``; panels in a live session use
-    ``jupyter_bokeh.BokehModel`` and need no call.
+    ``jupyter_bokeh.BokehModel`` and need no call. ``dlfkit report`` replaces the inline copy
+    by one shared local file per report.
+
+    Parameters
+    ----------
+    tables : bool
+        Also format pandas tables for reading (:func:`tidy_tables`).
     """
     from bokeh.io import output_notebook
     output_notebook(resources=inline_resources(), hide_banner=True)
+    if tables:
+        tidy_tables()
+
+
+def format_number(value) -> str:
+    """A number as a reader wants it: four significant digits, no exponent from 1e-3 to 1e15.
+
+    ``0.012`` stays ``0.012`` (not ``1.2000e-02``), ``197545.52`` is ``197,546``, ``3.93518``
+    is ``3.935``; tiny values keep an exponent (``2.4e-06``); NaN is an en dash.
+
+    Parameters
+    ----------
+    value : float
+        The number [any unit].
+    """
+    v = float(value)
+    if not np.isfinite(v):
+        return "–" if np.isnan(v) else ("∞" if v > 0 else "−∞")
+    a = abs(v)
+    if a == 0.0:
+        return "0"
+    if a >= 1e4:
+        return f"{v:,.0f}"
+    if a >= 1e-3:
+        decimals = max(0, 3 - int(np.floor(np.log10(a))))
+        text = f"{v:.{decimals}f}"
+        return text.rstrip("0").rstrip(".") if "." in text else text
+    return f"{v:.3g}"
+
+
+def tidy_tables() -> None:
+    """Format pandas tables with :func:`format_number` (no long decimals, no needless exponents).
+
+    Sets ``display.float_format``; a notebook's later ``display.precision`` does not undo it.
+    """
+    import pandas as pd
+    pd.set_option("display.float_format", format_number)
