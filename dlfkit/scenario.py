@@ -165,6 +165,82 @@ class CrossingSettings:
         """
         return dataclasses.replace(self, **changes)
 
+    # ------------------------------------------------------------------ sharing
+    def to_code(self) -> str:
+        """A Python snippet that reproduces this crossing with the public API only.
+
+        It builds the truck (``dlfkit.paper_truck``), the bridge (``dlfkit.Bridge.from_span``),
+        the road (``dlfkit.RoadProfile.from_psd(...).faded_in(...)`` or ``iso8608``) and runs
+        ``dlfkit.simulate``; exec'd, it leaves the result in ``result`` and prints its DLF,
+        which equals :meth:`simulate`'s to round-off. Numbers are written with ``repr`` (exact).
+        """
+        r = repr
+        base = TruckAssumptions()
+        changed = {f.name: getattr(self.assumptions(), f.name)
+                   for f in dataclasses.fields(TruckAssumptions)
+                   if getattr(self.assumptions(), f.name) != getattr(base, f.name)}
+        truck_kw = "".join(f", {k}={r(v)}" for k, v in changed.items())
+        lines = ["import dlfkit", "",
+                 f"# {self.truck} at {self.gross_weight / KIP:.2f} kips, "
+                 f"{self.speed / MPH:.1f} mph, span {self.span / 0.3048:.1f} ft",
+                 f"truck = dlfkit.paper_truck({r(self.truck)}, {r(self.gross_weight)}"
+                 f"{truck_kw})  # gross weight [N]",
+                 f"bridge = dlfkit.Bridge.from_span({r(self.span)}, {r(self.mass_per_length)}, "
+                 f"damping_ratio={r(self.damping_ratio)}, n_modes={r(self.n_modes)})"
+                 "  # span [m], mass [kg/m]"]
+        lo, hi = self.profile_range()
+        if self.roughness == "smooth":
+            lines.append("road = None  # a smooth deck")
+        elif self.roughness == "iso":
+            lines.append(f"road = dlfkit.RoadProfile.iso8608({r(self.iso_class)}, "
+                         f"start={r(lo - 1.0)}, end={r(hi + 1.0)}, n_profiles=1, "
+                         f"seed={r(self.seed)}).faded_in({r(self.fade_in_length)})")
+        else:
+            lines.append(f"road = dlfkit.RoadProfile.from_psd({r(self.psd_coefficient())}, "
+                         f"{r(self.n)}, start={r(lo - 1.0)}, end={r(hi + 1.0)},\n"
+                         f"    gamma_range={r(self.gamma_range)}, convention={r(self.convention)}, "
+                         f"method='fft', n_profiles=1, seed={r(self.seed)},\n"
+                         f").faded_in({r(self.fade_in_length)})"
+                         "  # a' [m^3] of S = a' gamma^-n, gamma [c/m]; positions [m]")
+        dt = self.time_step()
+        lines += [f"result = dlfkit.simulate(truck, bridge, {r(self.speed)}, road, "
+                  f"approach_length={r(self.approach_length)}, dt={r(dt)})"
+                  "  # speed [m/s], [m], [s]",
+                  'print(f"DLF = {result.dlf:.4f}")']
+        return "\n".join(lines) + "\n"
+
+    def to_frame(self, units: str = "US") -> pd.DataFrame:
+        """The settings as a table: name, value in display units, unit.
+
+        Parameters
+        ----------
+        units : {"US", "SI"}
+            Display units of the values.
+        """
+        from .units import to_display, unit_label
+        quantities = {"gross_weight": "force", "speed": "speed", "span": "length",
+                      "damping_ratio": "percent", "a": "roughness",
+                      "spring_rate_front": "stiffness", "spring_rate_drive": "stiffness",
+                      "spring_rate_trailer": "stiffness", "approach_length": "length",
+                      "fade_in_length": "length", "decay_length": "short"}
+        rows = []
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            q = quantities.get(f.name)
+            if q is not None:
+                rows.append((f.name, to_display(v, q, units), unit_label(q, units)))
+            elif f.name == "mass_per_length":
+                rows.append((f.name, v, "kg/m"))
+            else:
+                rows.append((f.name, v, "-" if isinstance(v, float) else ""))
+        return pd.DataFrame(rows, columns=["setting", "value", "unit"]).set_index("setting")
+
+    def _repr_html_(self):
+        from .ui.plotting import format_number
+        df = self.to_frame("US")
+        df["value"] = [format_number(v) if isinstance(v, float) else str(v) for v in df["value"]]
+        return df.to_html()
+
     # ------------------------------------------------------------------ the model parts
     def bridge(self) -> Bridge:
         """The bridge: span, Cantieni frequency (Eq 22), damping and modes."""

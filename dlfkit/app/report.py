@@ -3,8 +3,10 @@
 Each notebook in ``notebooks/`` runs in a fresh kernel of *this* Python (whatever kernelspecs
 the user has installed), with ``report_mode = True`` so that it shows static bokeh figures
 instead of live widgets; nbconvert turns each executed notebook into an HTML page and an index
-page links them. BokehJS is embedded inline in every page (no CDN, no widget JavaScript from
-unpkg), so the pages open and show their plots without a network connection.
+page links them. The pages share one local BokehJS file beside them (no CDN, no widget
+JavaScript from unpkg), so they open and show their plots without a network connection; each
+page has a navigation bar (index, previous, next), its parameters as a table, its code hidden
+behind a "show code" button, and its plotted data as ``NN_name.csv`` beside it.
 
 Sample sizes: by default the paper's (notebook 04: 50 weights x 20 profiles x 4 trucks, Fig 8
 with 10, 20 and 40 profiles per weight) and correspondingly larger studies elsewhere, see
@@ -31,7 +33,8 @@ from pathlib import Path
 
 __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebooks",
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
-           "parse_value"]
+           "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
+           "data_csv", "headline", "nbformat_output"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
 PAPER_PARAMETERS = {
@@ -189,7 +192,8 @@ def execute_notebook(source: Path, output: Path, parameters: dict, *, timeout: f
         os.environ.update(saved)
 
 
-_MATH = re.compile(r"(`+)(?:.|\n)*?\1|\$\$(.+?)\$\$|\$([^$\n]+?)\$", re.S)
+# inline math may wrap onto the next line (not across a paragraph break)
+_MATH = re.compile(r"(`+)(?:.|\n)*?\1|\$\$(.+?)\$\$|\$((?:[^$\n]|\n(?!\s*\n))+?)\$", re.S)
 
 
 def math_to_mathml(markdown: str) -> str:
@@ -210,19 +214,167 @@ def math_to_mathml(markdown: str) -> str:
             return m.group(0)
         tex, display = (m.group(2), "block") if m.group(2) is not None else (m.group(3), "inline")
         try:
-            return convert(tex.strip(), display=display)
+            return convert(" ".join(tex.split()), display=display)
         except Exception:                    # latex2mathml lacks a macro: keep the TeX
             return m.group(0)
     return _MATH.sub(sub, markdown)
 
 
-def to_html(notebook, path: Path) -> Path:
+#: Page furniture: the navigation bar, the parameters table and the code toggle.
+_PAGE_CSS = """
+<style>
+nav.dlf-nav { position: sticky; top: 0; z-index: 10; background: #f6f8fa;
+  border-bottom: 1px solid #d0d7de; padding: .45rem 1rem; font: 14px system-ui, sans-serif;
+  display: flex; gap: 1.2rem; align-items: center; flex-wrap: wrap; }
+nav.dlf-nav a { color: #0550ae; text-decoration: none; }
+nav.dlf-nav a:hover { text-decoration: underline; }
+nav.dlf-nav .dlf-spacer { flex: 1; }
+nav.dlf-nav button { font: inherit; padding: .15rem .6rem; cursor: pointer; }
+table.dlf-params { border-collapse: collapse; font-size: 90%; margin: .3rem 0 1rem; }
+table.dlf-params td, table.dlf-params th { border-bottom: 1px solid #ddd; padding: .2rem .6rem;
+  text-align: left; vertical-align: top; }
+table.dlf-params tr.dlf-set td { font-weight: 600; }
+body:not(.dlf-show-code) .jp-CodeCell .jp-Cell-inputWrapper,
+body:not(.dlf-show-code) .jp-CodeCell .jp-InputArea,
+body:not(.dlf-show-code) .jp-CodeCell.celltag_parameters,
+body:not(.dlf-show-code) .jp-OutputPrompt,
+body:not(.dlf-show-code) .jp-InputPrompt { display: none; }
+body:not(.dlf-show-code) .jp-CodeCell.dlf-no-output { display: none; }
+</style>
+"""
+_TOGGLE_JS = """
+<script>
+function dlfToggleCode(button) {
+  const shown = document.body.classList.toggle('dlf-show-code');
+  button.textContent = shown ? 'hide code' : 'show code';
+  button.setAttribute('aria-pressed', shown ? 'true' : 'false');
+}
+</script>
+"""
+
+
+def _nav_bar(nav: dict) -> str:
+    esc = html.escape
+    parts = ["<nav class='dlf-nav' aria-label='report'>",
+             "<a class='dlf-index' href='index.html'>&#8962; index</a>"]
+    for key, arrow in (("prev", "&larr; "), ("next", "")):
+        item = nav.get(key)
+        if item:
+            text = f"{arrow}{esc(item['title'])}" + (" &rarr;" if key == "next" else "")
+            parts.append(f"<a class='dlf-{key}' rel='{key}' href='{esc(item['href'])}'>"
+                         f"{text}</a>")
+    parts.append("<span class='dlf-spacer'></span>")
+    for key, label in (("csv", "data (CSV)"), ("ipynb", "executed notebook")):
+        if nav.get(key):
+            parts.append(f"<a class='dlf-{key}' href='{esc(nav[key])}'>{label}</a>")
+    parts.append("<button type='button' id='dlf-toggle-code' aria-pressed='false' "
+                 "onclick='dlfToggleCode(this)'>show code</button></nav>")
+    return "".join(parts)
+
+
+def parameters_table(used: dict, declared: dict) -> str:
+    """The parameters a page ran with, as a small HTML table (name, value, what it is).
+
+    Parameters
+    ----------
+    used : dict
+        Values injected by papermill (they win over the notebook's defaults).
+    declared : dict
+        ``papermill.inspect_notebook`` of the notebook: name -> default, type and help.
+    """
+    esc = html.escape
+    rows = []
+    for name, info in declared.items():
+        if name == "report_mode":
+            continue
+        set_here = name in used
+        value = used[name] if set_here else info.get("default")
+        if not set_here:
+            try:
+                value = ast.literal_eval(str(value))
+            except (ValueError, SyntaxError):
+                pass
+        rows.append(f"<tr class='{'dlf-set' if set_here else ''}'><td><code>{esc(name)}</code>"
+                    f"</td><td>{esc(repr(value) if isinstance(value, str) else str(value))}</td>"
+                    f"<td>{esc((info.get('help') or '').strip())}"
+                    f"{' (set for this report)' if set_here else ''}</td></tr>")
+    if not rows:
+        return ""
+    return ("<details class='dlf-parameters' open><summary>Parameters of this run</summary>"
+            "<table class='dlf-params'><tr><th>parameter</th><th>value</th><th>meaning</th></tr>"
+            + "".join(rows) + "</table></details>")
+
+
+def _share_bokehjs(nb, src: str) -> None:
+    """Replace the inline BokehJS of ``output_notebook`` by one ``<script src>`` to ``src``."""
+    first = True
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        keep = []
+        for out in cell.get("outputs", []):
+            data = out.get("data", {})
+            if "application/vnd.bokehjs_load.v0+json" in data:
+                if first:
+                    keep.append(nbformat_output(f"<script src='{html.escape(src)}'></script>"))
+                    first = False
+                continue
+            keep.append(out)
+        cell.outputs = keep
+
+
+def nbformat_output(html_text: str):
+    """A ``display_data`` output holding only ``text/html``.
+
+    Parameters
+    ----------
+    html_text : str
+        The HTML.
+    """
+    import nbformat
+    return nbformat.v4.new_output("display_data", data={"text/html": html_text})
+
+
+def bokehjs_file(folder: Path) -> str:
+    """Write the BokehJS the pages need (core and widgets) once into ``folder``; its file name.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The report folder.
+    """
+    import bokeh
+    from ..ui.plotting import inline_resources
+    name = f"bokeh-{bokeh.__version__}.min.js"
+    target = Path(folder) / name
+    if not target.exists():
+        target.write_text("\n;\n".join(inline_resources().js_raw), encoding="utf-8")
+    return name
+
+
+def _visible_outputs(cell) -> bool:
+    for out in cell.get("outputs", []):
+        data = out.get("data", {})
+        if out.get("output_type") == "stream" or out.get("output_type") == "error":
+            return True
+        if set(data) - {"application/vnd.bokehjs_load.v0+json"}:
+            text = "".join(data.get("text/html", ""))
+            if text.strip().startswith("<script src=") and len(data) == 1:
+                continue
+            return True
+    return False
+
+
+def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict | None = None,
+            declared: dict | None = None, bokeh_js: str | None = None) -> Path:
     """Write an executed notebook as a standalone HTML page that opens offline.
 
-    Bokeh's JavaScript is already inline in the notebook's outputs; widget state is dropped so
-    the page does not try to fetch the widget manager from unpkg; the math is turned into MathML
-    (:func:`math_to_mathml`) and the page template (``dlfkit/templates/dlfkit_offline``, nbconvert's
-    lab template) loads neither MathJax nor require.js from a CDN.
+    Widget state is dropped so the page does not try to fetch the widget manager from unpkg;
+    the math is turned into MathML (:func:`math_to_mathml`) and the page template
+    (``dlfkit/app/templates/dlfkit_offline``, nbconvert's lab template) loads neither MathJax
+    nor require.js from a CDN. The page is titled with the notebook's ``# heading``; papermill's
+    injected-parameters cell is left out (the parameters show as a table instead); code is
+    hidden until the page's "show code" button is pressed.
 
     Parameters
     ----------
@@ -230,19 +382,196 @@ def to_html(notebook, path: Path) -> Path:
         The executed notebook.
     path : pathlib.Path
         Where to write the page.
+    nav : dict, optional
+        Navigation: ``prev`` and ``next`` (each ``{"href", "title"}`` or None), ``csv`` and
+        ``ipynb`` (file names beside the page).
+    parameters : dict, optional
+        The values injected for this run.
+    declared : dict, optional
+        The notebook's declared parameters (``papermill.inspect_notebook``); with it the page
+        shows a parameters table.
+    bokeh_js : str, optional
+        File name (beside the page) of a shared BokehJS (:func:`bokehjs_file`); without it
+        BokehJS stays inline in the page.
     """
     import nbformat
     from nbconvert import HTMLExporter
     nb = nbformat.from_dict(json.loads(json.dumps(notebook)))
     nb.metadata.pop("widgets", None)
+    title = _title(nb) or Path(path).stem
+    nb.metadata["title"] = title
+    nb.cells = [c for c in nb.cells
+                if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
+    if bokeh_js:
+        _share_bokehjs(nb, bokeh_js)
     for cell in nb.cells:
         if cell.cell_type == "markdown":
             cell.source = math_to_mathml(cell.source)
+        elif cell.cell_type == "code" and not _visible_outputs(cell):
+            tags = cell.metadata.setdefault("tags", [])
+            if "dlf-no-output" not in tags:
+                tags.append("dlf-no-output")
+    if declared:
+        table = parameters_table(parameters or {}, declared)
+        if table:
+            at = 1 if nb.cells and nb.cells[0].cell_type == "markdown" else 0
+            nb.cells.insert(at, nbformat.v4.new_markdown_cell(table))
     exporter = HTMLExporter(template_name="dlfkit_offline",
                             extra_template_basedirs=[str(Path(__file__).parent / "templates")])
     body, _ = exporter.from_notebook_node(nb)
+    body = body.replace("celltag_dlf-no-output", "dlf-no-output")
+    body = re.sub(r"<td>NaN</td>", "<td>–</td>", body)
+    body = body.replace("</head>", _PAGE_CSS + _TOGGLE_JS + "</head>", 1)
+    nav = dict(nav or {})
+    body = re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + _nav_bar(nav), body, count=1)
     Path(path).write_text(body, encoding="utf-8")
     return Path(path)
+
+
+# ------------------------------------------------------------------------------ data (CSV)
+def _decode_column(v):
+    import base64
+    import numpy as np
+    if isinstance(v, dict) and v.get("type") == "ndarray":
+        arr = v["array"]
+        if isinstance(arr, dict) and arr.get("type") == "bytes":
+            raw = base64.b64decode(arr["data"])
+            dtype = np.dtype(v.get("dtype", "float64")).newbyteorder(
+                "<" if v.get("order", "little") == "little" else ">")
+            return np.frombuffer(raw, dtype=dtype).reshape(v.get("shape", [-1])).tolist()
+        return list(arr)
+    if isinstance(v, list):
+        return [_decode_column(x) for x in v]
+    return v
+
+
+def _walk(obj, found: dict):
+    if isinstance(obj, dict):
+        if obj.get("type") == "object" and "id" in obj:
+            found.setdefault(obj["id"], obj)
+        for v in obj.values():
+            _walk(v, found)
+    elif isinstance(obj, list):
+        for v in obj:
+            _walk(v, found)
+
+
+def _attrs(obj, models):
+    if isinstance(obj, dict) and set(obj) == {"id"}:
+        obj = models.get(obj["id"], obj)
+    return obj.get("attributes", {}) if isinstance(obj, dict) else {}
+
+
+def plotted_data(notebook) -> list[dict]:
+    """The data of every bokeh figure in an executed notebook's outputs.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook whose figures were shown with ``bokeh.io.show``.
+
+    Returns
+    -------
+    list of dict
+        One entry per named data source: ``figure`` (its title), ``source`` (name), ``columns``
+        (name -> list of values, arrays decoded).
+    """
+    out = []
+    decoder = json.JSONDecoder()
+    for cell in notebook.cells:
+        for o in cell.get("outputs", []):
+            js = "".join(o.get("data", {}).get("application/javascript", ""))
+            at = js.find("const docs_json = ")
+            if at < 0:
+                continue
+            docs, _ = decoder.raw_decode(js[at + len("const docs_json = "):])
+            models = {}
+            _walk(docs, models)
+            seen = set()
+            for m in models.values():
+                if m.get("name") not in ("Figure", "Plot"):
+                    continue
+                a = m.get("attributes", {})
+                title = _attrs(a.get("title"), models).get("text", "") if a.get("title") else ""
+                for r in a.get("renderers", []):
+                    src_ref = _attrs(r, models).get("data_source")
+                    if not src_ref:
+                        continue
+                    sid = src_ref.get("id")
+                    src = models.get(sid, src_ref)
+                    sa = src.get("attributes", {})
+                    if sid in seen or not sa.get("name"):
+                        continue
+                    seen.add(sid)
+                    data = sa.get("data", {})
+                    entries = data.get("entries", []) if isinstance(data, dict) else []
+                    out.append({"figure": str(title), "source": sa["name"],
+                                "columns": {k: _decode_column(v) for k, v in entries}})
+    return out
+
+
+def data_csv(notebook) -> str:
+    """The plotted data of a notebook as one long CSV: figure, source, series, x, y.
+
+    Multi-line sources give one series per curve (its label); sources with an ``x`` column one
+    series per other numeric column; probability paper uses the value as x and the standard
+    normal quantile z as y.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook.
+    """
+    import csv
+    import io
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["figure", "source", "series", "x", "y"])
+
+    def num(v):
+        return "" if v is None else repr(float(v)) if isinstance(v, (int, float)) else str(v)
+    for d in plotted_data(notebook):
+        c = d["columns"]
+        if "xs" in c and "ys" in c:
+            labels = c.get("label") or [str(i) for i in range(len(c["xs"]))]
+            for lab, xs, ys in zip(labels, c["xs"], c["ys"]):
+                for x, y in zip(xs, ys):
+                    w.writerow([d["figure"], d["source"], lab, num(x), num(y)])
+        elif "value" in c and "z" in c:
+            series = c.get("series") or [""] * len(c["value"])
+            for s_, x, y in zip(series, c["value"], c["z"]):
+                w.writerow([d["figure"], d["source"], s_, num(x), num(y)])
+        elif "x" in c:
+            for k, col in c.items():
+                if k in ("x", "color", "text") or not isinstance(col, list):
+                    continue
+                for x, y in zip(c["x"], col):
+                    if isinstance(y, (int, float)) or y is None:
+                        w.writerow([d["figure"], d["source"], k, num(x), num(y)])
+    return buf.getvalue()
+
+
+def headline(notebook) -> str:
+    """HTML of the outputs of the cells tagged ``headline`` (the page's main result).
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook.
+    """
+    parts = []
+    for cell in notebook.cells:
+        if "headline" not in cell.get("metadata", {}).get("tags", []):
+            continue
+        for o in cell.get("outputs", []):
+            data = o.get("data", {})
+            if "text/html" in data:
+                parts.append("".join(data["text/html"]))
+            elif o.get("output_type") == "stream":
+                parts.append(f"<pre>{html.escape(''.join(o.get('text', '')))}</pre>")
+            elif "text/plain" in data:
+                parts.append(f"<pre>{html.escape(''.join(data['text/plain']))}</pre>")
+    return "".join(parts)
 
 
 def _title(nb) -> str:
@@ -263,10 +592,12 @@ def _index_page(rows, meta) -> str:
                   else f"<span class='bad'>failed</span><br><small>{esc(r['error'])}</small>")
         params = ", ".join(f"{esc(k)} = {esc(v)}" for k, v in r["parameters"].items()
                            if k != "report_mode") or "defaults"
+        data = f"<a href='{esc(r['csv'])}'>csv</a>" if r.get("csv") else ""
         trs.append(f"<tr><td><a href='{esc(r['html'])}'>{esc(r['name'])}</a></td>"
-                   f"<td>{esc(r['title'])}</td><td>{status}</td>"
-                   f"<td class='num'>{r['seconds']:.1f}</td><td>{params}</td>"
-                   f"<td><a href='{esc(r['ipynb'])}'>ipynb</a></td></tr>")
+                   f"<td>{esc(r['title'])}</td>"
+                   f"<td class='headline'>{r.get('headline', '')}</td><td>{status}</td>"
+                   f"<td class='num'>{r['seconds']:.1f}</td><td><small>{params}</small></td>"
+                   f"<td><a href='{esc(r['ipynb'])}'>ipynb</a> {data}</td></tr>")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>dlfkit report</title>
@@ -277,17 +608,22 @@ td, th {{ border-bottom: 1px solid #ddd; padding: .4rem .6rem; text-align: left;
           vertical-align: top; }}
 td.num {{ text-align: right; }} .ok {{ color: #080; }} .bad {{ color: #b00; }}
 small {{ color: #555; }}
+td.headline {{ font-size: 85%; }} td.headline table {{ border-collapse: collapse; }}
+td.headline td, td.headline th {{ padding: .1rem .4rem; border-bottom: 1px solid #eee; }}
+td.headline pre {{ white-space: pre-wrap; margin: 0; }}
 </style></head><body>
 <h1>dlfkit report</h1>
 <p>Hwang &amp; Nowak (1989), <i>Dynamic Analysis of Girder Bridges</i>, reproduced with dlfkit
 {esc(meta['dlfkit_version'])}. Generated {esc(meta['generated'])} in {meta['seconds']:.1f} s
 with {esc(meta['mode'])}.</p>
-<table><tr><th>notebook</th><th>title</th><th>status</th><th>time [s]</th>
-<th>parameters</th><th>executed</th></tr>
+<table class="dlf-index"><tr><th>notebook</th><th>title</th><th>headline result</th>
+<th>status</th><th>time [s]</th><th>parameters</th><th>files</th></tr>
 {''.join(trs)}
 </table>
-<p><small>Python {esc(meta['python'])}. Figures are embedded with their JavaScript and open
-offline; equations are typeset by MathJax when a network connection is available.</small></p>
+<p><small>Python {esc(meta['python'])}. Every page opens offline from disk: the figures use
+the one local copy of BokehJS beside the pages ({esc(meta.get('bokeh_js', 'inline'))}), the
+equations are MathML drawn by the browser itself, and the plotted data of each page are in
+its CSV file. Code is hidden on the pages; each has a "show code" button.</small></p>
 </body></html>
 """
 
@@ -394,7 +730,9 @@ def run_report(args) -> int:
     mode = "the notebooks' quick defaults" if args.quick else "the paper's sample sizes"
     print(f"dlfkit report: {len(books)} notebooks from {source} -> {out} ({mode})", flush=True)
     rows, start = [], time.perf_counter()
-    for b, params in plans:
+    titles = [_title(nbformat.read(b, as_version=4)) or b.stem for b, _ in plans]
+    bokeh_js = bokehjs_file(out)
+    for i, (b, params) in enumerate(plans):
         t0 = time.perf_counter()
         executed = out / b.name
         error = None
@@ -407,17 +745,25 @@ def run_report(args) -> int:
             error = f"{type(exc).__name__}: {exc}".splitlines()[0]
             nb = nbformat.read(b, as_version=4) if not executed.exists() else \
                 nbformat.read(executed, as_version=4)
-        page = to_html(nb, out / f"{b.stem}.html")
+        csv_name = f"{b.stem}.csv"
+        (out / csv_name).write_text(data_csv(nb), encoding="utf-8")
+        nav = {"prev": {"href": f"{plans[i - 1][0].stem}.html", "title": titles[i - 1]}
+               if i > 0 else None,
+               "next": {"href": f"{plans[i + 1][0].stem}.html", "title": titles[i + 1]}
+               if i + 1 < len(plans) else None,
+               "csv": csv_name, "ipynb": executed.name}
+        page = to_html(nb, out / f"{b.stem}.html", nav=nav, parameters=params,
+                       declared=declared[b.stem], bokeh_js=bokeh_js)
         seconds = time.perf_counter() - t0
         rows.append({"name": b.stem, "title": _title(nb), "ok": error is None, "error": error,
                      "seconds": seconds, "parameters": params, "html": page.name,
-                     "ipynb": executed.name})
+                     "ipynb": executed.name, "csv": csv_name, "headline": headline(nb)})
         status = "ok" if error is None else f"FAILED ({error})"
         print(f"  {b.stem:<28} {status:<6} {seconds:7.1f} s", flush=True)
     total = time.perf_counter() - start
     meta = {"dlfkit_version": __version__, "generated": _dt.datetime.now().isoformat(
         timespec="seconds"), "seconds": total, "mode": mode,
-        "python": f"{sys.version.split()[0]} ({sys.executable})"}
+        "python": f"{sys.version.split()[0]} ({sys.executable})", "bokeh_js": bokeh_js}
     (out / "index.html").write_text(_index_page(rows, meta), encoding="utf-8")
     (out / "report.json").write_text(json.dumps({**meta, "notebooks": rows}, indent=2,
                                                 default=str), encoding="utf-8")
