@@ -12,6 +12,7 @@ import dlfkit
 from dlfkit import scenario as Sc
 from dlfkit import units as U
 from dlfkit.ui import panels as Wd
+from dlfkit.ui import plotting as Pl
 from dlfkit.units import FT, INCH, KIP, MPH
 from dlfkit.vehicles import MovingForce
 
@@ -271,7 +272,10 @@ def test_widget_is_a_vbox_with_a_bokeh_model_over_the_same_sources():
     doc_sources = {m.id for m in bokeh[0]._document.models}
     assert all(src.id in doc_sources for src in p.sources.values())
     for f in p.figures.values():
-        assert f.width and f.height and f.sizing_mode in (None, "fixed")
+        # figures stretch to the notebook column, between a floor and a ceiling (issue #12)
+        assert f.width and f.height and f.sizing_mode == "stretch_width"
+        assert 300 <= f.min_width <= f.width <= f.max_width
+        assert not Pl.legend_inside(f)
     sent = []
     bokeh[0].send = lambda msg, buffers=None: sent.append(msg)   # capture the patches
     p.controls["seed"].value = p.controls["seed"].value + 1

@@ -436,6 +436,9 @@ def _decode_column(v):
         arr = v["array"]
         if isinstance(arr, dict) and arr.get("type") == "bytes":
             raw = base64.b64decode(arr["data"])
+            if raw[:2] == b"\x1f\x8b":            # bokeh gzips large arrays
+                import gzip
+                raw = gzip.decompress(raw)
             dtype = np.dtype(v.get("dtype", "float64")).newbyteorder(
                 "<" if v.get("order", "little") == "little" else ">")
             return np.frombuffer(raw, dtype=dtype).reshape(v.get("shape", [-1])).tolist()

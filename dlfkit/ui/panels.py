@@ -92,6 +92,51 @@ _CHOICES = {
 }
 _INTS = {"n_modes": ("bridge modes", 1, 10), "seed": ("seed", 0, 999_999),
          "n_profiles": ("profiles", 1, 40)}
+#: Help of every control: key -> (what it is, source tag). The tooltip adds the unit. Tags:
+#: [P] the paper gives it, [A] an assumption (dlfkit's choice where the paper is silent).
+HELP = {
+    "units": ("display units of every control, plot and summary; results are computed in SI",
+              "[A]"),
+    "truck": ("paper truck type (Figure 2): S2/S3 single units, T4/T5 tractor-semitrailers",
+              "[P]"),
+    "gross_weight": ("gross vehicle weight; the range is Table 2's minimum to maximum", "[P]"),
+    "speed": ("constant vehicle speed (the paper does not state it; 55 mph default)", "[A]"),
+    "span": ("span of the simply supported bridge; f1 follows Cantieni's Eq 22", "[P]"),
+    "damping_ratio": ("modal damping ratio of every bridge mode (paper: 2 %)", "[P]"),
+    "n_modes": ("bridge modes kept in the modal superposition (Eq 19)", "[A]"),
+    "roughness": ("road model: a·γ^-n spectrum (Eq 17, Table 4), an ISO 8608 class, or a "
+                  "smooth deck", "[P]"),
+    "a": ("PSD coefficient a of S = a γ^-n (Table 4 mean 0.0098)", "[P]"),
+    "n": ("PSD exponent n of S = a γ^-n (Table 4 mean 1.92)", "[P]"),
+    "iso_class": ("ISO 8608 road class, A (very good) ... H (very poor)", "[A]"),
+    "convention": ("amplitudes √(4 S Δγ) as Eq 15, or √(2 S Δγ) for a one-sided PSD", "[P]"),
+    "psd_frequency": ("unit of γ in Table 4's spectrum: rad/m (dlfkit's calibrated reading) or "
+                      "c/m (as printed)", "[A]"),
+    "seed": ("seed of the random phases of the road profile (same seed, same road)", "[A]"),
+    "suspension": ("Fancher multi-leaf springs with friction (the paper's) or linear springs "
+                   "with viscous dampers", "[P]"),
+    "friction_ratio": ("leaf-spring friction half-band F_c over the static load on the spring",
+                       "[A]"),
+    "decay_length": ("leaf-spring decay length β of the hysteresis (Fancher)", "[A]"),
+    "suspension_damping_ratio": ("viscous damper of the linear suspension, fraction of "
+                                 "critical", "[A]"),
+    "spring_rate_front": ("suspension envelope rate per front axle", "[A]"),
+    "spring_rate_drive": ("suspension envelope rate per drive axle (tandem lumped)", "[A]"),
+    "spring_rate_trailer": ("suspension envelope rate per trailer axle (T4/T5 only)", "[A]"),
+    "force": ("the moving constant force (Frýba's check of the bridge model)", "[A]"),
+    "length": ("length of each generated road profile", "[A]"),
+    "gamma_a": ("lowest spatial frequency γa of the generated band", "[A]"),
+    "gamma_b": ("highest spatial frequency γb of the generated band", "[A]"),
+    "bump_height": ("height of the half-cosine bump (1 m long) of the free-vibration test",
+                    "[A]"),
+    "amplitude": ("stroke amplitude of the largest drawn hysteresis loop", "[A]"),
+    "group": ("the axle group whose spring loop is drawn", "[A]"),
+    "n_profiles": ("independent profiles averaged in the PSD estimate", "[A]"),
+}
+_PLAIN_UNITS = ("-", "")
+#: SI units in error messages and their display quantity (see :meth:`Panel.display_message`).
+_SI_IN_TEXT = {"m/s": "speed", "kN": None, "N/m": "stiffness", "mm": None, "m": "length",
+               "N": "force"}
 
 
 def _decimate(n: int, most: int = 4000) -> slice:
@@ -130,15 +175,25 @@ class Panel:
         base.update(settings)
         self._state = base
         self._controls = None
+        self._entries = {}
         self._widget = None
+        self._status = None
+        self._export = None
         self._syncing = False
+        #: True while the panel computes (the widget shows a busy state).
+        self.busy = False
+        #: The last message about a control (e.g. a typed value out of range), display units.
+        self.message: str | None = None
         self.error: str | None = None
         self.summary: dict = {}
         self.figures: dict = {}
         self.sources: dict = {}
         self._build_figures()
+        for fig in self.figures.values():      # panels sit two abreast: legends below
+            P.finish_figure(fig, "below")
         from bokeh.models import Div
-        self._div = Div(text="", width=P.FIG_WIDTH)
+        self._div = Div(text="", width=P.FIG_WIDTH, sizing_mode="stretch_width",
+                        min_width=P.MIN_WIDTH, max_width=2 * P.MAX_WIDTH)
         self.update()
 
     # ------------------------------------------------------------------ settings
@@ -194,13 +249,67 @@ class Panel:
 
     # ------------------------------------------------------------------ compute and draw
     def update(self) -> None:
-        """Recompute from the settings and assign the figures' data."""
+        """Recompute from the settings and assign the figures' data and the summary together.
+
+        While it computes, :attr:`busy` is True and the widget shows "computing…" (the first
+        crossing also compiles the engine, some seconds).
+        """
+        self._set_busy(True)
         try:
-            self._compute()
-            self.error = None
-        except (ValueError, TypeError) as exc:
-            self.error = str(exc)
-        self._render()
+            try:
+                self._compute()
+                self.error = None
+            except (ValueError, TypeError) as exc:
+                self.error = self.display_message(str(exc))
+            self._render()
+        finally:
+            self._set_busy(False)
+
+    def _set_busy(self, busy: bool) -> None:
+        self.busy = bool(busy)
+        if self._widget is not None:
+            if busy:
+                self._widget.add_class("dlf-busy")
+            else:
+                self._widget.remove_class("dlf-busy")
+        self._show_status()
+
+    def _show_status(self) -> None:
+        if self._status is None:
+            return
+        if self.busy:
+            text = ("<span class='dlf-busy-text' style='color:#8a5a00'>&#9203; computing…"
+                    "</span>")
+        elif self.message:
+            text = f"<span class='dlf-message' style='color:#b00'>{html.escape(self.message)}</span>"
+        elif self.error:
+            text = "<span class='dlf-message' style='color:#b00'>cannot compute (see below)</span>"
+        else:
+            text = "<span class='dlf-ready' style='color:#080'>&#10003; up to date</span>"
+        self._status.value = text
+
+    def display_message(self, text: str) -> str:
+        """An (SI) error message with its SI quantities also given in the display units.
+
+        ``"speed must be > 0 m/s, got -1 m/s"`` reads ``"... -1 m/s (-2.24 mph)"`` in US units.
+
+        Parameters
+        ----------
+        text : str
+            The message.
+        """
+        import re
+        if self._units == "SI":
+            return text
+        number = r"(-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?)"
+
+        def sub(m):
+            value, unit = float(m.group(1)), m.group(2)
+            q = _SI_IN_TEXT.get(unit)
+            if q is None:
+                return m.group(0)
+            return f"{m.group(0)} ({self._d(value, q):.4g} {self._u(q)})"
+        return re.sub(number + r" ?(m/s|N/m|m|N)\b", sub, text)
 
     def _compute(self):  # pragma: no cover - every panel overrides it
         raise NotImplementedError
@@ -215,22 +324,36 @@ class Panel:
         return []
 
     def _render(self) -> None:
-        if not self.error:
-            self._draw()
+        # The summary text is made before anything is assigned, and the data and the text go
+        # out in one batch (document hold), so the DLF line never lags the plot.
         lines = self._summary_lines() if not self.error else []
         text = "<br>".join(lines)
         if self.error:
             text = (f"<span style='color:#b00'>cannot compute: {html.escape(self.error)}</span>"
                     + ("<br>" + text if text else ""))
-        self._div.text = f"<b>{self._TITLE}</b><br>{text}"
+        doc = self._div.document
+        if doc is not None:
+            doc.hold("combine")
+        try:
+            if not self.error:
+                self._draw()
+            self._div.text = f"<b>{self._TITLE}</b><br>{text}"
+        finally:
+            if doc is not None:
+                doc.unhold()
+        self._sync_applies()
+        self._show_export()
 
     @property
     def layout(self):
         """The bokeh layout (figures and the summary), without ipywidgets."""
         from bokeh.layouts import column, row
-        figs = list(self.figures.values())
-        rows = [row(*figs[i:i + 2]) for i in range(0, len(figs), 2)]
-        return column(self._div, *rows)
+        if getattr(self, "_layout", None) is None:
+            figs = list(self.figures.values())
+            rows = [row(*figs[i:i + 2], sizing_mode="stretch_width")
+                    for i in range(0, len(figs), 2)]
+            self._layout = column(self._div, *rows, sizing_mode="stretch_width")
+        return self._layout
 
     # ------------------------------------------------------------------ widgets (lazy)
     @property
@@ -244,15 +367,23 @@ class Panel:
         import ipywidgets as W
         c = {"units": W.ToggleButtons(options=[("US: ft, kips, mph", "US"),
                                                ("SI: m, kN, km/h", "SI")],
-                                      value=self._units, description="units")}
+                                      value=self._units, description="units",
+                                      tooltip=self._tooltip("units"))}
         c["units"].observe(lambda ch: self.set_units(ch["new"]), names="value")
-        style = {"description_width": "140px"}
-        lay = W.Layout(width="430px")
+        style = {"description_width": "215px"}
+        lay = W.Layout(width="470px")
         for keys in self._TABS.values():
             for key in keys:
                 if key in _SLIDERS:
+                    # no editable readout (it would clamp a typed value silently): the number
+                    # is typed in the box beside the slider and checked against the range
                     w = W.FloatSlider(continuous_update=False, style=style, layout=lay,
-                                      readout_format=".4g")
+                                      readout=False)
+                    box = W.FloatText(layout=W.Layout(width="95px"))
+                    box.add_class("dlf-entry")
+                    box.observe(lambda ch, key=key: self._on_entry(key, ch["new"]),
+                                names="value")
+                    self._entries[key] = box
                 elif key in _CHOICES:
                     label, options, kind = _CHOICES[key]
                     opts = [o for o in options if self._choice_allowed(key, o[1])]
@@ -274,6 +405,96 @@ class Panel:
         self._controls = c
         self._sync_controls()
         return c
+
+    @property
+    def entries(self) -> dict:
+        """The number boxes beside the float sliders (display units), keyed by setting."""
+        self.controls
+        return self._entries
+
+    def _tooltip(self, key) -> str:
+        what, tag = HELP.get(key, ("", "[A]"))
+        unit = ""
+        if key in _SLIDERS:
+            u = self._u(_SLIDERS[key][1])
+            unit = f" Unit: {u}." if u not in _PLAIN_UNITS else " Unit: - (a ratio)."
+            lo, hi, _ = self._slider_range(key)
+            unit += f" Range {lo:g} to {hi:g}."
+        return f"{what}.{unit} Source: {tag} ({'paper' if tag == '[P]' else 'assumption'})"
+
+    def _label(self, key) -> str:
+        if key in _SLIDERS:
+            label, q, _ = _SLIDERS[key]
+            u = self._u(q)
+            return f"{label} [{u}]" if u not in _PLAIN_UNITS else label
+        if key in _CHOICES:
+            return _CHOICES[key][0]
+        return _INTS[key][0]
+
+    def applies(self, key) -> bool:
+        """Whether a control acts on the current settings (else its widget is disabled).
+
+        Road controls apply to their road model only (a, n, amplitudes, the γ reading and the
+        band to ``a·γ^-n``, the class to ISO 8608, the seed to any rough road); leaf-spring
+        constants to leaf springs, the damper to linear ones; the trailer spring to a
+        tractor-semitrailer.
+
+        Parameters
+        ----------
+        key : str
+            A control key.
+        """
+        m = self._state
+        road = m.get("roughness")
+        if key in ("a", "n", "convention", "psd_frequency", "gamma_a", "gamma_b"):
+            return road == "psd"
+        if key == "iso_class":
+            return road == "iso"
+        if key == "seed":
+            return road != "smooth"
+        if key in ("friction_ratio", "decay_length"):
+            return m.get("suspension") == "leaf"
+        if key == "suspension_damping_ratio":
+            return m.get("suspension") == "linear"
+        if key == "spring_rate_trailer":
+            return not str(m.get("truck", "T5")).startswith("S")
+        return True
+
+    def _sync_applies(self) -> None:
+        if self._controls is None:
+            return
+        for key, w in self._controls.items():
+            if key == "units":
+                continue
+            off = not self.applies(key)
+            w.disabled = off
+            if key in self._entries:
+                self._entries[key].disabled = off
+
+    def _on_entry(self, key, value) -> None:
+        """A number typed in a slider's box: applied if in range, else reported (not clamped)."""
+        if self._syncing:
+            return
+        w = self._controls[key]
+        lo, hi = w.min, w.max
+        tol = 1e-9 * max(1.0, abs(lo), abs(hi))
+        if value is None or not (lo - tol <= value <= hi + tol):
+            unit = self._u(_SLIDERS[key][1])
+            unit = "" if unit in _PLAIN_UNITS else f" {unit}"
+            self.message = (f"{self._label(key)}: {value:g}{unit} is outside the range "
+                            f"{lo:g} to {hi:g}{unit}; not applied, still {w.value:g}{unit}")
+            self._syncing = True
+            try:
+                self._entries[key].value = w.value
+            finally:
+                self._syncing = False
+            self._show_status()
+            return
+        self.message = None
+        if w.value == value:
+            self._show_status()
+            return
+        w.value = value            # fires _on_control
 
     def _choice_allowed(self, key, value) -> bool:
         return True
@@ -299,8 +520,11 @@ class Panel:
                     else:
                         w.min, w.max = lo, hi
                     w.step, w.value = step, value
-                    u = self._u(q)
-                    w.description = f"{label} [{u}]" if u not in ("-", "") else label
+                    w.description = self._label(key)
+                    box = self._entries.get(key)
+                    if box is not None:
+                        box.value = value
+                        box.tooltip = self._tooltip(key)
                 elif key in _CHOICES:
                     opts = [o for o in _CHOICES[key][1] if self._choice_allowed(key, o[1])]
                     if self._state[key] not in [v for _, v in opts]:
@@ -312,14 +536,25 @@ class Panel:
                 elif key in _INTS:
                     if w.value != self._state[key]:
                         w.value = self._state[key]
+                if key != "units":
+                    w.tooltip = self._tooltip(key)
         finally:
             self._syncing = False
+        self._sync_applies()
 
     def _on_control(self, key, value) -> None:
         if self._syncing:
             return
         if key in _SLIDERS:
+            box = self._entries.get(key)
+            if box is not None and box.value != value:
+                self._syncing = True
+                try:
+                    box.value = value
+                finally:
+                    self._syncing = False
             value = to_si(value, _SLIDERS[key][1], self._units)
+        self.message = None
         self._state[key] = value
         self._on_change(key)
         self.update()
@@ -334,10 +569,97 @@ class Panel:
             import ipywidgets as W
             from jupyter_bokeh import BokehModel
             c = self.controls
-            tabs = W.Tab(children=[W.VBox([c[k] for k in keys]) for keys in self._TABS.values()],
-                         titles=list(self._TABS))
-            self._widget = W.VBox([c["units"], tabs, BokehModel(self.layout)])
+
+            def item(k):
+                return W.HBox([c[k], self._entries[k]]) if k in self._entries else c[k]
+            tabs = W.Tab(children=[W.VBox([item(k) for k in keys])
+                                   for keys in self._TABS.values()], titles=list(self._TABS))
+            self._status = W.HTML(layout=W.Layout(min_height="1.6em"))
+            self._status.add_class("dlf-status")
+            self._export = W.HTML()
+            self._export.add_class("dlf-export")
+            self._widget = W.VBox([c["units"], tabs, self._status,
+                                   BokehModel(self.layout, layout=W.Layout(width="100%")),
+                                   self._export], layout=W.Layout(width="100%"))
+            self._widget.add_class("dlf-panel")
+            self._show_status()
+            self._show_export()
         return self._widget
+
+    # ------------------------------------------------------------------ export
+    def data_csv(self) -> str:
+        """The plotted series as CSV (display units): figure, series, x, y, x_unit, y_unit.
+
+        Multi-line sources give one series per curve (its label), the others one series per
+        column against ``x``; the numbers are those the figures plot, written exactly.
+        """
+        import csv
+        import io
+        buf = io.StringIO()
+        out = csv.writer(buf, lineterminator="\n")
+        out.writerow(["figure", "series", "x", "y", "x_unit", "y_unit"])
+        for name, fig in self.figures.items():
+            spec = fig.tags[0] if fig.tags and isinstance(fig.tags[0], dict) else {}
+            xu, yu = spec.get("x_unit", ""), spec.get("y_unit", "")
+            done = set()
+            for r in fig.renderers:
+                src = getattr(r, "data_source", None)
+                if src is None or src.name is None or src.id in done:
+                    continue
+                done.add(src.id)
+                d = src.data
+                if "xs" in d and "ys" in d:
+                    for lab, xs, ys in zip(d.get("label", []), d["xs"], d["ys"]):
+                        for x, y in zip(np.asarray(xs, float), np.asarray(ys, float)):
+                            out.writerow([name, lab, repr(float(x)), repr(float(y)), xu, yu])
+                elif "x" in d:
+                    for col, vals in d.items():
+                        arr = np.asarray(vals)
+                        if col == "x" or arr.dtype.kind not in "fiu":
+                            continue
+                        series = col if src.name in (name, None) else f"{src.name}: {col}"
+                        for x, y in zip(np.asarray(d["x"], float), arr.astype(float)):
+                            out.writerow([name, series, repr(float(x)), repr(float(y)), xu, yu])
+        return buf.getvalue()
+
+    def to_code(self) -> str:
+        """A Python snippet reproducing the panel's crossing with ``dlfkit.simulate``.
+
+        See :meth:`dlfkit.scenario.CrossingSettings.to_code`; exec'd, it gives the crossing
+        panel's DLF.
+        """
+        return self.settings.to_code()
+
+    def _export_html(self) -> str:
+        import base64
+        stem = type(self).__name__.strip("_").lower().replace("panel", "") or "panel"
+        csv_b64 = base64.b64encode(self.data_csv().encode()).decode()
+        code = self.to_code()
+        code_b64 = base64.b64encode(code.encode()).decode()
+        copy_js = ("(function(b){const e=b.closest('.dlf-export');"
+                   "const t=e.querySelector('pre.dlf-code').textContent;"
+                   "e.querySelector('details').open=true;"
+                   "if(navigator.clipboard){navigator.clipboard.writeText(t).then("
+                   "()=>{b.textContent='copied';},()=>{b.textContent='select the code below';});}"
+                   "})(this)")
+        return (
+            "<div class='dlf-export-bar' style='display:flex;gap:1em;align-items:center;"
+            "flex-wrap:wrap'>"
+            f"<a class='dlf-download' download='dlfkit-{stem}.csv' "
+            f"href='data:text/csv;base64,{csv_b64}' title='the plotted series, display units'>"
+            "&#11015; download data (CSV)</a>"
+            f"<a class='dlf-download-code' download='dlfkit-{stem}.py' "
+            f"href='data:text/x-python;base64,{code_b64}'>&#11015; code (.py)</a>"
+            "<button class='dlf-copy' type='button' title='copy a Python snippet that "
+            f"reproduces this crossing with dlfkit.simulate' onclick=\"{copy_js}\">"
+            "copy as code</button></div>"
+            "<details><summary>code that reproduces this crossing</summary>"
+            f"<pre class='dlf-code' style='font-size:85%;white-space:pre-wrap'>"
+            f"{html.escape(code)}</pre></details>")
+
+    def _show_export(self) -> None:
+        if self._export is not None:
+            self._export.value = self._export_html()
 
     def show(self, static: bool = False) -> None:
         """Display in a notebook: the live widget, or (``static=True``) plain bokeh figures.
@@ -542,6 +864,8 @@ class _RoadPanel(Panel):
         self.sources["estimate"].data = P.psd_data(self.gamma, self._d(self.psd, "psd"))
         self.sources["target"].data = P.psd_data(self.target_gamma,
                                                  self._d(self.target_psd, "psd"))
+        P.set_psd_range(self.figures["psd"], self.target_gamma, self._d(self.target_psd, "psd"),
+                        self.gamma, self._d(self.psd, "psd"))
 
     def _summary_lines(self):
         s = self.summary
