@@ -190,3 +190,79 @@ def test_figures_render_to_standalone_html_offline():
             P.band_figure([1, 2], [1, 2], [0, 0]), P.category_figure(["a"], [1], [0])]
     html = file_html(column(*figs), INLINE, "test")
     assert "cdn.bokeh.org" not in html and "Bokeh" in html
+
+
+# ------------------------------------------------------------------ issue #12: reading figures
+def _every_builder():
+    import numpy as np
+    x = np.linspace(0.0, 1.0, 11)
+    yield P.line_figure(x, {"a": x, "b": 2 * x}, legend_location="top_left")
+    yield P.deflection_figure(x, x, x)
+    yield P.multi_line_figure([x, x], [x, -x], ["one", "two"])
+    yield P.psd_figure(x[1:], x[1:], x[1:], x[1:])
+    yield P.mode_shape_figure(x, np.ones((2, x.size)), [1.0, 4.0])
+    yield P.hysteresis_figure([x], [x], ["loop"])
+    yield P.probability_paper_figure({"s": np.arange(10.0)})
+    yield P.band_figure(x, x, 0.1 * x)
+    yield P.category_figure(["A", "B"], [1.0, 1.1], [0.1, 0.1])
+    yield P.add_points(P.line_figure(x, {"a": x}), [0.5], [0.5], "points", labels=["T5"])
+
+
+def test_every_legend_sits_outside_the_frame_and_hides_on_click():
+    from bokeh.models import Legend
+    for fig in _every_builder():
+        assert not P.legend_inside(fig), fig.title.text
+        legends = fig.legend
+        assert legends, fig.title.text
+        for lg in legends:
+            assert isinstance(lg, Legend) and lg.click_policy == "hide"
+            assert lg in fig.right or lg in fig.below
+        assert fig.sizing_mode == "stretch_width" and fig.min_width <= fig.max_width
+
+
+def test_finish_figure_below_and_bad_place():
+    fig = P.finish_figure(P.line_figure([0, 1], {"a": [0, 1]}), "below")
+    assert fig.legend[0] in fig.below and fig.legend[0].orientation == "horizontal"
+    with pytest.raises(ValueError):
+        P.finish_figure(fig, "inside")
+
+
+def test_psd_range_is_the_band_plus_a_decade():
+    import numpy as np
+    g = np.geomspace(1e-4, 50.0, 400)
+    S = 1e-6 * g ** -2.0
+    S[g > 3.0] = 1e-30                        # round-off beyond the band
+    band_g = np.geomspace(0.05, 3.0, 50)
+    fig = P.psd_figure(g, S, band_g, 1e-6 * band_g ** -2.0)
+    assert fig.x_range.start == pytest.approx(0.005) and fig.x_range.end == pytest.approx(30.0)
+    decades = np.log10(fig.y_range.end / fig.y_range.start)
+    assert decades < 8, decades               # not the 24 decades of the raw estimate
+    assert fig.y_range.start <= 1e-6 * 3.0 ** -2 and fig.y_range.end >= 1e-6 * 0.05 ** -2
+
+
+def test_probability_paper_shows_the_largest_sample():
+    import numpy as np
+    from scipy import stats
+    fig = P.probability_paper_figure({"big": np.arange(5000.0)})
+    z_max = stats.norm.ppf((5000 - 0.5) / 5000)
+    assert z_max > stats.norm.ppf(0.999)      # beyond the old 99.9 % clip
+    assert fig.y_range.end > z_max and fig.y_range.start < -z_max
+
+
+def test_add_points_labels():
+    fig = P.add_points(P.line_figure([0, 1], {"a": [0, 1]}), [1, 1], [0.2, 0.3], "sim",
+                       labels=["S2", "T5"])
+    from bokeh.models import LabelSet
+    assert any(isinstance(r, LabelSet) for r in fig.center)
+    assert list(P.source_of(fig, "sim").data["text"]) == ["S2", "T5"]
+    with pytest.raises(ValueError):
+        P.add_points(fig, [1], [1], "x", labels=["a", "b"])
+
+
+def test_format_number():
+    assert P.format_number(0.012) == "0.012"
+    assert P.format_number(3.93518) == "3.935"
+    assert P.format_number(197545.52) == "197,546"
+    assert P.format_number(1.0) == "1"
+    assert P.format_number(float("nan")) == "–"
+    assert P.format_number(2.4e-6) == "2.4e-06"

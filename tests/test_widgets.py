@@ -349,3 +349,127 @@ def test_truck_panel_offers_only_existing_springs():
     assert p.state["group"] == 1 and c["group"].value == 1 and p.error is None
     p.set(truck="T4")
     assert [v for _, v in c["group"].options] == [0, 1, 2]
+
+
+# ------------------------------------------------------------------ issue #12: feedback, export
+def test_copied_code_run_gives_the_panels_dlf():
+    for settings in ({}, {"roughness": "iso", "iso_class": "C", "truck": "S3",
+                          "gross_weight": 30 * KIP, "suspension": "linear"},
+                     {"roughness": "smooth", "speed": 40 * MPH}):
+        p = Wd.crossing_panel(**settings)
+        code = p.to_code()
+        assert "import dlfkit" in code and "dlfkit.simulate(" in code
+        assert "dlfkit.scenario" not in code and "dlfkit.ui" not in code   # public API only
+        ns = {}
+        exec(compile(code, "<copied>", "exec"), ns)
+        assert abs(ns["result"].dlf - p.summary["dlf"]) <= 1e-12, settings
+        assert html_escape(code) in p._export_html()
+
+
+def html_escape(text):
+    import html
+    return html.escape(text)
+
+
+def test_download_data_is_the_plotted_series():
+    import csv
+    import io
+    p = Wd.crossing_panel()
+    rows = list(csv.DictReader(io.StringIO(p.data_csv())))
+    dyn = [r for r in rows if r["figure"] == "deflection" and r["series"] == "dynamic"]
+    src = p.sources["deflection"].data
+    assert np.array_equal([float(r["x"]) for r in dyn], src["x"])
+    assert np.array_equal([float(r["y"]) for r in dyn], src["dynamic"])
+    assert dyn[0]["x_unit"] == "ft" and dyn[0]["y_unit"] == "in"
+    front = [float(r["y"]) for r in rows if r["figure"] == "contact" and r["series"] == "front"]
+    assert np.array_equal(front, p.sources["contact"].data["ys"][0])
+    for make in (Wd.road_panel, Wd.truck_panel, Wd.bridge_panel):
+        kw = {"length": 100.0, "n_profiles": 1} if make is Wd.road_panel else \
+            {"n_speeds": 4} if make is Wd.bridge_panel else {}
+        q = make(**kw)
+        text = q.data_csv()
+        assert text.count("\n") > 10 and "download data" in q._export_html()
+        assert "copy as code" in q._export_html()
+
+
+def test_typed_value_out_of_range_is_reported_in_display_units_not_clamped():
+    p = Wd.crossing_panel()
+    before = p.state["speed"]
+    box, slider = p.entries["speed"], p.controls["speed"]
+    assert box.value == pytest.approx(55.0)
+    box.value = 150.0                                   # mph, above the 80 mph maximum
+    assert p.state["speed"] == before and slider.value == pytest.approx(55.0)
+    assert box.value == pytest.approx(55.0)             # the box shows what is in force
+    assert "150 mph" in p.message and "80 mph" in p.message and "not applied" in p.message
+    box.value = 60.0                                    # in range: applied
+    assert p.message is None and slider.value == pytest.approx(60.0)
+    assert p.state["speed"] == pytest.approx(60 * MPH) and "60.0 mph" in p._div.text
+    p.set_units("SI")
+    p.entries["span"].value = 5.0                       # m, below the 10 m minimum
+    assert "5 m" in p.message and "10 m" in p.message
+
+
+def test_errors_carry_display_units():
+    p = Wd.crossing_panel()
+    msg = p.display_message("speed must be > 0 m/s, got -1 m/s; span 30.48 m")
+    assert "mph" in msg and "100 ft" in msg
+    p.set_units("SI")
+    assert p.display_message("x 1 m") == "x 1 m"
+
+
+def test_controls_that_do_not_apply_are_disabled():
+    p = Wd.crossing_panel()
+    c = p.controls
+    assert not c["a"].disabled and c["iso_class"].disabled
+    assert c["suspension_damping_ratio"].disabled and not c["friction_ratio"].disabled
+    c["roughness"].value = "iso"
+    assert c["a"].disabled and p.entries["a"].disabled and not c["iso_class"].disabled
+    assert c["convention"].disabled and c["psd_frequency"].disabled
+    c["roughness"].value = "smooth"
+    assert c["seed"].disabled and c["iso_class"].disabled
+    c["suspension"].value = "linear"
+    assert c["friction_ratio"].disabled and not c["suspension_damping_ratio"].disabled
+    c["truck"].value = "S2"
+    assert c["spring_rate_trailer"].disabled
+    road = Wd.road_panel(length=100.0, n_profiles=1)
+    road.controls["roughness"].value = "iso"
+    assert road.controls["gamma_a"].disabled and road.controls["n"].disabled
+
+
+def test_every_control_has_a_full_label_and_a_help_tooltip():
+    for make in (Wd.crossing_panel, Wd.truck_panel):
+        p = make()
+        for key, w in p.controls.items():
+            tip = w.tooltip or ""
+            assert "[P]" in tip or "[A]" in tip, (key, tip)
+            if key in Wd._SLIDERS:
+                unit = U.unit_label(Wd._SLIDERS[key][1], p.units)
+                assert (f"Unit: {unit}" in tip) or unit in ("-", ""), (key, tip)
+                label = w.description
+                assert "…" not in label and label.startswith(Wd._SLIDERS[key][0])
+                assert p.entries[key].tooltip == tip
+        assert p.controls["a"].description == "roughness a [cm²/(c/m)]" if "a" in p.controls \
+            else True
+
+
+def test_busy_state_while_computing_and_summary_with_the_plot():
+    p = Wd.crossing_panel()
+    w = p.widget
+    seen = []
+    real = p._compute
+
+    def spy():
+        seen.append((p.busy, "dlf-busy" in w._dom_classes, "computing" in p._status.value))
+        real()
+    p._compute = spy
+    p.controls["speed"].value = 50.0
+    assert seen == [(True, True, True)]
+    assert not p.busy and "dlf-busy" not in w._dom_classes and "up to date" in p._status.value
+    assert "50.0 mph" in p._div.text
+
+
+def test_settings_table_and_code_of_crossing_settings():
+    s = Sc.CrossingSettings()
+    df = s.to_frame("US")
+    assert df.loc["speed", "unit"] == "mph" and df.loc["speed", "value"] == pytest.approx(55.0)
+    assert "<table" in s._repr_html_() and "np.float64" not in s._repr_html_()

@@ -482,7 +482,7 @@ class Panel:
             unit = self._u(_SLIDERS[key][1])
             unit = "" if unit in _PLAIN_UNITS else f" {unit}"
             self.message = (f"{self._label(key)}: {value:g}{unit} is outside the range "
-                            f"{lo:g} to {hi:g}{unit}; not applied, still {w.value:g}{unit}")
+                            f"{lo:g}{unit} to {hi:g}{unit}; not applied, still {w.value:g}{unit}")
             self._syncing = True
             try:
                 self._entries[key].value = w.value

@@ -108,9 +108,12 @@ def finish_figure(fig, place: str | None = None):
     place = place or (spec or {}).get("legend_place") or LEGEND_PLACE
     if place not in ("right", "below"):
         raise ValueError(f"place must be 'right' or 'below', got {place!r}")
-    for lg in [r for r in fig.center if isinstance(r, Legend)]:
-        fig.center = [r for r in fig.center if r is not lg]
-        fig.add_layout(lg, place)
+    for side in ("center", "right", "below", "left", "above"):
+        for lg in [r for r in getattr(fig, side) if isinstance(r, Legend)]:
+            if side == place:
+                continue
+            setattr(fig, side, [r for r in getattr(fig, side) if r is not lg])
+            fig.add_layout(lg, place)
     for lg in fig.legend:
         lg.location = "top_left" if place == "right" else "center"
         lg.orientation = "vertical" if place == "right" else "horizontal"
