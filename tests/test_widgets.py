@@ -383,12 +383,17 @@ def test_download_data_is_the_plotted_series():
     assert dyn[0]["x_unit"] == "ft" and dyn[0]["y_unit"] == "in"
     front = [float(r["y"]) for r in rows if r["figure"] == "contact" and r["series"] == "front"]
     assert np.array_equal(front, p.sources["contact"].data["ys"][0])
+    p.widget
+    p.offer_download()
+    assert "dlfkit-crossing.csv" in p._download.value
+    p.controls["speed"].value = 50.0
+    assert p._download.value == ""                      # stale after a change
     for make in (Wd.road_panel, Wd.truck_panel, Wd.bridge_panel):
         kw = {"length": 100.0, "n_profiles": 1} if make is Wd.road_panel else \
             {"n_speeds": 4} if make is Wd.bridge_panel else {}
         q = make(**kw)
         text = q.data_csv()
-        assert text.count("\n") > 10 and "download data" in q._export_html()
+        assert text.count("\n") > 10 and "data:text/csv;base64," in q.download_html()
         assert "copy as code" in q._export_html()
 
 

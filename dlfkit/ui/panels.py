@@ -179,6 +179,7 @@ class Panel:
         self._widget = None
         self._status = None
         self._export = None
+        self._download = None
         self._syncing = False
         #: True while the panel computes (the widget shows a busy state).
         self.busy = False
@@ -578,8 +579,17 @@ class Panel:
             self._status.add_class("dlf-status")
             self._export = W.HTML()
             self._export.add_class("dlf-export")
+            # the CSV is made when asked for (a data URL of every update would be megabytes)
+            self._download_button = W.Button(description="download data (CSV)", icon="download",
+                                              tooltip="the plotted series as CSV, display units",
+                                              layout=W.Layout(width="auto"))
+            self._download_button.add_class("dlf-download-button")
+            self._download_button.on_click(lambda _b: self.offer_download())
+            self._download = W.HTML()
+            self._download.add_class("dlf-download-link")
             self._widget = W.VBox([c["units"], tabs, self._status,
                                    BokehModel(self.layout, layout=W.Layout(width="100%")),
+                                   W.HBox([self._download_button, self._download]),
                                    self._export], layout=W.Layout(width="100%"))
             self._widget.add_class("dlf-panel")
             self._show_status()
@@ -630,10 +640,27 @@ class Panel:
         """
         return self.settings.to_code()
 
+    def _stem(self) -> str:
+        return type(self).__name__.strip("_").lower().replace("panel", "") or "panel"
+
+    def download_html(self) -> str:
+        """HTML of a link to :meth:`data_csv` as a file (a data URL), clicked once on arrival."""
+        import base64
+        csv_b64 = base64.b64encode(self.data_csv().encode()).decode()
+        return (f"<a class='dlf-download' download='dlfkit-{self._stem()}.csv' "
+                f"href='data:text/csv;base64,{csv_b64}'>&#11015; dlfkit-{self._stem()}.csv</a>"
+                "<img alt='' style='display:none' src='data:,' "
+                "onerror=\"this.previousElementSibling.click(); this.remove();\">")
+
+    def offer_download(self) -> None:
+        """Make the CSV of the plotted series and hand it to the browser as a download."""
+        if self._download is not None:
+            self._download.value = ""
+            self._download.value = self.download_html()
+
     def _export_html(self) -> str:
         import base64
-        stem = type(self).__name__.strip("_").lower().replace("panel", "") or "panel"
-        csv_b64 = base64.b64encode(self.data_csv().encode()).decode()
+        stem = self._stem()
         code = self.to_code()
         code_b64 = base64.b64encode(code.encode()).decode()
         copy_js = ("(function(b){const e=b.closest('.dlf-export');"
@@ -645,9 +672,6 @@ class Panel:
         return (
             "<div class='dlf-export-bar' style='display:flex;gap:1em;align-items:center;"
             "flex-wrap:wrap'>"
-            f"<a class='dlf-download' download='dlfkit-{stem}.csv' "
-            f"href='data:text/csv;base64,{csv_b64}' title='the plotted series, display units'>"
-            "&#11015; download data (CSV)</a>"
             f"<a class='dlf-download-code' download='dlfkit-{stem}.py' "
             f"href='data:text/x-python;base64,{code_b64}'>&#11015; code (.py)</a>"
             "<button class='dlf-copy' type='button' title='copy a Python snippet that "
@@ -660,6 +684,7 @@ class Panel:
     def _show_export(self) -> None:
         if self._export is not None:
             self._export.value = self._export_html()
+            self._download.value = ""            # a CSV made before this update is stale
 
     def show(self, static: bool = False) -> None:
         """Display in a notebook: the live widget, or (``static=True``) plain bokeh figures.
