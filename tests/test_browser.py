@@ -368,13 +368,16 @@ def test_live_dlf_widgets(browser, dlf_app):
     assert "55.0 mph" in _crossing_summary(page)
 
     # 1. the speed slider, from the keyboard: 10 steps of 0.5 mph, 55 -> 60 mph
-    readout = speed.locator(".widget-readout")
-    assert float(readout.inner_text()) == pytest.approx(55.0)
+    # the slider has no editable readout (it would clamp typed values silently); the number
+    # box beside it shows the value (issue #12)
+    readout = _entry(page, "speed")
+    assert float(readout.input_value()) == pytest.approx(55.0)
     handle = speed.locator(".noUi-handle")
     handle.focus()
     for _ in range(10):
         handle.press("ArrowRight")
-    assert float(readout.inner_text()) == pytest.approx(60.0)
+    _wait_until(page, lambda: float(readout.input_value()) == pytest.approx(60.0))
+    assert float(readout.input_value()) == pytest.approx(60.0)
     after = _wait_for_source_change(page, "deflection", before)
     _wait_until(page, lambda: "60.0 mph" in _crossing_summary(page))  # same update
     summary = _crossing_summary(page)
@@ -393,11 +396,12 @@ def test_live_dlf_widgets(browser, dlf_app):
     _wait_for_source_change(page, "contact", contact)
     _wait_until(page, lambda: bs.bokeh_sources(page)["contact"]["xs"][0] == 2)
     contact_after = bs.bokeh_sources(page)["contact"]
-    weight = _slider(page, "gross weight").locator(".widget-readout")
+    weight = _entry(page, "gross weight")
     _wait_until(page, lambda: "S2," in _crossing_summary(page))
     bs.screenshot(page, "live-04-truck")
     assert contact_after["xs"][0] == 2, contact_after
-    assert float(weight.inner_text()) == pytest.approx(15.26)          # Table 2, S2 mean
+    _wait_until(page, lambda: float(weight.input_value()) == pytest.approx(15.26))
+    assert float(weight.input_value()) == pytest.approx(15.26)         # Table 2, S2 mean
     summary = _crossing_summary(page)
     assert "S2, 15.3 kips at 60.0 mph" in summary, summary
     assert bs.bokeh_sources(page)["deflection"] != after
@@ -405,3 +409,281 @@ def test_live_dlf_widgets(browser, dlf_app):
     # the kernel logged no exception from a widget callback (its stderr is the server's log)
     log = dlf_app.log_path.read_text(errors="replace")
     assert "Traceback (most recent call last)" not in log, dlf_app.log_tail(60)
+
+
+# ================================================================================ issue #12
+#: Largest report page [bytes]: BokehJS lives in one shared file beside the pages.
+PAGE_LIMIT = 1_500_000
+#: JS: per bokeh plot, whether a legend is inside the plot frame (model: in ``center``; view:
+#: the legend's box overlaps the frame's), and how many legends it has.
+LEGENDS_JS = r"""
+() => {
+  const B = window.Bokeh;
+  const Legend = B.require('models/annotations/legend').Legend;
+  const Plot = B.require('models/plots/plot').Plot;
+  const out = [];
+  for (const d of B.documents) for (const m of d.all_models) {
+    if (!(m instanceof Plot)) continue;
+    const v = B.index.find_one(m);
+    const inside = m.center.filter(r => r instanceof Legend).length;
+    let overlap = 0, legends = 0;
+    for (const side of ['center', 'left', 'right', 'above', 'below']) {
+      for (const r of m[side]) {
+        if (!(r instanceof Legend)) continue;
+        legends += 1;
+        const lv = v ? v.views.find_one(r) || v.renderer_view(r) : null;
+        if (lv && lv.bbox && v.frame) {
+          const a = lv.bbox, f = v.frame.bbox;
+          const w = Math.min(a.right, f.right) - Math.max(a.left, f.left);
+          const h = Math.min(a.bottom, f.bottom) - Math.max(a.top, f.top);
+          if (w > 1 && h > 1 && a.width > 0) overlap += 1;
+        }
+      }
+    }
+    out.push({title: m.title ? String(m.title.text) : '', inside, overlap, legends});
+  }
+  return out;
+}
+"""
+
+
+def _legends(page):
+    try:
+        return page.evaluate(LEGENDS_JS)
+    except Exception:          # a BokehJS without views.find_one: the model check alone
+        return page.evaluate(LEGENDS_JS.replace(
+            "v.views.find_one(r) || v.renderer_view(r)", "null"))
+
+
+def _source_title(name):
+    import nbformat
+    from dlfkit.app.report import _title
+    return _title(nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4))
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_report_page_reads_like_a_document(browser, report_dir, name):
+    """Own title, navigation, hidden code with a toggle, legends outside, small, offline."""
+    html_file = report_dir / f"{name}.html"
+    size = html_file.stat().st_size
+    assert size <= PAGE_LIMIT, f"{name}: {size} bytes > {PAGE_LIMIT}"
+    page, watch = browser.page()
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto(html_file.as_uri(), wait_until="load", timeout=60_000)
+    expected = _expected_figures(html_file.read_text(encoding="utf-8"))
+    info = bs.wait_for_bokeh(page, expected, timeout=30)
+    assert info["loaded"] and len(info["plots"]) == expected, info
+
+    # title and heading: the notebook's, not "Notebook"
+    title = _source_title(name)
+    assert title and page.title() == title, (page.title(), title)
+    assert page.locator("h1").first.inner_text().strip().rstrip("¶").strip() == title
+
+    # navigation: index, previous, next (none before the first, none after the last)
+    i = PAGES.index(name)
+    nav = page.locator("nav.dlf-nav")
+    assert nav.count() == 1
+    assert nav.locator("a.dlf-index").get_attribute("href") == "index.html"
+    prev, nxt = nav.locator("a.dlf-prev"), nav.locator("a.dlf-next")
+    assert prev.count() == (1 if i > 0 else 0) and nxt.count() == (1 if i + 1 < len(PAGES)
+                                                                   else 0)
+    if i > 0:
+        assert prev.get_attribute("href") == f"{PAGES[i - 1]}.html"
+    if i + 1 < len(PAGES):
+        assert nxt.get_attribute("href") == f"{PAGES[i + 1]}.html"
+    assert (report_dir / nav.locator("a.dlf-csv").get_attribute("href")).exists()
+
+    # code hidden by default, the toggle shows it and hides it again
+    code = page.locator(".jp-CodeCell .jp-InputArea")
+    assert code.count() > 0
+    assert not any(code.nth(k).is_visible() for k in range(code.count()))
+    toggle = page.locator("#dlf-toggle-code")
+    assert toggle.inner_text() == "show code"
+    toggle.click()
+    assert code.first.is_visible() and toggle.inner_text() == "hide code"
+    bs.screenshot(page, f"report12-{name}-code")
+    toggle.click()
+    assert not code.first.is_visible()
+
+    # papermill's injected cell is gone; the parameters show as a small table
+    text = page.inner_text("body")
+    assert "# Parameters" not in page.content(), f"{name}: injected-parameters cell shown"
+    import papermill
+    declared = set(papermill.inspect_notebook(str(NOTEBOOKS / f"{name}.ipynb"))) - {"report_mode"}
+    assert page.locator("table.dlf-params").count() == (1 if declared else 0)
+    assert "report_mode" not in text
+    assert "np.float64(" not in text and "CrossingSettings(" not in text  # no raw reprs
+    assert "$" not in page.inner_text(".jp-Notebook").replace("US$", ""), \
+        f"{name}: TeX left unrendered"
+
+    # no legend inside a plot frame
+    legends = _legends(page)
+    assert not [p for p in legends if p["inside"] or p["overlap"]], legends
+    if name not in ("05_parameter_studies",):
+        assert sum(p["legends"] for p in legends) > 0
+
+    bs.screenshot(page, f"report12-{name}")
+    assert not _outside(watch, REPORT_OUTSIDE_ALLOWED) and not watch.blocked, watch.blocked
+    assert not watch.errors(), watch.errors()
+
+
+def test_report_shares_one_bokehjs_and_csv_holds_the_plotted_data(report_dir):
+    """One local BokehJS file for all pages; each page's CSV has the numbers its figures plot."""
+    import csv
+    js = sorted(report_dir.glob("bokeh-*.min.js"))
+    assert len(js) == 1, js
+    for name in PAGES:
+        text = (report_dir / f"{name}.html").read_text(encoding="utf-8")
+        assert re.search(rf"""<script src=["']{re.escape(js[0].name)}["']>""", text), name
+        assert "const JS_MIME_TYPE" not in text and "cdn.bokeh.org" not in text
+        rows = list(csv.DictReader((report_dir / f"{name}.csv").open(encoding="utf-8")))
+        assert rows and set(rows[0]) == {"figure", "source", "series", "x", "y"}, name
+    rows = list(csv.DictReader((report_dir / "04_dynamic_load_factor.csv").open()))
+    fig1 = [r for r in rows if r["figure"].startswith("Fig 1") and r["series"] == "lrfd"]
+    assert fig1 and all(float(r["y"]) == pytest.approx(0.33) for r in fig1)
+
+
+def test_report_index_lists_headlines_and_times(browser, report_dir):
+    page, watch = browser.page()
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto((report_dir / "index.html").as_uri(), wait_until="load")
+    bs.screenshot(page, "report12-index")
+    t = bs.tables(page)[0]
+    assert t.index == PAGES
+    for n in PAGES:
+        assert t.cell(n, "headline result").strip(), n
+        assert float(t.cell(n, "time [s]")) > 0
+    assert "paper_mean" in t.cell("04_dynamic_load_factor", "headline result")  # Table 5
+    assert "MathJax" not in page.inner_text("body")
+    assert not watch.blocked and not watch.errors()
+
+
+# ------------------------------------------------------------------------------ live panel
+#: Width [px] of JupyterLab 4's notebook output column at 1366 px with the file browser open:
+#: 1366 - 33 (left activity bar) - 256 (file browser) - 33 (right activity bar)
+#: - 2 x 12 (notebook padding) - 64 (prompt) - 15 (scroll bar) = 941, rounded down.
+JUPYTERLAB_OUTPUT_WIDTH = 940
+
+#: JS: narrow the crossing panel's output area to ``width`` (the emulated JupyterLab column)
+#: and report each bokeh plot's box against it.
+NARROW_JS = r"""
+(width) => {
+  const panel = document.querySelector('.dlf-panel');
+  const area = panel.closest('.jp-OutputArea') || panel.parentElement;
+  area.style.maxWidth = width + 'px';
+  area.style.width = width + 'px';
+  window.dispatchEvent(new Event('resize'));
+  return true;
+}
+"""
+BOXES_JS = r"""
+() => {
+  const panel = document.querySelector('.dlf-panel');
+  const area = panel.closest('.jp-OutputArea') || panel.parentElement;
+  const a = area.getBoundingClientRect();
+  const B = window.Bokeh, Plot = B.require('models/plots/plot').Plot;
+  const plots = [];
+  for (const d of B.documents) for (const m of d.all_models) {
+    if (!(m instanceof Plot)) continue;
+    const v = B.index.find_one(m);
+    if (!v) continue;
+    const r = v.el.getBoundingClientRect();
+    plots.push({title: String(m.title.text), left: r.left, right: r.right, top: r.top,
+                width: r.width, height: r.height});
+  }
+  return {area: {left: a.left, right: a.right, width: a.width},
+          overflow: area.scrollWidth - area.clientWidth, plots};
+}
+"""
+
+
+def _crossing_page(browser, dlf_app, viewport=(1366, 768)):
+    page, watch = browser.page()
+    page.set_viewport_size({"width": viewport[0], "height": viewport[1]})
+    page.goto(dlf_app.url, wait_until="load", timeout=120_000)
+    _slider(page, "speed").first.wait_for(state="visible", timeout=120_000)
+    bs.wait_for_bokeh(page, timeout=60)
+    return page, watch
+
+
+def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
+    """Voilà at 1366x768, the panel's column narrowed to JupyterLab's with the file browser
+    open (emulated: :data:`JUPYTERLAB_OUTPUT_WIDTH`): both figures of a row are whole."""
+    page, watch = _crossing_page(browser, dlf_app)
+    page.evaluate(NARROW_JS, JUPYTERLAB_OUTPUT_WIDTH)
+    page.wait_for_timeout(1500)
+    boxes = page.evaluate(BOXES_JS)
+    bs.screenshot(page, "live12-1366-sidebar")
+    area, plots = boxes["area"], boxes["plots"]
+    assert area["width"] <= JUPYTERLAB_OUTPUT_WIDTH + 1, area
+    assert len(plots) >= 3, plots
+    for p in plots:
+        assert p["left"] >= area["left"] - 1 and p["right"] <= area["right"] + 1, (p, area)
+        assert p["width"] >= 300 and p["height"] > 100, p
+    first, second = plots[0], plots[1]
+    assert abs(first["top"] - second["top"]) < 2, "the first two figures sit side by side"
+    assert boxes["overflow"] <= 1, boxes
+    legends = _legends(page)
+    assert not [p for p in legends if p["inside"] or p["overlap"]], legends
+    _no_widget_errors(page, watch)
+
+
+def _entry(page, label):
+    return page.locator(".widget-hbox").filter(
+        has=page.locator(".widget-label", has_text=label)).locator(".dlf-entry input")
+
+
+def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
+    """Busy state appears and clears; a typed value out of range is reported in mph; the CSV
+    download gives the plotted numbers; the copied code, run, gives the panel's DLF."""
+    import csv
+    page, watch = _crossing_page(browser, dlf_app, (1366, 900))
+    page.evaluate("""() => { window.__dlfBusy = 0;
+        new MutationObserver(() => { if (document.querySelector('.dlf-busy'))
+            window.__dlfBusy += 1; }).observe(document.body, {subtree: true,
+            attributes: true, attributeFilter: ['class'], childList: true}); }""")
+    before = bs.bokeh_sources(page)["deflection"]
+    speed = _entry(page, "speed")
+    assert speed.count() == 1
+    speed.fill("50")
+    speed.press("Enter")
+    _wait_for_source_change(page, "deflection", before)
+    _wait_until(page, lambda: page.locator(".dlf-busy").count() == 0)
+    assert page.evaluate("() => window.__dlfBusy") > 0, "no busy state while computing"
+    assert page.locator(".dlf-busy").count() == 0
+    assert "up to date" in page.locator(".dlf-status").inner_text()
+    assert "50.0 mph" in _crossing_summary(page)
+
+    # out of range: reported in display units, nothing applied
+    digest = bs.bokeh_sources(page)["deflection"]
+    speed.fill("150")
+    speed.press("Enter")
+    status = page.locator(".dlf-status")
+    _wait_until(page, lambda: "outside" in status.inner_text())
+    assert "150 mph" in status.inner_text() and "80 mph" in status.inner_text(), \
+        status.inner_text()
+    bs.screenshot(page, "live12-out-of-range")
+    page.wait_for_timeout(500)
+    assert bs.bokeh_sources(page)["deflection"] == digest
+    assert "50.0 mph" in _crossing_summary(page)
+
+    # download data: the CSV holds the plotted numbers
+    with page.expect_download(timeout=60_000) as dl:
+        page.locator(".dlf-download-button").click()
+    path = tmp_path / "crossing.csv"
+    dl.value.save_as(path)
+    rows = list(csv.DictReader(path.open()))
+    dyn = [float(r["y"]) for r in rows if r["figure"] == "deflection" and r["series"] == "dynamic"]
+    n, _, total, lo, hi, first, last = digest["dynamic"]
+    assert len(dyn) == n and sum(dyn) == pytest.approx(total, rel=1e-12)
+    assert (min(dyn), max(dyn), dyn[0], dyn[-1]) == pytest.approx((lo, hi, first, last))
+
+    # copy as code: the snippet, run here, gives the DLF the panel shows
+    page.locator("button.dlf-copy").click()
+    code = page.locator("pre.dlf-code").inner_text()
+    ns = {}
+    exec(compile(code, "<copied>", "exec"), ns)
+    m = re.search(r"DLF = ([0-9.]+)", _crossing_summary(page))
+    assert m and ns["result"].dlf == pytest.approx(float(m.group(1)), abs=5e-4), (m, code)
+    bs.screenshot(page, "live12-export")
+    _no_widget_errors(page, watch)
