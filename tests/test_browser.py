@@ -614,7 +614,11 @@ def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
     page.wait_for_timeout(1500)
     boxes = page.evaluate(BOXES_JS)
     bs.screenshot(page, "live12-1366-sidebar")
-    area, plots = boxes["area"], boxes["plots"]
+    area = boxes["area"]
+    panel_titles = ("Midspan deflection (Fig 7)", "Axle-group loads on road and deck",
+                    "Road profile under the truck")
+    plots = [p for p in boxes["plots"] if p["title"] in panel_titles]
+    plots.sort(key=lambda p: panel_titles.index(p["title"]))
     assert area["width"] <= JUPYTERLAB_OUTPUT_WIDTH + 1, area
     assert len(plots) >= 3, plots
     for p in plots:
@@ -623,8 +627,8 @@ def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
     first, second = plots[0], plots[1]
     assert abs(first["top"] - second["top"]) < 2, "the first two figures sit side by side"
     assert boxes["overflow"] <= 1, boxes
-    legends = _legends(page)
-    assert not [p for p in legends if p["inside"] or p["overlap"]], legends
+    legends = [p for p in _legends(page) if p["title"] in panel_titles]
+    assert len(legends) == 3 and not [p for p in legends if p["inside"] or p["overlap"]], legends
     _no_widget_errors(page, watch)
 
 

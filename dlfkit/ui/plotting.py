@@ -120,7 +120,8 @@ def finish_figure(fig, place: str | None = None):
         lg.click_policy = "hide"
         lg.border_line_alpha = 0.0
         lg.label_text_font_size = "9pt"
-        lg.spacing, lg.padding, lg.margin = 0, 4, 4
+        lg.spacing = 0 if place == "right" else 12
+        lg.padding, lg.margin = 4, 4
     if spec is not None:
         spec["legend_place"] = place
     return fig
