@@ -605,13 +605,15 @@ def _index_page(rows, meta) -> str:
 <html lang="en"><head><meta charset="utf-8">
 <title>dlfkit report</title>
 <style>
-body {{ font-family: system-ui, sans-serif; max-width: 70rem; margin: 2rem auto; color: #222; }}
+body {{ font-family: system-ui, sans-serif; max-width: 84rem; margin: 2rem auto; color: #222;
+        padding: 0 1rem; }}
 table {{ border-collapse: collapse; width: 100%; }}
 td, th {{ border-bottom: 1px solid #ddd; padding: .4rem .6rem; text-align: left;
           vertical-align: top; }}
 td.num {{ text-align: right; }} .ok {{ color: #080; }} .bad {{ color: #b00; }}
 small {{ color: #555; }}
-td.headline {{ font-size: 85%; }} td.headline table {{ border-collapse: collapse; }}
+td.headline {{ font-size: 85%; max-width: 40rem; overflow-x: auto; }}
+td:nth-child(2) {{ min-width: 12rem; }} td.headline table {{ border-collapse: collapse; }}
 td.headline td, td.headline th {{ padding: .1rem .4rem; border-bottom: 1px solid #eee; }}
 td.headline pre {{ white-space: pre-wrap; margin: 0; }}
 </style></head><body>
