@@ -194,7 +194,10 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
         assert "cdn.bokeh.org" not in page and "unpkg.com" not in page
         assert "application/vnd.jupyter.widget-state+json" not in page
         assert "Bokeh" in page and "embed_items_notebook" in page      # figures, inline
+        assert "const JS_MIME_TYPE" not in page          # BokehJS itself: one shared file
+        assert len(page.encode()) <= 1_500_000 and (out / f"{stem}.csv").is_file()
         assert (out / f"{stem}.ipynb").is_file()
+    assert len(list(out.glob("bokeh-*.min.js"))) == 1
     index = (out / "index.html").read_text()
     assert "00_index.html" in index and "01_truck_models.html" in index
     assert "bump_height_in = 0.4" in index
@@ -203,3 +206,15 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
     assert all(r["ok"] for r in meta["notebooks"])
     assert meta["notebooks"][1]["parameters"] == {"bump_height_in": 0.4, "report_mode": True}
     assert "2/2 notebooks ok" in capsys.readouterr().out
+
+
+def test_report_page_helpers():
+    """Inline math across a line break becomes MathML; the parameters table marks overrides."""
+    out = report.math_to_mathml("one-sided, $G_d(n) =\nG_d(n_0)(n/n_0)^{-2}$), and `$x$`")
+    assert "<math" in out and "G_d" not in out and "`$x$`" in out
+    assert report.math_to_mathml("$a$\n\n$b$").count("<math") == 2
+    declared = {"speed_mph": {"default": "55.0", "help": "speed [mph]"},
+                "seed": {"default": "1", "help": "seed"}, "report_mode": {"default": "False"}}
+    table = report.parameters_table({"speed_mph": 60.0}, declared)
+    assert "speed_mph" in table and "60.0" in table and "set for this report" in table
+    assert "report_mode" not in table and table.count("<tr") == 3
