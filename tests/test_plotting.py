@@ -266,3 +266,23 @@ def test_format_number():
     assert P.format_number(1.0) == "1"
     assert P.format_number(float("nan")) == "–"
     assert P.format_number(2.4e-6) == "2.4e-06"
+
+
+def test_multi_line_legend_entry_hides_its_own_curve():
+    import numpy as np
+    x = np.linspace(0, 1, 5)
+    fig = P.multi_line_figure([x, x, x], [x, 2 * x, 3 * x], ["front", "drive", "trailer"])
+    items = fig.legend[0].items
+    assert [it.label.value for it in items] == ["front", "drive", "trailer"]
+    assert all(len(it.renderers) == 1 for it in items)
+    assert len({id(it.renderers[0]) for it in items}) == 3          # one curve each
+    assert [list(it.renderers[0].view.filter.indices) for it in items] == [[0], [1], [2]]
+    P.set_multi_line(fig, P.multi_line_data([x, x], [x, -x], ["front", "rear"]))
+    assert [it.label.value for it in fig.legend[0].items] == ["front", "rear"]
+    assert len([r for r in fig.renderers if r.name.startswith("curve-")]) == 2
+    P.set_multi_line(fig, P.multi_line_data([x] * 4, [x] * 4, list("abcd")))
+    assert len(fig.legend[0].items) == 4 and not P.legend_inside(fig)
+    empty = P.multi_line_figure([], [], [])
+    assert P.source_of(empty).data["xs"] == [] and not empty.legend
+    P.set_multi_line(empty, P.multi_line_data([x], [x], ["one"]))
+    assert len(empty.legend) == 1 and not P.legend_inside(empty)

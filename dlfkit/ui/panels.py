@@ -774,10 +774,10 @@ class _CrossingPanel(_TruckWeight):
                     y_unit=self._u("deflection"))
         names = ["front", "drive", "trailer"] if r.contact_force.shape[1] == 3 else \
             ["front", "rear"]
-        self.sources["contact"].data = P.multi_line_data(
+        P.set_multi_line(self.figures["contact"], P.multi_line_data(
             [r.t] * len(names),
             [self._d(r.contact_force[:, k], "force") for k in range(len(names))],
-            names)
+            names))
         P.set_units(self.figures["contact"], y_unit=self._u("force"))
         if self.profile is None:
             x = np.array([r.front_axle_position[0], self.settings.span])
@@ -1022,16 +1022,16 @@ class _TruckPanel(_TruckWeight):
         modes = np.arange(1, self.f_env.size + 1)
         self.sources["frequencies"].data = {"x": modes.astype(float), "envelope": self.f_env,
                                             "lockup": self.f_lock}
-        self.sources["hysteresis"].data = P.multi_line_data(
+        P.set_multi_line(self.figures["hysteresis"], P.multi_line_data(
             [self._d(d, "short") for d, _, _ in self.loops],
             [self._d(f, "force") for _, f, _ in self.loops],
-            [lab.replace("±", "±") + f" {self._u('short')}" for _, _, lab in self.loops])
+            [lab.replace("±", "±") + f" {self._u('short')}" for _, _, lab in self.loops]))
         P.set_units(self.figures["hysteresis"], x_unit=self._u("short"),
                     y_unit=self._u("force"))
         q, names = self.bump["q"], self.bump["names"]
-        self.sources["free_vibration"].data = P.multi_line_data(
+        P.set_multi_line(self.figures["free_vibration"], P.multi_line_data(
             [self.bump["t"]] * len(names), [self._d(q[:, j], "short") for j in range(len(names))],
-            list(names))
+            list(names)))
         P.set_units(self.figures["free_vibration"], y_unit=self._u("short"))
 
     def _summary_lines(self):
@@ -1131,8 +1131,8 @@ class _BridgePanel(Panel):
 
     def _draw(self):
         L = self._d(self.x, "length")
-        self.sources["modes"].data = P.multi_line_data(*P.mode_shape_data(
-            L, self.shapes, self.bridge.natural_frequencies))
+        P.set_multi_line(self.figures["modes"], P.multi_line_data(*P.mode_shape_data(
+            L, self.shapes, self.bridge.natural_frequencies)))
         P.set_units(self.figures["modes"], x_unit=self._u("length"))
         self.sources["influence"].data = {"x": L,
                                           "exact": self._d(self.infl_exact, "deflection"),

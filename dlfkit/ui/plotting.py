@@ -30,8 +30,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from bokeh.models import (ColumnDataSource, FactorRange, FixedTicker, HoverTool, LabelSet,
-                          Legend, Range1d, Whisker)
+from bokeh.models import (CDSView, ColumnDataSource, FactorRange, FixedTicker, HoverTool,
+                          IndexFilter, LabelSet, Legend, LegendItem, Range1d, Whisker)
 from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 from scipy import stats
@@ -43,7 +43,8 @@ __all__ = [
     "probability_paper_figure", "band_figure", "category_figure", "add_points",
     "notebook_output", "inline_resources", "BOKEH_COMPONENTS", "MIN_WIDTH", "MAX_WIDTH",
     "LEGEND_PLACE", "finish_figure", "legend_inside", "psd_view_range", "probability_range",
-    "format_number", "tidy_tables",
+    "format_number", "tidy_tables", "set_multi_line", "set_psd_range", "set_probability_range",
+    "multi_line_data",
 ]
 
 #: Nominal figure width [px]: the width a figure starts at; it then stretches to its container
@@ -162,7 +163,9 @@ def _hover(fig, spec) -> None:
         return
     glyphs = [r for r in fig.renderers
               if type(getattr(r, "glyph", None)).__name__ in ("Line", "Scatter", "MultiLine")]
-    if spec["kind"] in ("line", "band"):
+    if spec["kind"] == "multi_line":       # curves come and go: every renderer answers
+        fig.add_tools(HoverTool(tooltips=tips))
+    elif spec["kind"] in ("line", "band"):
         # One renderer answers (its source holds every column), so each column shows once.
         fig.add_tools(HoverTool(tooltips=tips, mode="vline", renderers=glyphs[:1]))
     else:
@@ -444,12 +447,68 @@ def multi_line_figure(xs: Sequence, ys: Sequence, labels: Sequence[str], *, titl
     fig = _new_figure(title, x_label, x_unit, y_label, y_unit, width, height,
                       x_axis_type=x_axis_type, y_axis_type=y_axis_type)
     src = ColumnDataSource(data, name=name)
-    fig.multi_line("xs", "ys", source=src, color="color", line_width=2, legend_field="label")
+    # an invisible renderer holds the source while there are no curves (panels start empty)
+    fig.multi_line("xs", "ys", source=src, visible=False, name="source")
+    for i in range(len(data["xs"])):
+        _add_curve(fig, src, i)
+    _curve_legend(fig)
     spec = dict(kind="multi_line", x_label=x_label, x_unit=x_unit, y_label=y_label,
                 y_unit=y_unit)
     _spec(fig, **spec)
     _hover(fig, spec)
     return finish_figure(fig)
+
+
+def _curves(fig) -> list:
+    return [r for r in fig.renderers if str(r.name or "").startswith("curve-")]
+
+
+def _add_curve(fig, src, i):
+    # one renderer per curve (a view on row i of the shared source), so that a click on a
+    # legend entry hides that curve only
+    return fig.multi_line("xs", "ys", source=src, view=CDSView(filter=IndexFilter([i])),
+                          line_color="color", line_width=2, name=f"curve-{i}")
+
+
+def _curve_legend(fig):
+    curves = _curves(fig)
+    labels = list(source_of(fig).data.get("label", []))
+    items = [LegendItem(label=str(labels[i]), renderers=[r])
+             for i, r in enumerate(curves) if i < len(labels)]
+    if fig.legend:
+        fig.legend[0].items = items
+    elif items:
+        fig.add_layout(Legend(items=items))
+        finish_figure(fig)
+
+
+def set_multi_line(fig, data: Mapping) -> None:
+    """Assign new curves to a :func:`multi_line_figure` (in place, for live panels).
+
+    Adds or removes the per-curve renderers and relabels the legend, so that each entry still
+    hides its own curve; renderers are removed before the data shrink and added after they
+    grow, so the browser never sees a curve without its row.
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        A figure made by :func:`multi_line_figure` (or a builder using it).
+    data : mapping
+        Columns ``xs``, ``ys``, ``label``, ``color`` (:func:`multi_line_data`), display units.
+    """
+    src = source_of(fig)
+    n = len(data["xs"])
+    curves = _curves(fig)
+    if len(curves) > n:
+        drop = set(id(r) for r in curves[n:])
+        if fig.legend:
+            fig.legend[0].items = [it for it in fig.legend[0].items
+                                   if not any(id(r) in drop for r in it.renderers)]
+        fig.renderers = [r for r in fig.renderers if id(r) not in drop]
+    src.data = dict(data)
+    for i in range(len(curves), n):
+        _add_curve(fig, src, i)
+    _curve_legend(fig)
 
 
 def multi_line_data(xs, ys, labels) -> dict:
