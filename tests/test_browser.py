@@ -691,3 +691,43 @@ def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
     assert m and ns["result"].dlf == pytest.approx(float(m.group(1)), abs=5e-4), (m, code)
     bs.screenshot(page, "live12-export")
     _no_widget_errors(page, watch)
+
+
+#: JS: scroll the plot titled ``title`` into view; its first legend entry's page position, and
+#: the visibility of every entry's renderers.
+LEGEND_ITEM_JS = r"""
+(title) => {
+  const B = window.Bokeh, Legend = B.require('models/annotations/legend').Legend;
+  const Plot = B.require('models/plots/plot').Plot;
+  for (const d of B.documents) for (const m of d.all_models) {
+    if (!(m instanceof Plot) || String(m.title.text) !== title) continue;
+    const v = B.index.find_one(m);
+    const lg = [...m.right, ...m.below].find(r => r instanceof Legend);
+    const lv = v.views.find_one(lg);
+    v.canvas_view.el.scrollIntoView({block: 'center'});
+    const c = v.canvas_view.el.getBoundingClientRect();
+    return {x: c.left + lv.bbox.left + 12, y: c.top + lv.bbox.top + 10,
+            visible: lg.items.map(it => it.renderers.every(r => r.visible))};
+  }
+  return null;
+}
+"""
+
+
+@pytest.mark.parametrize("title", ["Fig 1: dynamic allowance against the first frequency",
+                                   "Axle-group loads on road and deck"])
+def test_report_legend_click_hides_its_own_line(browser, report_dir, title):
+    """Legends outside the frame still work: a click on the first entry hides that line only
+    (a line figure and a multi-line one, on page 04)."""
+    page, watch = browser.page()
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto((report_dir / "04_dynamic_load_factor.html").as_uri(), wait_until="load")
+    bs.wait_for_bokeh(page, timeout=30)
+    before = page.evaluate(LEGEND_ITEM_JS, title)
+    assert before and len(before["visible"]) >= 3 and all(before["visible"]), before
+    page.wait_for_timeout(200)
+    at = page.evaluate(LEGEND_ITEM_JS, title)
+    page.mouse.click(at["x"], at["y"])
+    _wait_until(page, lambda: not page.evaluate(LEGEND_ITEM_JS, title)["visible"][0], 5)
+    after = page.evaluate(LEGEND_ITEM_JS, title)["visible"]
+    assert after[0] is False and all(after[1:]), after
