@@ -512,7 +512,15 @@ def set_multi_line(fig, data: Mapping) -> None:
 
 
 def multi_line_data(xs, ys, labels) -> dict:
-    """The ``data`` dict of a :func:`multi_line_figure` source (for in-place updates)."""
+    """The ``data`` dict of a :func:`multi_line_figure` source (for :func:`set_multi_line`).
+
+    Parameters
+    ----------
+    xs, ys : sequence of array_like
+        One x and one y array per curve, in display units.
+    labels : sequence of str
+        Legend label of each curve.
+    """
     xs = [_array("xs[i]", x) for x in xs]
     ys = [_array("ys[i]", y) for y in ys]
     labels = [str(s) for s in labels]
