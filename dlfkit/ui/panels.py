@@ -8,7 +8,11 @@ Each panel factory returns a :class:`Panel` exposing
   units); a control change recomputes and assigns ``source.data``, so the figures (wrapped in a
   ``jupyter_bokeh.BokehModel``) update in place;
 * ``widget`` - the ``ipywidgets.VBox`` to display; ``update()`` recomputes from the settings;
-* ``settings`` (SI), ``summary`` (the headline numbers, SI) and ``show(static=...)``.
+* ``settings`` (SI), ``summary`` (the headline numbers, SI) and ``show(static=...)``;
+* feedback and export (issue #12): ``busy`` and a status line while computing, ``message`` for a
+  typed value out of range (display units, not applied), ``applies(key)`` (controls that do not
+  act on the chosen road model or suspension are disabled), a tooltip per control (:data:`HELP`:
+  what, unit, [P]/[A]), ``data_csv()`` ("download data") and ``to_code()`` ("copy as code").
 
 Panels: :func:`crossing_panel` (a truck crossing the bridge, Fig 7), :func:`road_panel` (profile
 and PSD, Eqs 8-17, IRI), :func:`truck_panel` (frequencies, leaf-spring loops, free vibration

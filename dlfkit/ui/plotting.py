@@ -1,9 +1,10 @@
 """Bokeh figure builders for the workbench notebooks and panels.
 
 Every builder is a pure function: it takes arrays (already in the units to display), returns a
-``bokeh.plotting.figure`` with fixed ``width`` and ``height`` (figures inside ipywidgets boxes do
-not stretch, jupyter_bokeh #164), and puts its data in named :class:`ColumnDataSource` objects
-that :func:`source_of` finds again. Panels (:mod:`dlfkit.widgets`) update a figure in place by
+``bokeh.plotting.figure`` that stretches to its container between :data:`MIN_WIDTH` and
+:data:`MAX_WIDTH` at a fixed height, with its legend outside the plot frame
+(:func:`finish_figure`, right or below; a click on an entry hides its curve), and puts its data
+in named :class:`ColumnDataSource` objects that :func:`source_of` finds again. Panels (:mod:`dlfkit.widgets`) update a figure in place by
 assigning ``source.data``; :func:`set_units` relabels its axes and hover tooltips after a change
 of unit system. Nothing here computes physics.
 
