@@ -32,7 +32,8 @@ from scipy import stats
 from . import _validate as V
 from .bridges import BeamBridge, Bridge
 from .data import load_table
-from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
+from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions
+from .traffic import TwoTruckTraffic, VehicleFamily, paper_family
 from .road import DEFAULT_FADE_IN_LENGTH, DEFAULT_GAMMA_RANGE, RoadProfile, coefficient_per_cycle
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
                          required_profile_range, simulate)
@@ -275,9 +276,10 @@ def _run_batch(task: dict) -> dict:
     bridge: Bridge = task["bridge"]
     part: pd.DataFrame = task["part"]
     t0 = time.perf_counter()
+    family = task["family"]
     built = {}   # one truck per distinct weight: the profiles of a weight share it
     for w in part["gross_weight_n"].unique():
-        built[w] = paper_truck(task["truck"], w, opt.assumptions)
+        built[w] = family.build(w)
     trucks = [built[w] for w in part["gross_weight_n"]]
     t1 = time.perf_counter()
     profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
@@ -286,11 +288,37 @@ def _run_batch(task: dict) -> dict:
                    dt=opt.dt, lift_off=opt.lift_off, history=False,
                    responses=task.get("responses"))
     t3 = time.perf_counter()
-    return {"max_dynamic": res.max_dynamic, "max_static": res.max_static,
+    events = _two_truck_events(task, trucks, profiles) if task.get("traffic") else {}
+    t4 = time.perf_counter()
+    return {"max_dynamic": res.max_dynamic, "max_static": res.max_static, "events": events,
             "dlf_by_response": ({f"dlf_{r.name}": r.dlf_all for r in res.responses}
                                 if task.get("responses") else {}),
             "lift_off": np.isfinite(res.lift_off_time).any(axis=1),
-            "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2}}
+            "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2,
+                       **({"two_truck_events": t4 - t3} if events else {})}}
+
+
+def _two_truck_events(task, trucks, profiles) -> dict:
+    """Each crossing again with its following truck (same deck); convoys of one follower type
+    run as one batch."""
+    opt, bridge, part = task["options"], task["bridge"], task["part"]
+    tr = task["traffic"]
+    ev = tr.draw(task["seed"], part["weight_index"], part["profile_index"])
+    n = len(part)
+    dlf = np.empty(n)
+    batch = profiles.as_batch()
+    for kind in sorted(set(ev["follower_truck"])):
+        rows = [r for r in range(n) if ev["follower_truck"][r] == kind]
+        convoys = [tr.convoy(trucks[r], kind, ev["follower_weight_n"][r], ev["gap_m"][r],
+                             opt.assumptions) for r in rows]
+        prof = RoadProfile(profiles.x, batch[rows] if len(rows) > 1 else batch[rows[0]])
+        res = simulate(convoys if len(rows) > 1 else convoys[0], bridge, opt.speed, prof,
+                       approach_length=opt.approach_length, dt=opt.dt, lift_off=opt.lift_off,
+                       history=False, responses=task.get("responses"))
+        dlf[rows] = res.dlf_all
+    return {"follower_truck": np.array(ev["follower_truck"], dtype=object),
+            "follower_weight_n": np.array(ev["follower_weight_n"]),
+            "gap_m": np.array(ev["gap_m"]), "dlf_two_truck": dlf}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -329,7 +357,15 @@ class SpectrumResult:
             "count": d.size, "mean": d.mean(), "sd": d.std(ddof=1) if d.size > 1 else 0.0,
             "min": d.min(), "p05": np.percentile(d, 5), "p50": np.percentile(d, 50),
             "p95": np.percentile(d, 95), "max": d.max(),
-            "lift_off_fraction": float(self.frame["lift_off"].mean())}, name=self.params["truck"])
+            "lift_off_fraction": float(self.frame["lift_off"].mean()),
+            **self._two_truck_summary()}, name=self.params["truck"])
+
+    def _two_truck_summary(self) -> dict:
+        if "dlf_two_truck" not in self.frame:
+            return {}
+        d = self.frame["dlf_two_truck"].to_numpy()
+        return {"two_truck_mean": d.mean(), "two_truck_sd": d.std(ddof=1) if d.size > 1 else 0.0,
+                "two_truck_p95": np.percentile(d, 95), "two_truck_max": d.max()}
 
     def probability_paper(self) -> pd.DataFrame:
         """Sorted DLFs with plotting positions and standard normal quantiles (Figs 8-9)."""
@@ -588,13 +624,22 @@ class _Draws:
     windows, with memory of one window.
     """
 
-    def __init__(self, truck, n_weights, n_profiles, seed, opt):
+    def __init__(self, truck, n_weights, n_profiles, seed, opt, family=None):
         self.truck, self.n_profiles, self.seed, self.opt = truck, n_profiles, seed, opt
         ss = lambda *key: np.random.SeedSequence(seed, spawn_key=key)
-        row = load_table("gross_weight").loc[truck]
-        self._w = _TruncatedStream(lambda g, k: g.normal(row.mean_kips, row.sd_kips, k),
-                                   row.min_kips, row.max_kips,
-                                   np.random.default_rng(ss(_KEY_WEIGHTS, _TRUCK_KEY[truck])))
+        if family is None or family.seed_key < len(PAPER_TRUCKS):
+            # the paper's types: Table 2 in kips, as whole-run sampling always drew them
+            row = load_table("gross_weight").loc[truck]
+            self._w = _TruncatedStream(lambda g, k: g.normal(row.mean_kips, row.sd_kips, k),
+                                       row.min_kips, row.max_kips,
+                                       np.random.default_rng(ss(_KEY_WEIGHTS, _TRUCK_KEY[truck])))
+            self._unit = KIP
+        else:
+            f = family
+            self._w = _TruncatedStream(lambda g, k: g.normal(f.weight_mean, f.weight_sd, k),
+                                       f.weight_min, f.weight_max,
+                                       np.random.default_rng(ss(_KEY_WEIGHTS, f.seed_key)))
+            self._unit = 1.0
         t4 = load_table("roughness")
         ra, rn = t4.loc["a"], t4.loc["n"]
         rng = np.random.default_rng(ss(_KEY_ROUGHNESS))      # as in sample_roughness
@@ -609,7 +654,7 @@ class _Draws:
         """The input columns of rows ``r0 .. r1-1`` (index from 0)."""
         wi, pj = np.divmod(np.arange(r0, r1), self.n_profiles)
         w0, w1 = int(wi[0]), int(wi[-1]) + 1
-        weights = self._w.take(w0, w1) * KIP
+        weights = self._w.take(w0, w1) * self._unit
         if self.opt.roughness_per == "weight":
             k, at = (w0, w1), wi - w0
         else:
@@ -705,11 +750,12 @@ class _Partial:
 _OUTPUT_COLUMNS = ("max_dynamic_m", "max_static_m", "dlf", "lift_off")
 
 
-def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
+def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
                  bridge: Bridge | None = None, seed: int = 0, executor: Executor | None = None,
                  batch_size: int = 250, progress: bool | None = None,
                  options: SpectrumOptions | None = None, out=None, resume: bool = False,
-                 responses=None, **option_overrides) -> SpectrumResult:
+                 responses=None, traffic: TwoTruckTraffic | None = None,
+                 **option_overrides) -> SpectrumResult:
     """DLF spectrum of one truck type by Monte Carlo over weights and road profiles.
 
     Draws and crossings stream batch by batch: the working memory is that of one batch (per
@@ -718,10 +764,12 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
 
     Parameters
     ----------
-    truck : {"S2", "S3", "T4", "T5"}
-        Truck type.
+    truck : {"S2", "S3", "T4", "T5"} or VehicleFamily
+        A paper truck type (gross weights from Table 2, built with the options' assumptions)
+        or any vehicle factory with its weight distribution
+        (:class:`dlfkit.traffic.VehicleFamily`).
     n_weights : int
-        Gross weights drawn from Table 2 [-], >= 1. Default 50 [P].
+        Gross weights drawn from the weight distribution [-], >= 1. Default 50 [P].
     n_profiles : int
         Road profiles per weight [-], >= 1. Default 20 [P]. ``n_weights * n_profiles`` must
         not exceed :data:`MAX_CROSSINGS`.
@@ -754,6 +802,12 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
         Bridge responses (:mod:`dlfkit.responses`); the frame gets a column ``dlf_<name>`` for
         each, and ``max_dynamic_m``, ``max_static_m``, ``dlf`` are the first one's (in its
         unit). Default the paper's midspan deflection, without extra columns.
+    traffic : TwoTruckTraffic, optional
+        Also run each crossing as a two-truck event, a following truck (type from Table 1's
+        mix, weight from Table 2, a random gap) on the same deck; the frame gets
+        ``follower_truck``, ``follower_weight_n``, ``gap_m`` and ``dlf_two_truck`` (against the
+        pair's own static curve), and ``summary()`` the events' statistics. The decks then
+        cover the longest pair, so the single-truck DLFs differ from a run without traffic.
     **option_overrides
         Fields of :class:`SpectrumOptions` to replace, e.g. ``speed=20.0``.
 
@@ -767,8 +821,16 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
         On Ctrl-C, after the finished batches are on disk (with ``out``); the message says how
         to resume.
     """
-    if not isinstance(truck, str) or truck not in PAPER_TRUCKS:
-        raise ValueError(f"truck must be one of {PAPER_TRUCKS}, got {truck!r}")
+    if isinstance(truck, VehicleFamily):
+        family = truck
+    elif not isinstance(truck, str) or truck not in PAPER_TRUCKS:
+        raise ValueError(f"truck must be one of {PAPER_TRUCKS} or a dlfkit.traffic."
+                         f"VehicleFamily, got {truck!r}")
+    else:
+        family = None
+    if traffic is not None and not isinstance(traffic, TwoTruckTraffic):
+        raise TypeError(f"traffic must be a dlfkit.traffic.TwoTruckTraffic, got "
+                        f"{type(traffic).__name__}")
     n_weights = V.integer("n_weights", n_weights, 1)
     n_profiles = V.integer("n_profiles", n_profiles, 1)
     batch_size = V.integer("batch_size", batch_size, 1, 1_000_000)
@@ -796,11 +858,16 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     if resume and out is None:
         raise ValueError("resume=True needs out= (the file of the run to finish)")
     out = None if out is None else check_output_path(out, "out")
+    family = family or paper_family(truck, opt.assumptions)
+    truck = family.name
     # Axle spacings do not depend on the weight: one truck gives the profile extent.
-    draws = _Draws(truck, n_weights, n_profiles, seed, opt)
-    length = paper_truck(truck, draws.rows(0, 1)["gross_weight_n"].iloc[0],
-                         opt.assumptions).length
-    _check_sizes(opt, bridge, truck, length, batch_size)
+    draws = _Draws(truck, n_weights, n_profiles, seed, opt, family)
+    length = family.build(draws.rows(0, 1)["gross_weight_n"].iloc[0]).length
+    if traffic is not None:    # the deck under the longest pair
+        length += traffic.longest_gap + max(
+            paper_family(k, opt.assumptions).build(paper_family(k).weight_mean).length
+            for k in traffic.mix)
+    _check_sizes(opt, bridge, family, length, batch_size)
     n = n_weights * n_profiles
     from . import __version__
     params = {"truck": truck, "n_weights": n_weights, "n_profiles": n_profiles,
@@ -808,6 +875,10 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
               "bridge": _bridge_params(bridge), "rows": n}
     if resp is not None:
         params["responses"] = [r.name for r in resp]
+    if family.seed_key >= len(PAPER_TRUCKS):
+        params["vehicle_family"] = family.to_dict()
+    if traffic is not None:
+        params["traffic"] = traffic.to_dict()
     params = json.loads(json.dumps(params))
     partial = None
     done = []
@@ -826,7 +897,9 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
             "gross_weight_n": np.empty(n), "a_m3": np.empty(n), "n": np.empty(n),
             "profile_seed": np.empty(n, np.int64), "max_dynamic_m": np.empty(n),
             "max_static_m": np.empty(n), "dlf": np.empty(n), "lift_off": np.empty(n, bool),
-            **{c: np.empty(n) for c in extra}}
+            **{c: np.empty(n) for c in extra},
+            **({"follower_truck": np.empty(n, dtype=object), "follower_weight_n": np.empty(n),
+                "gap_m": np.empty(n), "dlf_two_truck": np.empty(n)} if traffic else {})}
     filled = np.zeros(n, bool)
     for r0, r1, f in done:
         rows = _read_batch(f, r0, r1)
@@ -837,7 +910,8 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
     def tasks():
         for r0, r1 in _missing_batches(filled, batch_size):
             yield {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
-                   "part": draws.rows(r0, r1), "rows": (r0, r1), "responses": resp}
+                   "part": draws.rows(r0, r1), "rows": (r0, r1), "responses": resp,
+                   "family": family, "traffic": traffic, "seed": seed}
 
     timing = {}
     bar = _progress(n, progress)
@@ -854,7 +928,7 @@ def dlf_spectrum(truck: str, n_weights: int = 50, n_profiles: int = 20, *,
         cols["max_dynamic_m"][r0:r1], cols["max_static_m"][r0:r1] = mx, ms
         cols["dlf"][r0:r1] = mx / ms
         cols["lift_off"][r0:r1] = result["lift_off"]
-        for c, v in result["dlf_by_response"].items():
+        for c, v in {**result["dlf_by_response"], **result["events"]}.items():
             cols[c][r0:r1] = v
         filled[r0:r1] = True
         if partial is not None:
@@ -889,7 +963,7 @@ def _frame(truck, cols) -> pd.DataFrame:
     """The frame of some rows: the input columns, then the outputs."""
     order = ("weight_index", "profile_index", "gross_weight_n", "a_m3", "n", "profile_seed",
              "max_dynamic_m", "max_static_m", "dlf", "lift_off")
-    extra = [c for c in cols if c.startswith("dlf_")]        # one per response, if asked
+    extra = [c for c in cols if c not in order]   # a DLF per response, two-truck events
     return pd.DataFrame({"truck": truck, **{c: cols[c] for c in (*order, *extra)}}, copy=False)
 
 
@@ -930,7 +1004,7 @@ def _missing_batches(filled: np.ndarray, batch_size: int):
             yield r0, min(r0 + batch_size, int(e))
 
 
-def _check_sizes(opt: SpectrumOptions, bridge: Bridge, truck: str, length: float,
+def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, length: float,
                  batch_size: int):
     """Refuse runs whose crossings would take unbounded time or memory."""
     lo, hi = required_profile_range(length, bridge.length, opt.speed, opt.approach_length)
@@ -939,10 +1013,9 @@ def _check_sizes(opt: SpectrumOptions, bridge: Bridge, truck: str, length: float
         raise ValueError(f"speed {opt.speed:g} m/s with dt {opt.dt:g} s takes {steps:,.0f} time "
                          f"steps per crossing; the limit is {MAX_STEPS_PER_CROSSING:,} (raise "
                          f"speed or dt, or shorten approach_length)")
-    # The engine's time-step limit, for the lightest and heaviest truck Table 2 allows.
-    row = load_table("gross_weight").loc[truck]
-    limit = min(largest_time_step(bridge, paper_truck(truck, w * KIP, opt.assumptions))
-                for w in (row.min_kips, row.max_kips))
+    # The engine's time-step limit, for the lightest and heaviest truck of the distribution.
+    limit = min(largest_time_step(bridge, family.build(w))
+                for w in (family.weight_min, family.weight_max))
     if opt.dt > limit:
         raise ValueError(f"dt {opt.dt:g} s is too coarse for this bridge ({bridge.n_modes} "
                          f"modes) and truck: need dt <= {limit:.3g} s")
