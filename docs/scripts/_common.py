@@ -81,6 +81,9 @@ STUDY_TRUCK = {
     "overhang_ratio": 0.25,            # Eq 3's r [A]
     "tractor_cg_fraction": 0.40,       # [A]
     "fifth_wheel_fraction": 1.0,       # over the drive group [A]
+    "tandems": "lumped",               # one model "axle" per group [P]
+    "tandem_spread": 51.0,             # in, front to rear axle of a tandem (unused when lumped)
+    "tandem_load_sharing": 0.0,        # independent tandems only
 }
 #: Every SpectrumOptions field (but ``assumptions``) of the study's base set: speed in mph,
 #: gamma in cycles/m, lengths in m, dt in s.
@@ -99,6 +102,7 @@ STUDY_SPECTRUM = {
 }
 _TRUCK_SCALE = {"spring_rate_front": LB_PER_IN, "spring_rate_drive": LB_PER_IN,
                 "spring_rate_trailer": LB_PER_IN, "tire_rate": LB_PER_IN, "decay_length": INCH,
+                "tandem_spread": INCH,
                 "unsprung_front": LB, "unsprung_mid": LB, "unsprung_rear": LB}
 
 #: Named sets: overrides of STUDY_TRUCK / STUDY_SPECTRUM, in the same units. docs/calibration.md
