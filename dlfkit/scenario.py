@@ -15,15 +15,23 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from .bridges.continuous import ContinuousBeam
 from .bridges.simple import PAPER_SPAN, Bridge
+from .responses import Deflection, Moment, Shear
 from .road import (DEFAULT_FADE_IN_LENGTH, DEFAULT_GAMMA_RANGE, ISO8608_CLASSES, TABLE4_MEAN_A,
                    TABLE4_MEAN_N, RoadProfile, coefficient_per_cycle)
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
                          required_profile_range, simulate)
 from .units import KIP, MPH
+from .vehicles.models import Convoy
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 
-__all__ = ["CrossingSettings", "sweep", "response_study", "truck_properties", "time_step",
+#: Bridge types of :class:`CrossingSettings`.
+BRIDGE_TYPES = ("simple", "continuous")
+#: Responses of :class:`CrossingSettings`.
+RESPONSES = ("deflection", "moment", "shear", "pier_moment")
+
+__all__ = ["BRIDGE_TYPES", "RESPONSES", "CrossingSettings", "sweep", "response_study", "truck_properties", "time_step",
            "PAPER_MASS_PER_LENGTH"]
 
 #: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, docs/model.md §4.2 [C]);
@@ -105,6 +113,24 @@ class CrossingSettings:
     extra_assumptions : dict
         Further :class:`~dlfkit.paper_trucks.TruckAssumptions` fields, e.g.
         ``{"initial_friction": 1.0}`` or ``{"t4_axles": (1, 2, 1)}``.
+    bridge_type : {"simple", "continuous"}
+        A simple span (the paper's) or ``n_spans`` equal continuous spans of ``span`` each,
+        with the simple span's EI and mass [A]. Default "simple".
+    n_spans : int
+        Spans of the continuous bridge, 2 to 5. Default 2.
+    response : {"deflection", "moment", "shear", "pier_moment"}
+        Whose DLF: deflection or bending moment at the middle of the first span, shear at the
+        left end, or the (hogging) moment over the first pier (continuous bridges only).
+        Default "deflection" [P].
+    tandems : {"lumped", "walking_beam", "independent"}
+        How tandem axles are modelled (:class:`~dlfkit.vehicles.paper_trucks.TruckAssumptions`).
+        Default "lumped" [P].
+    second_truck : {"none", "S2", "S3", "T4", "T5"}
+        A second truck following in the same lane (a two-truck event). Default "none".
+    second_gross_weight : float
+        Its gross weight [N]. Default 30 kips.
+    gap : float
+        Clear gap from the first truck's last axle to the second's front axle [m]. Default 15.
     """
 
     truck: str = "T5"
@@ -132,6 +158,13 @@ class CrossingSettings:
     fade_in_length: float = DEFAULT_FADE_IN_LENGTH
     mass_per_length: float = PAPER_MASS_PER_LENGTH
     extra_assumptions: dict = field(default_factory=dict)
+    bridge_type: str = "simple"
+    n_spans: int = 2
+    response: str = "deflection"
+    tandems: str = "lumped"
+    second_truck: str = "none"
+    second_gross_weight: float = 30.0 * KIP
+    gap: float = 15.0
 
     def __post_init__(self):
         if self.truck not in PAPER_TRUCKS:
@@ -154,6 +187,21 @@ class CrossingSettings:
         object.__setattr__(self, "seed", int(self.seed))
         object.__setattr__(self, "gamma_range", tuple(float(g) for g in self.gamma_range))
         object.__setattr__(self, "extra_assumptions", dict(self.extra_assumptions))
+        for name, allowed in (("bridge_type", BRIDGE_TYPES), ("response", RESPONSES),
+                              ("second_truck", ("none",) + PAPER_TRUCKS)):
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"{name} must be one of {allowed}, got {getattr(self, name)!r}")
+        n_spans = int(self.n_spans)
+        if n_spans != self.n_spans or not 2 <= n_spans <= 5:
+            raise ValueError(f"n_spans must be a whole number from 2 to 5, got {self.n_spans!r}")
+        object.__setattr__(self, "n_spans", n_spans)
+        if self.response == "pier_moment" and self.bridge_type == "simple":
+            raise ValueError("response='pier_moment' needs bridge_type='continuous' (a simple "
+                             "span has no pier)")
+        object.__setattr__(self, "second_gross_weight", float(self.second_gross_weight))
+        object.__setattr__(self, "gap", float(self.gap))
+        if self.gap <= 0:
+            raise ValueError(f"gap must be > 0 m, got {self.gap}")
         self.assumptions()          # fail early on a bad assumption
 
     def replace(self, **changes) -> "CrossingSettings":
@@ -185,10 +233,22 @@ class CrossingSettings:
                  f"# {self.truck} at {self.gross_weight / KIP:.2f} kips, "
                  f"{self.speed / MPH:.1f} mph, span {self.span / 0.3048:.1f} ft",
                  f"truck = dlfkit.paper_truck({r(self.truck)}, {r(self.gross_weight)}"
-                 f"{truck_kw})  # gross weight [N]",
-                 f"bridge = dlfkit.Bridge.from_span({r(self.span)}, {r(self.mass_per_length)}, "
-                 f"damping_ratio={r(self.damping_ratio)}, n_modes={r(self.n_modes)})"
-                 "  # span [m], mass [kg/m]"]
+                 f"{truck_kw})  # gross weight [N]"]
+        if self.second_truck != "none":
+            lines += [f"second = dlfkit.paper_truck({r(self.second_truck)}, "
+                      f"{r(self.second_gross_weight)}{truck_kw})",
+                      f"truck = dlfkit.vehicles.Convoy((truck, second), "
+                      f"(truck.length + {r(self.gap)},))  # front axle to front axle [m]"]
+        lines.append(f"bridge = dlfkit.Bridge.from_span({r(self.span)}, {r(self.mass_per_length)}, "
+                     f"damping_ratio={r(self.damping_ratio)}, n_modes={r(self.n_modes)})"
+                     "  # span [m], mass [kg/m]")
+        if self.bridge_type == "continuous":
+            lines.append(f"bridge = dlfkit.bridges.ContinuousBeam(spans=({r(self.span)},) * "
+                         f"{self.n_spans}, flexural_rigidity=bridge.flexural_rigidity,\n"
+                         f"    mass_per_length={r(self.mass_per_length)}, "
+                         f"damping_ratio={r(self.damping_ratio)}, n_modes={r(self.n_modes)})")
+        resp = self.response_spec()
+        lines.append(f"response = dlfkit.responses.{type(resp).__name__}({r(resp.x)})")
         lo, hi = self.profile_range()
         if self.roughness == "smooth":
             lines.append("road = None  # a smooth deck")
@@ -205,8 +265,8 @@ class CrossingSettings:
                          "  # a' [m^3] of S = a' gamma^-n, gamma [c/m]; positions [m]")
         dt = self.time_step()
         lines += [f"result = dlfkit.simulate(truck, bridge, {r(self.speed)}, road, "
-                  f"approach_length={r(self.approach_length)}, dt={r(dt)})"
-                  "  # speed [m/s], [m], [s]",
+                  f"approach_length={r(self.approach_length)}, dt={r(dt)},\n"
+                  "                         responses=response)  # speed [m/s], [m], [s]",
                   'print(f"DLF = {result.dlf:.4f}")']
         return "\n".join(lines) + "\n"
 
@@ -223,6 +283,7 @@ class CrossingSettings:
                       "damping_ratio": "percent", "a": "roughness",
                       "spring_rate_front": "stiffness", "spring_rate_drive": "stiffness",
                       "spring_rate_trailer": "stiffness", "approach_length": "length",
+                      "second_gross_weight": "force", "gap": "length",
                       "fade_in_length": "length", "decay_length": "short"}
         rows = []
         for f in dataclasses.fields(self):
@@ -243,29 +304,55 @@ class CrossingSettings:
         return df.to_html()
 
     # ------------------------------------------------------------------ the model parts
-    def bridge(self) -> Bridge:
-        """The bridge: span, Cantieni frequency (Eq 22), damping and modes."""
-        return Bridge.from_span(self.span, self.mass_per_length, damping_ratio=self.damping_ratio,
-                                n_modes=self.n_modes)
+    def bridge(self):
+        """The bridge: span, Cantieni frequency (Eq 22), damping and modes; continuous spans
+        of the same section if ``bridge_type="continuous"``."""
+        simple = Bridge.from_span(self.span, self.mass_per_length,
+                                  damping_ratio=self.damping_ratio, n_modes=self.n_modes)
+        if self.bridge_type == "simple":
+            return simple
+        return ContinuousBeam(spans=(self.span,) * self.n_spans,
+                              flexural_rigidity=simple.flexural_rigidity,
+                              mass_per_length=self.mass_per_length,
+                              damping_ratio=self.damping_ratio, n_modes=self.n_modes)
+
+    def response_spec(self, bridge=None):
+        """The :mod:`dlfkit.responses` response of ``response`` on the bridge.
+
+        Parameters
+        ----------
+        bridge : BeamBridge, optional
+            Default :meth:`bridge`.
+        """
+        b = bridge or self.bridge()
+        mid = 0.5 * (b.supports[0] + b.supports[1])
+        return {"deflection": Deflection(mid), "moment": Moment(mid), "shear": Shear(0.0),
+                "pier_moment": Moment(float(b.supports[1]))}[self.response]
 
     def assumptions(self) -> TruckAssumptions:
         """The truck assumptions these settings override."""
-        return TruckAssumptions(
-            suspension=self.suspension, friction_ratio=self.friction_ratio,
-            decay_length=self.decay_length, damping_ratio=self.suspension_damping_ratio,
-            spring_rate_front=self.spring_rate_front, spring_rate_drive=self.spring_rate_drive,
-            spring_rate_trailer=self.spring_rate_trailer, **self.extra_assumptions)
+        return TruckAssumptions(**{
+            "suspension": self.suspension, "friction_ratio": self.friction_ratio,
+            "decay_length": self.decay_length, "damping_ratio": self.suspension_damping_ratio,
+            "spring_rate_front": self.spring_rate_front,
+            "spring_rate_drive": self.spring_rate_drive,
+            "spring_rate_trailer": self.spring_rate_trailer, "tandems": self.tandems,
+            **self.extra_assumptions})
 
     def vehicle(self, gross_weight: float | None = None):
-        """The paper truck of these settings.
+        """The paper truck of these settings, followed by ``second_truck`` if any (a Convoy).
 
         Parameters
         ----------
         gross_weight : float, optional
-            Gross weight [N]; default the settings' ``gross_weight``.
+            Gross weight of the (first) truck [N]; default the settings' ``gross_weight``.
         """
-        return paper_truck(self.truck, self.gross_weight if gross_weight is None
-                           else gross_weight, self.assumptions())
+        first = paper_truck(self.truck, self.gross_weight if gross_weight is None
+                            else gross_weight, self.assumptions())
+        if self.second_truck == "none":
+            return first
+        second = paper_truck(self.second_truck, self.second_gross_weight, self.assumptions())
+        return Convoy((first, second), (first.length + self.gap,))
 
     def profile_range(self, vehicle=None) -> tuple[float, float]:
         """The stretch of road [m] the crossing drives over.
@@ -276,7 +363,8 @@ class CrossingSettings:
             Default :meth:`vehicle`.
         """
         v = vehicle or self.vehicle()
-        return required_profile_range(v.length, self.span, self.speed, self.approach_length)
+        length = self.span * (self.n_spans if self.bridge_type == "continuous" else 1)
+        return required_profile_range(v.length, length, self.speed, self.approach_length)
 
     def psd_coefficient(self) -> float:
         """The coefficient of ``S(gamma) = a' gamma^-n`` with gamma in cycles/m [m^3].
@@ -338,7 +426,8 @@ class CrossingSettings:
         """
         b, v = self.bridge(), self.vehicle()
         return simulate(v, b, self.speed, self.profiles(), approach_length=self.approach_length,
-                        dt=self.time_step(b, v), history=history)
+                        dt=self.time_step(b, v), history=history,
+                        responses=self.response_spec(b))
 
     def run_batch(self, n_samples: int, seed: int | None = None):
         """``n_samples`` crossings at the settings' weight on independent profiles.
@@ -360,7 +449,8 @@ class CrossingSettings:
         prof = self.profiles(n_samples, seed)
         trucks = v if prof is None or n_samples == 1 else [v] * n_samples
         return simulate(trucks, b, self.speed, prof, approach_length=self.approach_length,
-                        dt=self.time_step(b, v), history=False)
+                        dt=self.time_step(b, v), history=False,
+                        responses=self.response_spec(b))
 
 
 def sweep(settings: CrossingSettings, name: str, values, n_samples: int = 10,

@@ -39,9 +39,11 @@ KIPS_PER_FT = KIP / FT
 #: US/SI difference (roughness, percent, ...) appear in both with the same entry.
 UNIT_SYSTEMS = {
     "US": {"length": ("ft", FT), "speed": ("mph", MPH), "force": ("kips", KIP),
+           "moment": ("kip ft", KIP * FT),
            "deflection": ("in", INCH), "short": ("in", INCH), "elevation": ("in", INCH),
            "stiffness": ("lb/in", LB_PER_IN)},
     "SI": {"length": ("m", 1.0), "speed": ("km/h", KMH), "force": ("kN", 1e3),
+           "moment": ("kN m", 1e3),
            "deflection": ("mm", 1e-3), "short": ("mm", 1e-3), "elevation": ("mm", 1e-3),
            "stiffness": ("kN/m", 1e3)},
 }

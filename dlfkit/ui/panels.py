@@ -80,6 +80,10 @@ _SLIDERS = {
                                                        "SI": (1.0, 10.0, 0.1)}),
     "bump_height": ("bump height", "short", {"US": (0.1, 4.0, 0.05), "SI": (2.0, 100.0, 1.0)}),
     "amplitude": ("loop amplitude", "short", {"US": (0.01, 2.0, 0.01), "SI": (0.25, 50.0, 0.25)}),
+    "second_gross_weight": ("second truck weight", "force", {"US": (10.0, 90.0, 0.1),
+                                                             "SI": (45.0, 400.0, 0.5)}),
+    "gap": ("gap to the second truck", "length", {"US": (15.0, 200.0, 1.0),
+                                                  "SI": (5.0, 60.0, 0.5)}),
 }
 #: Choice controls: key -> (label, options as (text, value) pairs, style).
 _CHOICES = {
@@ -93,8 +97,18 @@ _CHOICES = {
                                           ("c/m (as printed)", "cycles")], "toggle"),
     "suspension": ("suspension", [("leaf (Fancher)", "leaf"), ("linear", "linear")], "toggle"),
     "group": ("spring", [("front", 0), ("drive", 1), ("trailer", 2)], "dropdown"),
+    "bridge_type": ("bridge", [("simple span", "simple"), ("continuous", "continuous")],
+                    "toggle"),
+    "response": ("response", [("deflection, mid span 1", "deflection"),
+                              ("moment, mid span 1", "moment"), ("shear, left end", "shear"),
+                              ("moment over pier 1", "pier_moment")], "dropdown"),
+    "tandems": ("tandems", [("lumped (paper)", "lumped"), ("walking beam", "walking_beam"),
+                            ("independent axles", "independent")], "dropdown"),
+    "second_truck": ("second truck", [("none", "none")] + [(t, t) for t in PAPER_TRUCKS],
+                     "dropdown"),
 }
 _INTS = {"n_modes": ("bridge modes", 1, 10), "seed": ("seed", 0, 999_999),
+         "n_spans": ("spans", 2, 5),
          "n_profiles": ("profiles", 1, 40)}
 #: Help of every control: key -> (what it is, source tag). The tooltip adds the unit. Tags:
 #: [P] the paper gives it, [A] an assumption (dlfkit's choice where the paper is silent).
@@ -136,6 +150,16 @@ HELP = {
     "amplitude": ("stroke amplitude of the largest drawn hysteresis loop", "[A]"),
     "group": ("the axle group whose spring loop is drawn", "[A]"),
     "n_profiles": ("independent profiles averaged in the PSD estimate", "[A]"),
+    "bridge_type": ("a simple span (the paper's) or equal continuous spans of the same section",
+                    "[A]"),
+    "n_spans": ("number of equal continuous spans", "[A]"),
+    "response": ("whose DLF: deflection or moment at mid span 1, shear at the left end, or the "
+                 "hogging moment over the first pier (continuous only)", "[A]"),
+    "tandems": ("tandem axles lumped into one (the paper's), on a walking beam, or independent",
+                "[P]"),
+    "second_truck": ("a second truck following in the same lane (a two-truck event)", "[A]"),
+    "second_gross_weight": ("gross weight of the second truck", "[A]"),
+    "gap": ("clear gap from the first truck's last axle to the second's front axle", "[A]"),
 }
 _PLAIN_UNITS = ("-", "")
 #: SI units in error messages and their display quantity (see :meth:`Panel.display_message`).
@@ -463,6 +487,10 @@ class Panel:
             return m.get("suspension") == "linear"
         if key == "spring_rate_trailer":
             return not str(m.get("truck", "T5")).startswith("S")
+        if key == "n_spans":
+            return m.get("bridge_type") == "continuous"
+        if key in ("second_gross_weight", "gap"):
+            return m.get("second_truck", "none") != "none"
         return True
 
     def _sync_applies(self) -> None:
@@ -733,13 +761,29 @@ class _TruckWeight(Panel):
 class _CrossingPanel(_TruckWeight):
     _TITLE = "Truck crossing (Figs 6-7)"
     _TABS = {
-        "vehicle": ["truck", "gross_weight", "speed"],
-        "bridge": ["span", "damping_ratio", "n_modes"],
+        "vehicle": ["truck", "gross_weight", "speed", "tandems", "second_truck",
+                    "second_gross_weight", "gap"],
+        "bridge": ["bridge_type", "n_spans", "span", "damping_ratio", "n_modes", "response"],
         "road": ["roughness", "a", "n", "iso_class", "convention", "psd_frequency", "seed"],
         "suspension": ["suspension", "friction_ratio", "decay_length",
                        "suspension_damping_ratio", "spring_rate_front", "spring_rate_drive",
                        "spring_rate_trailer"],
     }
+
+    _FALLBACK = {"response": "moment"}
+
+    def _choice_allowed(self, key, value):
+        # a simple span has no pier
+        return not (key == "response" and value == "pier_moment"
+                    and self._state.get("bridge_type") != "continuous")
+
+    def _on_change(self, key) -> None:
+        super()._on_change(key)
+        if key == "bridge_type" and self._state.get("bridge_type") != "continuous" \
+                and self._state.get("response") == "pier_moment":
+            self._state["response"] = self._FALLBACK["response"]
+        if key == "bridge_type":
+            self._sync_controls()
 
     def _build_figures(self):
         self.figures["deflection"] = P.deflection_figure([], [], [])
@@ -760,24 +804,35 @@ class _CrossingPanel(_TruckWeight):
         self.profile = s.profiles()
         self.result = simulate(self.vehicle, self.bridge, s.speed, self.profile,
                                approach_length=s.approach_length,
-                               dt=s.time_step(self.bridge, self.vehicle))
+                               dt=s.time_step(self.bridge, self.vehicle),
+                               responses=s.response_spec(self.bridge))
         r = self.result
         f1 = float(self.bridge.natural_frequencies[0])
         self.summary = {"dlf": r.dlf, "max_dynamic": float(r.max_dynamic[0]),
                         "max_static": float(r.max_static[0]), "lifted_off": r.lifted_off,
+                        "response": r.responses[0].name,
                         "f1": f1, "alpha": s.speed / (2 * f1 * s.span),
                         "vehicle_frequencies": self.vehicle.natural_frequencies()}
 
+    #: response -> (quantity, y-axis label, sign shown): moments and shears as computed,
+    #: deflection downward positive.
+    _RESPONSE_AXIS = {"deflection": ("deflection", "midspan deflection (down)"),
+                      "moment": ("moment", "bending moment, mid span 1 (sagging +)"),
+                      "shear": ("force", "shear at the left end"),
+                      "pier_moment": ("moment", "moment over pier 1 (sagging +)")}
+
     def _draw(self):
         r = self.result
+        q, label = self._RESPONSE_AXIS[self.settings.response]
+        rr = r.responses[0]
         self.sources["deflection"].data = {
             "x": self._d(r.front_axle_position, "length"),
-            "dynamic": self._d(r.midspan_deflection, "deflection"),
-            "static": self._d(r.midspan_static, "deflection")}
-        P.set_units(self.figures["deflection"], x_unit=self._u("length"),
-                    y_unit=self._u("deflection"))
-        names = ["front", "drive", "trailer"] if r.contact_force.shape[1] == 3 else \
-            ["front", "rear"]
+            "dynamic": self._d(rr.dynamic, q), "static": self._d(rr.static, q)}
+        P.set_units(self.figures["deflection"], x_unit=self._u("length"), y_unit=self._u(q),
+                    y_label=label, title=f"{label} (Fig 7)")
+        n = r.contact_force.shape[1]
+        names = ["front", "drive", "trailer"] if n == 3 else \
+            ["front", "rear"] if n == 2 else [f"axle {k + 1}" for k in range(n)]
         P.set_multi_line(self.figures["contact"], P.multi_line_data(
             [r.t] * len(names),
             [self._d(r.contact_force[:, k], "force") for k in range(len(names))],
@@ -796,15 +851,16 @@ class _CrossingPanel(_TruckWeight):
 
     def _summary_lines(self):
         s, m = self.summary, self._state
+        q = self._RESPONSE_AXIS[self.settings.response][0]
         fv = ", ".join(f"{f:.2f}" for f in s["vehicle_frequencies"][:3])
         return [f"{m['truck']}, {self._d(m['gross_weight'], 'force'):.1f} {self._u('force')} at "
                 f"{self._d(m['speed'], 'speed'):.1f} {self._u('speed')} on a "
                 f"{self._d(m['span'], 'length'):.1f} {self._u('length')} span "
                 f"(f1 = {s['f1']:.3f} Hz, α = v/(2 f1 L) = {s['alpha']:.3f})",
-                f"<b>DLF = {s['dlf']:.3f}</b> &nbsp; max dynamic "
-                f"{self._d(s['max_dynamic'], 'deflection'):.3f} {self._u('deflection')}, "
-                f"max static {self._d(s['max_static'], 'deflection'):.3f} "
-                f"{self._u('deflection')}; wheel lift-off: {'yes' if s['lifted_off'] else 'no'}",
+                f"<b>DLF = {s['dlf']:.3f}</b> ({s['response']}) &nbsp; extreme dynamic "
+                f"{self._d(s['max_dynamic'], q):.3f} {self._u(q)}, "
+                f"static {self._d(s['max_static'], q):.3f} "
+                f"{self._u(q)}; wheel lift-off: {'yes' if s['lifted_off'] else 'no'}",
                 f"truck body frequencies (leaf envelope): {fv} Hz"]
 
 

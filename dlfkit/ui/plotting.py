@@ -190,7 +190,8 @@ def source_of(fig, name: str | None = None) -> ColumnDataSource:
     raise KeyError(f"figure {fig.title.text!r} has no data source named {name!r}")
 
 
-def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None) -> None:
+def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None,
+              y_label: str | None = None, title: str | None = None) -> None:
     """Relabel a figure's axes and hover tooltips with new units (data are set separately).
 
     Parameters
@@ -199,12 +200,18 @@ def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None) -> N
         A figure made by this module.
     x_unit, y_unit : str, optional
         New unit strings; None keeps the current one.
+    y_label, title : str, optional
+        A new y-axis name (e.g. another response) and title; None keeps them.
     """
     spec = dict(fig.tags[0])
     if x_unit is not None:
         spec["x_unit"] = x_unit
     if y_unit is not None:
         spec["y_unit"] = y_unit
+    if y_label is not None:
+        spec["y_label"] = y_label
+    if title is not None:
+        fig.title.text = title
     fig.tags = [spec]
     fig.xaxis.axis_label = _label(spec["x_label"], spec["x_unit"])
     if spec["kind"] != "probability":
