@@ -782,7 +782,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         over all cores by the compiled kernel (on one machine this beats a process pool, which
         would pay the start-up of every worker). Give a ``ProcessPoolExecutor`` with a
         ``spawn`` or ``forkserver`` context, or a Dask ``client.get_executor()``, to spread
-        batches over processes or machines; a ``fork`` pool is refused (docs/executors.md).
+        batches over processes or machines; a ``fork`` pool is refused (README, "Which executors are safe").
     batch_size : int
         Crossings per batch [-], in [1, 1000000]. Memory grows with it, results do not change.
     progress : bool, optional
@@ -1027,7 +1027,7 @@ def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, le
 
 
 def _check_executor(executor):
-    """Refuse what is not an Executor, and process pools that fork (docs/executors.md)."""
+    """Refuse what is not an Executor, and process pools that fork (README, "Which executors are safe")."""
     if executor is None:
         return
     if not isinstance(executor, Executor):

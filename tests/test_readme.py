@@ -36,3 +36,20 @@ def test_any_bridge_block_runs_as_written(capsys):
     assert len(run.responses) == 5
     assert run.responses[2].static_extreme[0] < 0          # the pier moment is hogging
     assert all(0.9 < r.dlf < 2.0 for r in run.responses)
+
+
+def test_any_truck_block_runs_as_written(capsys):
+    code = _block("Any truck and traffic", "python")
+    namespace = {}
+    exec(compile(code, "README any truck", "exec"), namespace)
+    assert len(namespace["t5"].axle_positions()) == 5
+    assert 0.9 < namespace["run"].dlf < 2.0
+    assert "two_truck_mean" in namespace["spec"].summary()
+
+
+def test_extending_example_runs_as_written():
+    section = README.split("## Extending dlfkit", 1)[1]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    namespace = {}
+    exec(compile(code, "README extending", "exec"), namespace)
+    assert 0.9 < namespace["quarter"].dlf < 2.0

@@ -137,7 +137,7 @@ def _spectrum(args) -> int:
         elif args.workers > 1:
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
-            # spawn: forked workers die once the kernel's threads run here (docs/executors.md)
+            # spawn: forked workers die once the kernel's threads run here (README, "Which executors are safe")
             executor = stack.enter_context(ProcessPoolExecutor(
                 args.workers, mp_context=multiprocessing.get_context("spawn")))
         spec = dlfkit.dlf_spectrum(args.truck, args.weights, args.profiles, seed=args.seed,
