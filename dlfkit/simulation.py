@@ -461,6 +461,17 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     geoms, g_of_vehicle = _geometries(st["offs"])
     phi, vphi, infl_k, infl, coef, corr = _bridge_tables(bridge, resp, geoms, x_front0, speed,
                                                          dt, n_steps, modal_method)
+    t = np.arange(nt) * dt
+    front = x_front0 + speed * t
+    # Static responses under the static loads at the same positions, exact; checked before the
+    # run: a response that the loads never strain (a deflection at a support) has no DLF.
+    static = np.einsum("gtkr,vk->vtr", infl, st["W"]) if geoms.shape[0] == 1 else \
+        np.einsum("vtkr,vk->vtr", infl[g_of_vehicle], st["W"])
+    static_ext = _static_extremes(bridge, resp, st["offs"], st["W"], front, static)
+    for r, spec in enumerate(resp):
+        if not np.all(np.abs(static_ext[:, r]) > 0):
+            raise ValueError(f"responses: {spec.name} stays zero under the static loads (at a "
+                             "support?), so it has no DLF; move it off the support")
     q0 = _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0)
     nm = bridge.n_modes
     state = (q0, np.zeros((B, n)), np.zeros((B, nm)), np.zeros((B, nm)),
@@ -481,12 +492,6 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
                   step0, min(step0 + chunk, nt), n_steps, lift_off, need_dphi, history)
 
     r_hist, pout, qout, hout, rmax, rmin, lift, minp = out
-    t = np.arange(nt) * dt
-    front = x_front0 + speed * t
-    # Static responses under the static loads at the same positions, exact.
-    static = np.einsum("gtkr,vk->vtr", infl, st["W"]) if geoms.shape[0] == 1 else \
-        np.einsum("vtkr,vk->vtr", infl[g_of_vehicle], st["W"])
-    static_ext = _static_extremes(bridge, resp, st["offs"], st["W"], front, static)
     _check_finite(rmax, rmin, minp, static_ext, qout if history else None)
     return SimulationResult(
         t=t, front_axle_position=front, axle_offsets=st["offs"][vidx],
