@@ -80,9 +80,9 @@ _SLIDERS = {
                                                        "SI": (1.0, 10.0, 0.1)}),
     "bump_height": ("bump height", "short", {"US": (0.1, 4.0, 0.05), "SI": (2.0, 100.0, 1.0)}),
     "amplitude": ("loop amplitude", "short", {"US": (0.01, 2.0, 0.01), "SI": (0.25, 50.0, 0.25)}),
-    "second_gross_weight": ("second truck weight", "force", {"US": (10.0, 90.0, 0.1),
+    "second_gross_weight": ("follower weight", "force", {"US": (10.0, 90.0, 0.1),
                                                              "SI": (45.0, 400.0, 0.5)}),
-    "gap": ("gap to the second truck", "length", {"US": (15.0, 200.0, 1.0),
+    "gap": ("gap to the follower", "length", {"US": (15.0, 200.0, 1.0),
                                                   "SI": (5.0, 60.0, 0.5)}),
 }
 #: Choice controls: key -> (label, options as (text, value) pairs, style).
@@ -104,7 +104,7 @@ _CHOICES = {
                               ("moment over pier 1", "pier_moment")], "dropdown"),
     "tandems": ("tandems", [("lumped (paper)", "lumped"), ("walking beam", "walking_beam"),
                             ("independent axles", "independent")], "dropdown"),
-    "second_truck": ("second truck", [("none", "none")] + [(t, t) for t in PAPER_TRUCKS],
+    "second_truck": ("follower", [("none", "none")] + [(t, t) for t in PAPER_TRUCKS],
                      "dropdown"),
 }
 _INTS = {"n_modes": ("bridge modes", 1, 10), "seed": ("seed", 0, 999_999),
@@ -816,20 +816,23 @@ class _CrossingPanel(_TruckWeight):
 
     #: response -> (quantity, y-axis label, sign shown): moments and shears as computed,
     #: deflection downward positive.
-    _RESPONSE_AXIS = {"deflection": ("deflection", "midspan deflection (down)"),
-                      "moment": ("moment", "bending moment, mid span 1 (sagging +)"),
-                      "shear": ("force", "shear at the left end"),
-                      "pier_moment": ("moment", "moment over pier 1 (sagging +)")}
+    _RESPONSE_AXIS = {"deflection": ("deflection", "midspan deflection (down)",
+                                     "Midspan deflection (Fig 7)"),
+                      "moment": ("moment", "bending moment (sagging +)",
+                                 "Bending moment at mid span 1"),
+                      "shear": ("force", "shear", "Shear at the left end"),
+                      "pier_moment": ("moment", "bending moment (sagging +)",
+                                      "Moment over the first pier")}
 
     def _draw(self):
         r = self.result
-        q, label = self._RESPONSE_AXIS[self.settings.response]
+        q, label, title = self._RESPONSE_AXIS[self.settings.response]
         rr = r.responses[0]
         self.sources["deflection"].data = {
             "x": self._d(r.front_axle_position, "length"),
             "dynamic": self._d(rr.dynamic, q), "static": self._d(rr.static, q)}
         P.set_units(self.figures["deflection"], x_unit=self._u("length"), y_unit=self._u(q),
-                    y_label=label, title=f"{label} (Fig 7)")
+                    y_label=label, title=title)
         n = r.contact_force.shape[1]
         names = ["front", "drive", "trailer"] if n == 3 else \
             ["front", "rear"] if n == 2 else [f"axle {k + 1}" for k in range(n)]
