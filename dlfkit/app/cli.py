@@ -192,6 +192,60 @@ def _add_scenario_options(p):
                         "(default 10)")
 
 
+# ---- dlfkit calibrate (issue #13) -------------------------------------------------------------
+def _calibrate(args) -> int:
+    from dlfkit.calibration import calibrate, table5_parameters
+
+    _check(args, "seed", "", 0)
+    params = table5_parameters(args.parameters)
+    res = calibrate(args.target, params, budget=args.budget, seed=args.seed,
+                    n_weights=args.weights, n_profiles=args.profiles,
+                    final_weights=args.final_weights, final_profiles=args.final_profiles,
+                    final_top=args.final_top, tolerance=args.tolerance, out=args.out,
+                    resume=args.resume, progress=not args.quiet)
+    print(res.summary())
+    print(f"written {args.out}/result.json (evaluations in {args.out}/evaluations.jsonl)")
+    return 0
+
+
+def _add_calibrate_parser(sub):
+    k = sub.add_parser("calibrate", help="fit open assumptions to target DLF statistics",
+                       description="Search the open assumptions (docs/calibration.md §9) for "
+                                   "the set whose DLF statistics per truck best match a "
+                                   "target table: a QMC screen, a Nelder-Mead refinement and a "
+                                   "final run at a larger, independent sample. Every evaluated "
+                                   "candidate is written to OUT as it finishes; --resume "
+                                   "continues an interrupted run.")
+    k.add_argument("--target", required=True,
+                   help="CSV with a truck column and statistic columns (mean, sd, pXX, "
+                        "lift_off_fraction, optional <stat>_se), e.g. data/table5_dlf.csv")
+    k.add_argument("--parameters", default="table5",
+                   help="comma-separated names from dlfkit.calibration.TABLE5_PARAMETERS, or "
+                        "'table5' for all (default)")
+    k.add_argument("--budget", type=_positive_int, default=100,
+                   help="spectrum runs of the search (default 100)")
+    k.add_argument("--seed", type=_whole, default=0, help="seed of the search, >= 0 (default 0)")
+    k.add_argument("--out", required=True, help="folder for evaluations.jsonl and result.json")
+    k.add_argument("--resume", action="store_true",
+                   help="continue the run in --out (same arguments): evaluated candidates are "
+                        "not run again")
+    k.add_argument("--weights", type=_positive_int, default=30,
+                   help="weights per truck of a search run (default 30)")
+    k.add_argument("--profiles", type=_positive_int, default=5,
+                   help="profiles per weight of a search run (default 5)")
+    k.add_argument("--final-weights", type=_positive_int, default=150,
+                   help="weights per truck of the final runs (default 150)")
+    k.add_argument("--final-profiles", type=_positive_int, default=20,
+                   help="profiles per weight of the final runs (default 20)")
+    k.add_argument("--final-top", type=_whole, default=3,
+                   help="best candidates re-run at the final size (default 3; 0 skips)")
+    k.add_argument("--tolerance", type=float, default=None,
+                   help="a statistic is matched within this absolute error [-] (default 2 SE)")
+    k.add_argument("--quiet", action="store_true", help="no progress bar")
+    k.set_defaults(func=_calibrate)
+# ---- end of dlfkit calibrate ---------------------------------------------------------------------
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``dlfkit`` command."""
     p = _Parser(prog="dlfkit", description="Dynamic load factors of girder bridges "
@@ -266,6 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from dlfkit.app.report import add_report_parser   # standard library only at import
     add_report_parser(sub)
+    _add_calibrate_parser(sub)
     return p
 
 
