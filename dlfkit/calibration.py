@@ -28,7 +28,8 @@ Method
    parameters over the screen (global effect sizes), and the local Jacobian of the statistics
    (over their SE) at the best point: its singular values and the Gauss-Newton standard error
    of each parameter say which parameters the target can identify.
-6. **Final.** The best few distinct candidates are re-run at a larger sample with a seed not
+6. **Final.** The best few distinct candidates (each at least :data:`FINAL_SPACING` from the
+   others, RMS over the normalised parameters) are re-run at a larger sample with a seed not
    used in the search; the best of them is the result, with each statistic's residual and
    its sampling SE.
 
@@ -62,10 +63,12 @@ from .units import INCH, LB_PER_IN, MPH
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions
 
 __all__ = ["Parameter", "CalibrationResult", "calibrate", "table5_parameters", "read_target",
-           "TABLE5_PARAMETERS", "PRESETS", "IRI_DECKS", "STATISTICS"]
+           "TABLE5_PARAMETERS", "PRESETS", "IRI_DECKS", "STATISTICS", "FINAL_SPACING"]
 
 #: Statistics a target may give per truck (besides percentiles ``pXX``, 0 < XX < 100).
 STATISTICS = ("mean", "sd", "lift_off_fraction")
+#: Least RMS normalised distance between two candidates of the final run [-].
+FINAL_SPACING = 0.1
 #: Decks per candidate on which the plausibility IRI is computed [-].
 IRI_DECKS = 40
 #: Named sets found by :func:`calibrate`: name -> {parameter: value (SI)}. See
@@ -1072,14 +1075,15 @@ def calibrate(target, parameters, *, budget: int = 100, seed: int = 0, trucks=No
         jac, sv, local = _jacobian(best_values, best_row, cont, params, ev, items, run,
                                    n_jac and used[0] + n_jac <= budget)
         # Final: the best distinct candidates at a larger, independent sample.
-        finals, seen = [], set()
+        # Distinct: each at least FINAL_SPACING (RMS normalised distance) from those chosen,
+        # so the final compares different sets, not one optimum's neighbours.
+        finals, chosen = [], []
         for values, row in ranked:
             if len(finals) >= final_top or not np.isfinite(ev.objective(row)):
                 break
-            k = _key(values, 0, 0, 0)
-            if k in seen:
+            if any(_spacing(params, values, c) < FINAL_SPACING for c in chosen):
                 continue
-            seen.add(k)
+            chosen.append(values)
             frow = ev(values, final_weights, final_profiles, final_seed, "final")
             finals.append((values, frow))
     finally:
@@ -1115,6 +1119,17 @@ def calibrate(target, parameters, *, budget: int = 100, seed: int = 0, trucks=No
     if out is not None:
         result.save(out / "result.json")
     return result
+
+
+def _spacing(params, a: dict, b: dict) -> float:
+    """RMS normalised distance between two sets (a category counts 0 or 1)."""
+    d = []
+    for p in params:
+        if p.kind == "categorical":
+            d.append(0.0 if _same(a[p.name], b[p.name]) else 1.0)
+        else:
+            d.append(p.unit_coordinate(a[p.name]) - p.unit_coordinate(b[p.name]))
+    return float(np.sqrt(np.mean(np.square(d))))
 
 
 def _stop():

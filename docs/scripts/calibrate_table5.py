@@ -58,10 +58,19 @@ for tr in target.index:
                      ["mean", "sd", "lift_off_fraction"])
     nominal[tr] = st
 wall_nominal = time.perf_counter() - t1
+nom_row = res.evaluations[res.evaluations["stage"] == "nominal"].iloc[0]
+nominal_objective = sum(
+    ((nominal[tr][s][0] - target.loc[tr, s]) / max(nom_row[f"{tr}_{s}_se"], 1e-3)) ** 2
+    for tr in target.index for s in ("mean", "sd"))
 
+ev = res.evaluations
+t_search = float(ev.loc[ev["stage"] != "final", "seconds"].sum())
+t_final = float(ev.loc[ev["stage"] == "final", "seconds"].sum())
 note = (f"search {BUDGET} runs at 30x5 per truck, seed {SEED}; final best 3 at 150x20 per truck, "
-        f"seed {fs}; tolerance 0.03; wall time of calibrate {wall:.0f} s (nice -n 10, 2 shared "
-        f"cores), nominal comparison {wall_nominal:.0f} s")
+        f"seed {fs}; tolerance 0.03; run times summed over the evaluations (nice -n 10, 2 shared "
+        f"cores): search {t_search:.0f} s, final {t_final:.0f} s; this invocation "
+        f"{wall:.0f} s{' (resumed: evaluated candidates read back)' if RESUME else ''}; "
+        f"nominal comparison {wall_nominal:.0f} s")
 res.meta = {"header": C.header(note=note)}
 res.save(C.OUT / "calibration_table5.json")
 opts = {"parameters": [p.to_dict() for p in TABLE5_PARAMETERS], "budget": BUDGET, "seed": SEED,
@@ -73,11 +82,11 @@ C.save_csv(res.sensitivity.reset_index(), "calibration_table5_sensitivity.csv", 
 C.save_csv(res.evaluations.drop(columns=["key"]), "calibration_table5_evaluations.csv",
            options=opts, note=note)
 
-ev = res.evaluations
 with C.Output("calibration_table5.txt", options=opts, note=note) as out:
-    out.print(f"wall time: calibrate {wall:.0f} s ({wall / 60:.1f} min), "
-              f"{(ev['stage'] != 'final').sum()} search runs, {(ev['stage'] == 'final').sum()} "
-              f"final runs; nominal at the final size {wall_nominal:.0f} s")
+    out.print(f"run time: search {t_search:.0f} s ({t_search / 60:.1f} min) for "
+              f"{(ev['stage'] != 'final').sum()} distinct search runs, final {t_final:.0f} s for "
+              f"{(ev['stage'] == 'final').sum()} runs; this invocation {wall:.0f} s; nominal at "
+              f"the final size {wall_nominal:.0f} s")
     out.print(f"reached (all eight within 0.03): {res.reached}; S2 highest and T4 lowest: "
               f"{res.extremes_match('mean')}")
     out.print("\nbest set:")
@@ -93,6 +102,7 @@ with C.Output("calibration_table5.txt", options=opts, note=note) as out:
         out.print(f"  {tr}: mean {m[0]:.3f} +- {m[1]:.3f} (paper {target.loc[tr, 'mean']:.3f}) "
                   f"sd {s[0]:.3f} +- {s[1]:.3f} (paper {target.loc[tr, 'sd']:.3f}) "
                   f"lift {lf[0]:.0%}")
+    out.print(f"  objective (the search's fixed SE scale) {nominal_objective:.1f}")
     fin = ev[ev["stage"] == "final"]
     cols = ["objective", "lift_off", "iri_median", "distance"]
     stats = [f"{tr}_{s}" for tr in target.index for s in ("mean", "sd")]
