@@ -576,8 +576,11 @@ class CalibrationResult:
         full range, from a regression over the screen; for a category the largest difference
         between its choices), ``effect_log_objective``, and from the local Jacobian at the
         best point ``local_se`` (Gauss-Newton SE of the parameter [its unit]),
-        ``local_se_normalised`` (the same over the range) and ``identifiable``
-        (``local_se_normalised < 0.25``).
+        ``local_se_normalised`` (the same over the range; infinite when the target has fewer
+        statistics than there are continuous parameters), ``identifiable``
+        (``local_se_normalised < 0.25``), ``leverage`` (the norm of the parameter's Jacobian
+        column: how many SEs the statistics move over the full range) and ``conditional_se``
+        (its SE were all the others known [its unit]).
     jacobian : pandas.DataFrame
         d(statistic / its scale) / d(normalised parameter) at the best point.
     singular_values : numpy.ndarray
@@ -666,7 +669,7 @@ class CalibrationResult:
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
         try:
             with open(tmp, "w", encoding="utf-8") as fh:
-                json.dump(doc, fh, default=_json_default, indent=1, allow_nan=True)
+                json.dump(doc, fh, default=_json_default, allow_nan=True)
             os.replace(tmp, path)
         except OSError as exc:
             raise OSError(f"cannot write {path}: {exc.strerror or exc}") from None
@@ -1224,4 +1227,11 @@ def _jacobian(best_values, best_row, cont, params, ev, items, run, do):
             se_val.append((p.hi - p.lo) * s)
     local["local_se"] = se_val
     local["identifiable"] = local["local_se_normalised"] < 0.25
+    # With the others held: leverage ||J_j|| and the SE 1/||J_j|| of this parameter alone.
+    lev = np.linalg.norm(Jf, axis=0)
+    local["leverage"] = lev
+    cond = np.where(lev > 0, 1.0 / np.maximum(lev, 1e-12), np.inf)
+    local["conditional_se"] = [
+        float(best_values[p.name]) * math.log(p.hi / p.lo) * c if p.log else (p.hi - p.lo) * c
+        for p, c in zip(cont, cond)]
     return jac, sv, local

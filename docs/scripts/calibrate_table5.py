@@ -11,7 +11,8 @@ the final seed, seed + 1,000,003, not used in the search). Also runs the current
 (the nominal values) at the final size and seed for comparison. Writes into docs/scripts/out/:
 calibrate_table5/ (the resumable run: run.json, evaluations.jsonl, result.json),
 calibration_table5.json (the result, with the provenance header in its ``meta``),
-calibration_table5.txt and calibration_table5_{residuals,front,sensitivity,evaluations}.csv.
+calibration_table5.txt and calibration_table5_{residuals,front,sensitivity}.csv (every
+evaluation is in the .json and in calibrate_table5/evaluations.jsonl).
 """
 
 import sys
@@ -79,8 +80,6 @@ C.save_csv(res.residuals, "calibration_table5_residuals.csv", options=opts, note
 C.save_csv(res.front, "calibration_table5_front.csv", options=opts, note=note)
 C.save_csv(res.sensitivity.reset_index(), "calibration_table5_sensitivity.csv", options=opts,
            note=note)
-C.save_csv(res.evaluations.drop(columns=["key"]), "calibration_table5_evaluations.csv",
-           options=opts, note=note)
 
 with C.Output("calibration_table5.txt", options=opts, note=note) as out:
     out.print(f"run time: search {t_search:.0f} s ({t_search / 60:.1f} min) for "
