@@ -252,6 +252,19 @@ def _has_field(cls, name):
     return name in {f.name for f in dataclasses.fields(cls)}
 
 
+def _tandems_parameter():
+    """The tandem arrangement, if :class:`TruckAssumptions` has it (the trucks issue)."""
+    if not _has_field(TruckAssumptions, "tandems"):
+        return None
+    try:
+        return Parameter("tandems", choices=("lumped", "walking_beam", "independent"),
+                         justification="how a tandem's two axles share their load: one lumped "
+                                       "group (the paper's model), a walking beam, or "
+                                       "independent axles")
+    except ValueError:      # another set of values than expected: leave it out, never break
+        return None
+
+
 _J = "docs/calibration.md §3"
 #: The open assumptions of docs/calibration.md's one-at-a-time table with their plausible
 #: ranges, as searched for Table 5 (SI values; justifications give the usual units).
@@ -297,10 +310,7 @@ TABLE5_PARAMETERS: tuple = tuple(p for p in (
     Parameter("roughness_per", choices=("weight", "profile"),
               justification="Fig 6 draws a, n with each weight, the text allows one per "
                             "profile; docs/calibration.md §3"),
-    (Parameter("tandems", choices=("lumped", "walking_beam", "independent"),
-               justification="how a tandem's two axles share their load: one lumped group "
-                             "(the paper's model), a walking beam, or independent axles")
-     if _has_field(TruckAssumptions, "tandems") else None),
+    _tandems_parameter(),
 ) if p is not None)
 
 
