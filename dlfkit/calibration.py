@@ -1099,6 +1099,11 @@ def calibrate(target, parameters, *, budget: int = 100, seed: int = 0, trucks=No
             chosen.append(values)
             frow = ev(values, final_weights, final_profiles, final_seed, "final")
             finals.append((values, frow))
+    except KeyboardInterrupt:
+        kept = f"{len(ev.cache)} evaluations are kept in {out_file}" if out_file else \
+            "nothing was kept (give out=DIR, or --out, to keep evaluations and resume)"
+        raise KeyboardInterrupt(f"interrupted: {kept}; finish with the same call and "
+                                f"resume=True (--resume)") from None
     finally:
         if ev.bar is not None:
             ev.bar.close()

@@ -45,17 +45,19 @@ def test_same_random_numbers_recover_the_truth():
 
 @pytest.mark.slow
 def test_recovers_known_assumptions_within_sampling_error():
-    # Target from dlfkit at seed 5 (with its own SEs); search and final on other seeds.
-    target = _target(40, 4, seed=5)
-    res = calibrate(target, PARAMS, budget=22, seed=11, n_weights=20, n_profiles=4,
-                    final_weights=40, final_profiles=4, final_top=2, progress=False)
+    # Target from dlfkit at seed 5 (100 x 5 per truck, with its own SEs); search (30 x 4) and
+    # final (60 x 5) on other seeds, so the target's sampling error is really there.
+    target = _target(100, 5, seed=5)
+    res = calibrate(target, PARAMS, budget=22, seed=11, n_weights=30, n_profiles=4,
+                    final_weights=60, final_profiles=5, final_top=2, progress=False)
     sens = res.sensitivity
     for name, truth in TRUTH.items():
         se = sens.loc[name, "local_se"]
-        assert np.isfinite(se) and se > 0
-        # within 3 Gauss-Newton SEs (target SE and model SE in quadrature), and never outside
-        # the plausible range
-        assert abs(res.best[name] - truth) <= 3 * se + 1e-9, (name, res.best[name], se)
+        # the target identifies each parameter to well under half its range ...
+        assert 0 < sens.loc[name, "local_se_normalised"] < 0.5
+        # ... and the recovered value is within 2 Gauss-Newton SEs of the truth (target SE and
+        # model SE in quadrature; here friction 0.126 +- 0.034, shock 0.179 +- 0.107)
+        assert abs(res.best[name] - truth) <= 2 * se, (name, res.best[name], se)
     assert res.reached                       # every statistic within 2 SE at the final seed
     assert set(res.evaluations["stage"]) >= {"nominal", "screen", "refine", "jacobian",
                                              "final"}
@@ -167,3 +169,25 @@ def test_cli_calibrate_exit_codes_and_resume(tmp_path, capsys):
     assert "'nope'" in capsys.readouterr().err
     assert main(["calibrate", "--target", str(tmp_path / "missing.csv"),
                  "--out", str(tmp_path / "r3")]) == 2
+
+
+def test_interrupt_keeps_evaluations_and_says_how_to_resume(tmp_path, monkeypatch):
+    import dlfkit.calibration as cal
+    calls = {"n": 0}
+    real = cal.dlf_spectrum
+
+    def flaky(*a, **k):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(*a, **k)
+
+    monkeypatch.setattr(cal, "dlf_spectrum", flaky)
+    target = pd.DataFrame({"truck": ["S2"], "mean": [1.25]})
+    kw = dict(budget=6, seed=2, n_weights=4, n_profiles=2, final_top=0, jacobian=False,
+              out=tmp_path / "run", progress=False)
+    with pytest.raises(KeyboardInterrupt, match="2 evaluations are kept.*resume"):
+        calibrate(target, ["friction_ratio"], **kw)
+    monkeypatch.setattr(cal, "dlf_spectrum", real)
+    res = calibrate(target, ["friction_ratio"], resume=True, **kw)
+    assert len(res.evaluations) == 4
