@@ -62,8 +62,9 @@ from .sensitivity import parameter_kind
 from .units import INCH, LB_PER_IN, MPH
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions
 
-__all__ = ["Parameter", "CalibrationResult", "calibrate", "table5_parameters", "read_target",
-           "TABLE5_PARAMETERS", "PRESETS", "IRI_DECKS", "STATISTICS", "FINAL_SPACING"]
+__all__ = ["spectrum_statistics", "Parameter", "CalibrationResult", "calibrate",
+           "table5_parameters", "read_target", "TABLE5_PARAMETERS", "PRESETS", "IRI_DECKS",
+           "STATISTICS", "FINAL_SPACING"]
 
 #: Statistics a target may give per truck (besides percentiles ``pXX``, 0 < XX < 100).
 STATISTICS = ("mean", "sd", "lift_off_fraction")
@@ -421,8 +422,23 @@ def _target_items(t: pd.DataFrame):
     return items
 
 
-def _statistics(frame: pd.DataFrame, stats, n_boot: int = 200) -> dict:
-    """Value and clustered-by-weight SE of each statistic of one spectrum frame."""
+def spectrum_statistics(frame: pd.DataFrame, stats, n_boot: int = 200) -> dict:
+    """Value and clustered-by-weight SE of each statistic of one spectrum frame.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        A :meth:`SpectrumResult.to_frame` (rows in weight order, the same profiles per weight).
+    stats : sequence of str
+        Statistics: "mean", "sd", "lift_off_fraction", or percentiles "p05" ... "p95".
+    n_boot : int
+        Bootstrap resamples over weights for the SE of an SD or a percentile [-].
+
+    Returns
+    -------
+    dict
+        statistic -> (value, SE).
+    """
     n_w = int(frame["weight_index"].max()) + 1
     d = frame["dlf"].to_numpy().reshape(n_w, -1)
     lift = frame["lift_off"].to_numpy().reshape(n_w, -1).astype(float)
@@ -521,7 +537,7 @@ class _Evaluator:
             for truck in self.trucks:
                 fr = dlf_spectrum(truck, n_weights, n_profiles, bridge=br, seed=seed,
                                   options=opt, progress=False).frame
-                st = _statistics(fr, self.stats)
+                st = spectrum_statistics(fr, self.stats)
                 for s, (v, se) in st.items():
                     row[f"{truck}_{s}"], row[f"{truck}_{s}_se"] = v, se
                 lifts.append(float(fr["lift_off"].mean()))

@@ -9,7 +9,7 @@ import pytest
 
 from dlfkit import SpectrumOptions, TruckAssumptions, dlf_spectrum
 from dlfkit.app.cli import main
-from dlfkit.calibration import (TABLE5_PARAMETERS, CalibrationResult, Parameter, _statistics,
+from dlfkit.calibration import (TABLE5_PARAMETERS, CalibrationResult, Parameter, spectrum_statistics,
                                 calibrate, read_target, table5_parameters)
 
 TRUTH = {"friction_ratio": 0.12, "shock_damping_ratio": 0.2}
@@ -23,7 +23,7 @@ def _target(n_weights, n_profiles, seed, trucks=("S2", "T4"), values=TRUTH):
     opt = SpectrumOptions(assumptions=dataclasses.replace(TruckAssumptions(), **values))
     rows = []
     for tr in trucks:
-        st = _statistics(dlf_spectrum(tr, n_weights, n_profiles, seed=seed, options=opt,
+        st = spectrum_statistics(dlf_spectrum(tr, n_weights, n_profiles, seed=seed, options=opt,
                                       progress=False).frame, STATS)
         rows.append({"truck": tr, **{s: st[s][0] for s in STATS},
                      **{f"{s}_se": st[s][1] for s in STATS}})

@@ -19,11 +19,11 @@ import sys
 import time
 
 import numpy as np
-import pandas as pd
+
 
 import _common as C
 from dlfkit import dlf_spectrum
-from dlfkit.calibration import TABLE5_PARAMETERS, _statistics, calibrate
+from dlfkit.calibration import TABLE5_PARAMETERS, spectrum_statistics, calibrate
 from dlfkit.data import load_table
 from dlfkit.units import INCH, LB_PER_IN, MPH
 
@@ -55,7 +55,7 @@ t1 = time.perf_counter()
 fs = res.settings["final_seed"]
 nominal = {}
 for tr in target.index:
-    st = _statistics(dlf_spectrum(tr, 150, 20, seed=fs, progress=False).frame,
+    st = spectrum_statistics(dlf_spectrum(tr, 150, 20, seed=fs, progress=False).frame,
                      ["mean", "sd", "lift_off_fraction"])
     nominal[tr] = st
 wall_nominal = time.perf_counter() - t1
