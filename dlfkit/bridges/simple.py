@@ -333,6 +333,11 @@ class SimplySupported(BeamBridge):
         PP = P[..., None, :] if x.ndim else P
         return np.sum(g * PP, axis=-1)
 
+    @property
+    def midspan(self) -> Deflection:
+        """The paper's response, the deflection at midspan."""
+        return Deflection(0.5 * self.span)
+
     def midspan_influence(self, positions) -> np.ndarray:
         """Static midspan deflection per unit load at ``positions`` [m/N] (zero off span).
 
@@ -341,11 +346,7 @@ class SimplySupported(BeamBridge):
         positions : array_like
             Load positions from the left support [m].
         """
-        a = V.finite_array("positions", positions)
-        L = self.span
-        s = np.minimum(a, L - a)  # symmetric about midspan
-        g = s * (3.0 * L**2 - 4.0 * s**2) / (48.0 * self.flexural_rigidity)
-        return np.where((a >= 0) & (a <= L), g, 0.0)
+        return self.influence(self.midspan, positions)
 
     def static_midspan_deflection(self, positions, loads) -> np.ndarray:
         """Exact static midspan deflection under point loads [m] (``P L^3 / 48 EI`` at midspan).
@@ -357,8 +358,7 @@ class SimplySupported(BeamBridge):
         loads : array_like
             Downward point loads [N], broadcastable against ``positions``.
         """
-        P = V.finite_array("loads", loads)
-        return np.sum(self.midspan_influence(positions) * P, axis=-1)
+        return self.static_response(self.midspan, positions, loads)
 
     def modal_static_midspan_deflection(self, positions, loads) -> np.ndarray:
         """Static midspan deflection from the truncated modal series (for convergence checks).
@@ -370,12 +370,7 @@ class SimplySupported(BeamBridge):
         loads : array_like
             Downward point loads [N].
         """
-        phi = self.mode_shapes(positions)                  # (n_modes, ..., n_loads)
-        P = V.finite_array("loads", loads)
-        z = np.sum(phi * P, axis=-1) / (self.modal_mass * self.angular_frequencies**2).reshape(
-            (-1,) + (1,) * (phi.ndim - 2))
-        phi_mid = np.sin(self.modes * np.pi / 2.0)
-        return np.tensordot(phi_mid, z, axes=(0, 0))
+        return self.modal_static_response(self.midspan, positions, loads)
 
 
 #: The paper's bridge type under its historical name: ``dlfkit.Bridge is SimplySupported``.
