@@ -1,4 +1,4 @@
-"""The compiled time loop of :func:`dlfkit.simulate` (numba), one crossing per parallel task.
+"""The compiled time loop of :func:`dlfkit.simulate` (numba): crossings in lock-step lanes.
 
 Scheme: Lawson's integrating-factor fourth-order Runge-Kutta on the monolithic coupled system.
 The free bridge modes are propagated exactly by their 2x2 transition matrices (so stiff higher
@@ -13,6 +13,20 @@ by Fancher's exact exponential map over the stage's stroke, and the step ends wi
 over the whole step's stroke. The law is thus integrated exactly for strokes that are monotone
 within a step, whatever their speed.
 
+Lanes. The crossings of a batch are cut into *groups* of ``L`` lanes that share one axle
+geometry; a group advances all its lanes in lock-step, with every array in structure-of-arrays
+form (lane index last) and the lane loop innermost, so that LLVM vectorises it. Every lane runs
+the very same floating-point operations in the same order as a lone crossing would - lift-off,
+the leaf-spring map and the profile look-up are written branch-free (selects, min/max), there is
+no fastmath and no reduction across lanes - so a crossing's results are bit-identical whatever
+the lane count, the batch size or split and the executor. Short groups are padded with copies
+of one of their crossings, whose outputs go to a scratch row.
+
+Work done once: the bridge tables below are shared by the lanes of a group (one geometry) and
+by the stages (stages 2 and 3 sit at the same half-step, stage 4 at the next step's first), the
+road under each contact is interpolated once per half-step (not once per stage), and the
+reciprocals (profile spacing, leaf decay length) come in precomputed.
+
 No bridge geometry lives here. The bridge reaches the loop as tables prepared by
 :mod:`dlfkit.simulation` at every axle position the time grid visits (the vehicle moves at
 constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1, 1, 2)[s]``):
@@ -23,228 +37,434 @@ constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1
 * ``coef[r, m]`` and ``corr[r, m] = coef / w_m^2``: the mode-acceleration method
   ``R = sum_k P_k infl + sum_m coef z_m - sum_m corr F_m / M_m`` (docs/model.md §8.2).
 
-``g`` indexes the distinct axle geometries of a batch (one for a Monte Carlo batch of one truck
-type). The loop runs steps ``[step0, step1)`` of every crossing and keeps its state in arrays,
-so :func:`dlfkit.simulate` advances a batch in chunks and can stop between them (Ctrl-C).
-Nothing here allocates per step.
+The loop runs steps ``[step0, step1)`` of groups ``[g0, g1)`` and keeps its state in arrays, so
+:func:`dlfkit.simulate` advances a batch in chunks (Ctrl-C is seen between them) and spreads the
+groups over threads (the function releases the GIL). Nothing here allocates per step, and there
+is one compiled signature: every integer array is int64, every float array float64, C-ordered
+and writeable, for smooth and rough roads alike.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
-from numba import njit, prange
 
-__all__ = ["run_chunk"]
+__all__ = ["run_groups", "LANES", "flops_per_step", "engine_is_compiled", "cache_dir"]
+
+#: Crossings per lock-step group [-] (two AVX-512 or four AVX2 vectors of float64).
+LANES = 8
 
 
-@njit(cache=True)
-def _leaf_map(h0, dd, fc, beta):
-    """Fancher's exponential map: friction force after a monotone stroke dd from h0.
+# ---------------------------------------------------------------------------------------------
+# where numba caches the compiled loop
+# ---------------------------------------------------------------------------------------------
+def _writable_dir(path: Path) -> bool:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / f".dlfkit-probe-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+        return True
+    except OSError:
+        return False
 
-    Exact for linear parallel envelopes and unconditionally stable, however fast the stroke:
-    an explicit step of the equivalent ODE would not be once |d delta| > ~2.8 beta per step.
+
+def _choose_cache_dir():
+    """Where the compiled kernel is cached, set before numba compiles anything.
+
+    numba's own choice first (``NUMBA_CACHE_DIR``, else ``__pycache__`` beside this file); when
+    that is not writable (a read-only install), the user cache (``$XDG_CACHE_HOME`` or
+    ``~/.cache``)``/dlfkit/numba``, then a per-user temporary directory. None: no cache at all.
     """
-    if dd > 0.0:
-        return fc + (h0 - fc) * math.exp(-dd / beta)
-    if dd < 0.0:
-        return -fc + (h0 + fc) * math.exp(dd / beta)
-    return h0
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return None, True
+    if _writable_dir(Path(__file__).resolve().parent / "__pycache__"):
+        return None, True
+    candidates = []
+    try:
+        import platformdirs
+        candidates.append(Path(platformdirs.user_cache_dir("dlfkit")) / "numba")
+    except Exception:  # noqa: BLE001 - optional; any failure falls through to the others
+        pass
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    if xdg:
+        candidates.append(Path(xdg) / "dlfkit" / "numba")
+    try:
+        candidates.append(Path.home() / ".cache" / "dlfkit" / "numba")
+    except (RuntimeError, KeyError):
+        pass
+    uid = os.getuid() if hasattr(os, "getuid") else "user"
+    candidates.append(Path(tempfile.gettempdir()) / f"dlfkit-{uid}" / "numba")
+    for c in candidates:
+        if _writable_dir(c):
+            return str(c), True
+    return None, False
 
 
-@njit(cache=True)
-def _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1, n_steps,
-              lift_off, need_dphi, record):
-    # One function, no calls with array arguments inside the time loop: numba reference-counts
-    # arrays passed to a function, and those atomic updates dominated the run time before.
-    vidx, pidx, gidx = idx
-    AK, AC, Gc, Gl, Cc, kt, ct, W, offs, Lm, fc, beta = veh
-    elev, px0, pdx = road
-    phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh = brg
-    Sq, Sqd, Sz, Szd, Sh = state
-    r_out, p_out, q_out, h_out, rmax_out, rmin_out, lift_out, minp_out = out
-    iv, ip, ig = vidx[b], pidx[b], gidx[b]
+_CACHE_DIR, _CACHE = _choose_cache_dir()
+if _CACHE_DIR is not None:
+    os.environ["NUMBA_CACHE_DIR"] = _CACHE_DIR
+
+from numba import config as _nb_config, njit  # noqa: E402 - after NUMBA_CACHE_DIR is set
+
+if _CACHE_DIR is not None:
+    _nb_config.CACHE_DIR = _CACHE_DIR     # numba may have been imported before dlfkit
+
+
+def cache_dir() -> str | None:
+    """Directory of the compiled-kernel cache, or None when numba's default (beside the package).
+
+    Returns
+    -------
+    str or None
+        The fallback chosen at import for a read-only install, ``NUMBA_CACHE_DIR`` if set.
+    """
+    return _CACHE_DIR or os.environ.get("NUMBA_CACHE_DIR") or None
+
+
+@njit(cache=_CACHE, nogil=True, error_model="numpy")
+def run_groups(g0, g1, src, dst, ggeo, offs,
+               AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx,
+               elev, px0, ipdx, phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh,
+               Sq, Sqd, Sz, Szd, Sh, rmax, rmin, lift, minp,
+               r_out, p_out, q_out, h_out,
+               x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi, record):
+    """Advance the crossing groups ``[g0, g1)`` over steps ``[step0, step1)``.
+
+    Per group ``g`` (lane index last): vehicle arrays ``AK, AC (G, n, n, L)``, ``Gc (G, n, nc,
+    L)``, ``Gl (G, n, nl, L)``, ``Cc (G, nc, n, L)``, ``kt, ct, W (G, nc, L)``, ``Lm (G, nl, n,
+    L)``, ``fc, ibeta (G, nl, L)`` (``ibeta = 1 / beta``), the profile row of each contact
+    ``pidx (G, nc, L)``, the state ``Sq, Sqd (G, n, L)``, ``Sz, Szd (G, nm, L)``, ``Sh (G, nl,
+    L)`` and running extremes ``rmax, rmin (G, nr, L)``, ``lift, minp (G, nc, L)``; ``ggeo[g]``
+    its geometry (row of ``offs``, ``phi_t``...). Histories go to row ``dst[g, lane]`` of
+    ``r_out, p_out, q_out, h_out`` (a scratch row for padding lanes). ``src`` is not read here
+    (the crossing each lane copies, kept for the caller).
+    """
+    L = LANES
     n = Sq.shape[1]
     nm = E.shape[0]
     nc = W.shape[1]
     nl = Sh.shape[1]
     nr = coef.shape[0]
-    q = Sq[b].copy()
-    qd = Sqd[b].copy()
-    z = Sz[b].copy()
-    zd = Szd[b].copy()
-    h = Sh[b].copy()
-    d0 = np.empty(nl)
-    qs = np.empty(n); qds = np.empty(n); zs = np.empty(nm); zds = np.empty(nm)
-    kq = np.empty((4, n)); kv = np.empty((4, n)); kz = np.empty((4, nm))
-    p = np.empty(nc); ex = np.empty(nc)
-    AKv, ACv, Gcv, Glv, Ccv, Lmv = AK[iv], AC[iv], Gc[iv], Gl[iv], Cc[iv], Lm[iv]
-    ktv, ctv, Wv, offv, fcv, bev = kt[iv], ct[iv], W[iv], offs[iv], fc[iv], beta[iv]
-    phg, vphg, infg = phi_t[ig], vphi_t[ig], infl_t[ig]
     n_el = elev.shape[1]
     hh = 0.5 * dt
-    c_stage = (0.0, hh, hh, dt)
-    j_stage = (0, 1, 1, 2)
-    for step in range(step0, step1):
-        t = step * dt
-        for l in range(nl):
-            acc = 0.0
-            for i in range(n):
-                acc += Lmv[l, i] * q[i]
-            d0[l] = acc
-        for s in range(4):
-            # ---- the stage state: vehicle by RK4, bridge through the modal propagators
-            cs = c_stage[s]
-            jj = 2 * step + j_stage[s]
-            if s == 0:
-                for i in range(n):
-                    qs[i] = q[i]
-                    qds[i] = qd[i]
-                for m in range(nm):
-                    zs[m] = z[m]
-                    zds[m] = zd[m]
-            else:
-                for i in range(n):
-                    qs[i] = q[i] + cs * kv[s - 1, i]
-                    qds[i] = qd[i] + cs * kq[s - 1, i]
-                for m in range(nm):
-                    if s == 1:
-                        zz, vv = z[m], zd[m] + hh * kz[0, m]
-                        zs[m] = Eh[m, 0, 0] * zz + Eh[m, 0, 1] * vv
-                        zds[m] = Eh[m, 1, 0] * zz + Eh[m, 1, 1] * vv
-                    elif s == 2:
-                        zs[m] = Eh[m, 0, 0] * z[m] + Eh[m, 0, 1] * zd[m]
-                        zds[m] = Eh[m, 1, 0] * z[m] + Eh[m, 1, 1] * zd[m] + hh * kz[1, m]
-                    else:
-                        zs[m] = E[m, 0, 0] * z[m] + E[m, 0, 1] * zd[m] + dt * Eh[m, 0, 1] * kz[2, m]
-                        zds[m] = (E[m, 1, 0] * z[m] + E[m, 1, 1] * zd[m]
-                                  + dt * Eh[m, 1, 1] * kz[2, m])
-            tau = t + cs
-            # ---- the derivatives at the stage
-            for i in range(n):
-                acc = 0.0
-                kv[s, i] = qds[i]
-                for j in range(n):
-                    acc -= AKv[i, j] * qs[j] + ACv[i, j] * qds[j]
-                kq[s, i] = acc
-            for m in range(nm):
-                kz[s, m] = 0.0
-            xf = x_front0 + speed * tau
-            for k in range(nc):
-                xk = xf - offv[k]
-                v = 0.0
-                vdot = 0.0
-                for m in range(nm):
-                    v += phg[jj, k, m] * zs[m]
-                if need_dphi:
-                    for m in range(nm):
-                        vdot += phg[jj, k, m] * zds[m] + vphg[jj, k, m] * zs[m]
-                # road elevation and slope: linear interpolation on the uniform grid of the
-                # profile under this contact (its lane)
-                ipk = ip[k]
-                dxp = pdx[ipk]
-                f = (xk - px0[ipk]) / dxp
-                j0 = int(math.floor(f))
-                if j0 < 0:
-                    j0 = 0
-                elif j0 > n_el - 2:
-                    j0 = n_el - 2
-                w = f - j0
-                e0, e1 = elev[ipk, j0], elev[ipk, j0 + 1]
-                u = e0 * (1.0 - w) + e1 * w - v
-                ud = speed * (e1 - e0) / dxp - vdot
-                y = 0.0
-                yd = 0.0
-                for i in range(n):
-                    y += Ccv[k, i] * qs[i]
-                    yd += Ccv[k, i] * qds[i]
-                tf = ktv[k] * (y - u) + ctv[k] * (yd - ud)
-                e = 0.0
-                if lift_off and tf > Wv[k]:
-                    e = tf - Wv[k]          # the tire would pull on the deck: it lifts off
-                pk = Wv[k] - tf + e
-                if s == 0:
-                    p[k] = pk
-                    ex[k] = e
-                fk = ktv[k] * u + ctv[k] * ud + e
-                for i in range(n):
-                    kq[s, i] += Gcv[i, k] * fk
-                for m in range(nm):
-                    kz[s, m] += pk * phg[jj, k, m] * inv_mass[m]
-            for l in range(nl):
-                stroke = -d0[l]
-                for i in range(n):
-                    stroke += Lmv[l, i] * qs[i]
-                hl = _leaf_map(h[l], stroke, fcv[l], bev[l])
-                for i in range(n):
-                    kq[s, i] += Glv[i, l] * hl
-            if s == 0:
-                # ---- bookkeeping at the full step: responses by mode acceleration
-                for r in range(nr):
-                    val = 0.0
+    dt6 = dt / 6.0
+    lo = 1.0 if lift_off else 0.0
+    hi_j = n_el - 2.0
+    q = np.empty((n, L)); qd = np.empty((n, L)); z = np.empty((nm, L)); zd = np.empty((nm, L))
+    h = np.empty((nl, L)); d0 = np.empty((nl, L))
+    qs = np.empty((n, L)); qds = np.empty((n, L)); zs = np.empty((nm, L)); zds = np.empty((nm, L))
+    kq = np.empty((4, n, L)); kv = np.empty((4, n, L)); kz = np.empty((4, nm, L))
+    p = np.empty((nc, L)); ex = np.empty((nc, L))
+    # road elevation and speed x slope under each contact at half-steps 2i, 2i+1, 2i+2
+    re = np.empty((3, nc, L)); rs = np.empty((3, nc, L))
+    acc = np.empty(L); acc2 = np.empty(L); v = np.empty(L); vd = np.empty(L)
+    tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
+    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L)
+    mx = np.empty((nr, L)); mn = np.empty((nr, L)); lf = np.empty((nc, L), np.int64); mp = np.empty((nc, L))
+    for g in range(g0, g1):
+        ig = ggeo[g]
+        AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
+        ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
+        phg, vphg, infg, offg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig]
+        dsg = dst[g]
+        q[:, :] = Sq[g]; qd[:, :] = Sqd[g]; z[:, :] = Sz[g]; zd[:, :] = Szd[g]; h[:, :] = Sh[g]
+        mx[:, :] = rmax[g]; mn[:, :] = rmin[g]; lf[:, :] = lift[g]; mp[:, :] = minp[g]
+        for step in range(step0, step1):
+            t = step * dt
+            # ---- the road at the half-steps of this step (slot 0 from the previous step)
+            for slot in range(3):
+                if slot == 0 and step > step0:
                     for k in range(nc):
-                        val += p[k] * infg[step, k, r]
-                    for m in range(nm):
-                        val += coef[r, m] * z[m] - corr[r, m] * kz[0, m]
-                    if val > rmax_out[b, r]:
-                        rmax_out[b, r] = val
-                    if val < rmin_out[b, r]:
-                        rmin_out[b, r] = val
-                    if record:
-                        r_out[b, step, r] = val
+                        for a in range(LANES):
+                            re[0, k, a] = re[2, k, a]
+                            rs[0, k, a] = rs[2, k, a]
+                    continue
+                if slot == 0:
+                    tau = t
+                elif slot == 1:
+                    tau = t + hh
+                else:
+                    tau = (step + 1) * dt
+                xf = x_front0 + speed * tau
                 for k in range(nc):
-                    if ex[k] > 0.0 and lift_out[b, k] < 0:
-                        lift_out[b, k] = step
-                    if p[k] < minp_out[b, k]:
-                        minp_out[b, k] = p[k]
-                if record:
-                    for k in range(nc):
-                        p_out[b, step, k] = p[k]
+                    xk = xf - offg[k]
+                    for a in range(LANES):
+                        ip = pig[k, a]
+                        f = (xk - px0[ip]) * ipdx[ip]
+                        fl = min(max(math.floor(f), 0.0), hi_j)
+                        j0 = int(fl)
+                        w = f - fl
+                        e0 = elev[ip, j0]
+                        e1 = elev[ip, j0 + 1]
+                        re[slot, k, a] = e0 * (1.0 - w) + e1 * w
+                        rs[slot, k, a] = speed * (e1 - e0) * ipdx[ip]
+            for l in range(nl):
+                for a in range(LANES):
+                    acc[a] = 0.0
+                for i in range(n):
+                    for a in range(LANES):
+                        acc[a] += Lmg[l, i, a] * q[i, a]
+                for a in range(LANES):
+                    d0[l, a] = acc[a]
+            for s in range(4):
+                # ---- the stage state: vehicle by RK4, bridge through the modal propagators
+                if s == 0:
+                    jj = 2 * step
+                    slot = 0
                     for i in range(n):
-                        q_out[b, step, i] = q[i]
-                    for l in range(nl):
-                        h_out[b, step, l] = h[l]
-                if step == n_steps:
-                    break
-        if step == n_steps:
-            break
-        # ---- combine: RK4 for the vehicle, Lawson-RK4 for the bridge modes
-        for i in range(n):
-            q[i] += dt / 6.0 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
-            qd[i] += dt / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
-        for m in range(nm):
-            zz, vv = z[m], zd[m]
-            g23 = kz[1, m] + kz[2, m]
-            z[m] = (E[m, 0, 0] * zz + E[m, 0, 1] * vv
-                    + dt / 6.0 * (E[m, 0, 1] * kz[0, m] + 2.0 * Eh[m, 0, 1] * g23))
-            zd[m] = (E[m, 1, 0] * zz + E[m, 1, 1] * vv
-                     + dt / 6.0 * (E[m, 1, 1] * kz[0, m] + 2.0 * Eh[m, 1, 1] * g23 + kz[3, m]))
-        # leaf friction: exact map over the step's stroke (monotone within one short step)
-        for l in range(nl):
-            stroke = -d0[l]
+                        for a in range(LANES):
+                            qs[i, a] = q[i, a]
+                            qds[i, a] = qd[i, a]
+                    for m in range(nm):
+                        for a in range(LANES):
+                            zs[m, a] = z[m, a]
+                            zds[m, a] = zd[m, a]
+                elif s == 1:
+                    jj = 2 * step + 1
+                    slot = 1
+                    for i in range(n):
+                        for a in range(LANES):
+                            qs[i, a] = q[i, a] + hh * kv[0, i, a]
+                            qds[i, a] = qd[i, a] + hh * kq[0, i, a]
+                    for m in range(nm):
+                        e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
+                        for a in range(LANES):
+                            zz = z[m, a]
+                            vv = zd[m, a] + hh * kz[0, m, a]
+                            zs[m, a] = e00 * zz + e01 * vv
+                            zds[m, a] = e10 * zz + e11 * vv
+                elif s == 2:
+                    jj = 2 * step + 1
+                    slot = 1
+                    for i in range(n):
+                        for a in range(LANES):
+                            qs[i, a] = q[i, a] + hh * kv[1, i, a]
+                            qds[i, a] = qd[i, a] + hh * kq[1, i, a]
+                    for m in range(nm):
+                        e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
+                        for a in range(LANES):
+                            zs[m, a] = e00 * z[m, a] + e01 * zd[m, a]
+                            zds[m, a] = e10 * z[m, a] + e11 * zd[m, a] + hh * kz[1, m, a]
+                else:
+                    jj = 2 * step + 2
+                    slot = 2
+                    for i in range(n):
+                        for a in range(LANES):
+                            qs[i, a] = q[i, a] + dt * kv[2, i, a]
+                            qds[i, a] = qd[i, a] + dt * kq[2, i, a]
+                    for m in range(nm):
+                        f00, f01, f10, f11 = E[m, 0, 0], E[m, 0, 1], E[m, 1, 0], E[m, 1, 1]
+                        h01 = dt * Eh[m, 0, 1]
+                        h11 = dt * Eh[m, 1, 1]
+                        for a in range(LANES):
+                            zs[m, a] = f00 * z[m, a] + f01 * zd[m, a] + h01 * kz[2, m, a]
+                            zds[m, a] = f10 * z[m, a] + f11 * zd[m, a] + h11 * kz[2, m, a]
+                # ---- the derivatives at the stage
+                for i in range(n):
+                    for a in range(LANES):
+                        kv[s, i, a] = qds[i, a]
+                        acc[a] = 0.0
+                    for j in range(n):
+                        for a in range(LANES):
+                            acc[a] -= AKg[i, j, a] * qs[j, a] + ACg[i, j, a] * qds[j, a]
+                    for a in range(LANES):
+                        kq[s, i, a] = acc[a]
+                for m in range(nm):
+                    for a in range(LANES):
+                        kz[s, m, a] = 0.0
+                for k in range(nc):
+                    for a in range(LANES):
+                        v[a] = 0.0
+                        vd[a] = 0.0
+                    for m in range(nm):
+                        ph = phg[jj, k, m]
+                        for a in range(LANES):
+                            v[a] += ph * zs[m, a]
+                    if need_dphi:
+                        for m in range(nm):
+                            ph = phg[jj, k, m]
+                            vph = vphg[jj, k, m]
+                            for a in range(LANES):
+                                vd[a] += ph * zds[m, a] + vph * zs[m, a]
+                    for a in range(LANES):
+                        acc[a] = 0.0
+                        acc2[a] = 0.0
+                    for i in range(n):
+                        for a in range(LANES):
+                            acc[a] += Ccg[k, i, a] * qs[i, a]
+                            acc2[a] += Ccg[k, i, a] * qds[i, a]
+                    for a in range(LANES):
+                        u = re[slot, k, a] - v[a]
+                        ud = rs[slot, k, a] - vd[a]
+                        tfa = ktg[k, a] * (acc[a] - u) + ctg[k, a] * (acc2[a] - ud)
+                        over = tfa - Wg[k, a]
+                        # the tire would pull on the deck: it lifts off (branch-free select)
+                        e = (over if over > 0.0 else 0.0) * lo
+                        ek[a] = e
+                        pk[a] = Wg[k, a] - tfa + e
+                        fk[a] = ktg[k, a] * u + ctg[k, a] * ud + e
+                    if s == 0:
+                        for a in range(LANES):
+                            p[k, a] = pk[a]
+                            ex[k, a] = ek[a]
+                    for i in range(n):
+                        for a in range(LANES):
+                            kq[s, i, a] += Gcg[i, k, a] * fk[a]
+                    for m in range(nm):
+                        ph = phg[jj, k, m]
+                        im = inv_mass[m]
+                        for a in range(LANES):
+                            kz[s, m, a] += pk[a] * ph * im
+                for l in range(nl):
+                    for a in range(LANES):
+                        acc[a] = -d0[l, a]
+                    for i in range(n):
+                        for a in range(LANES):
+                            acc[a] += Lmg[l, i, a] * qs[i, a]
+                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl)
+                    for i in range(n):
+                        for a in range(LANES):
+                            kq[s, i, a] += Glg[i, l, a] * hl[a]
+                if s == 0:
+                    # ---- bookkeeping at the full step: responses by mode acceleration
+                    for r in range(nr):
+                        for a in range(LANES):
+                            acc[a] = 0.0
+                        for k in range(nc):
+                            iv = infg[step, k, r]
+                            for a in range(LANES):
+                                acc[a] += p[k, a] * iv
+                        for m in range(nm):
+                            cf = coef[r, m]
+                            cr = corr[r, m]
+                            for a in range(LANES):
+                                acc[a] += cf * z[m, a] - cr * kz[0, m, a]
+                        for a in range(LANES):
+                            mx[r, a] = max(mx[r, a], acc[a])
+                            mn[r, a] = min(mn[r, a], acc[a])
+                        if record:
+                            for a in range(LANES):
+                                r_out[dsg[a], step, r] = acc[a]
+                    for k in range(nc):
+                        for a in range(LANES):
+                            first = (ex[k, a] > 0.0) & (lf[k, a] < 0)
+                            lf[k, a] = step if first else lf[k, a]
+                            mp[k, a] = min(mp[k, a], p[k, a])
+                    if record:
+                        for a in range(LANES):
+                            b = dsg[a]
+                            for k in range(nc):
+                                p_out[b, step, k] = p[k, a]
+                            for i in range(n):
+                                q_out[b, step, i] = q[i, a]
+                            for l in range(nl):
+                                h_out[b, step, l] = h[l, a]
+                    if step == n_steps:
+                        break
+            if step == n_steps:
+                break
+            # ---- combine: RK4 for the vehicle, Lawson-RK4 for the bridge modes
             for i in range(n):
-                stroke += Lmv[l, i] * q[i]
-            h[l] = _leaf_map(h[l], stroke, fcv[l], bev[l])
-    for i in range(n):
-        Sq[b, i] = q[i]
-        Sqd[b, i] = qd[i]
-    for m in range(nm):
-        Sz[b, m] = z[m]
-        Szd[b, m] = zd[m]
-    for l in range(nl):
-        Sh[b, l] = h[l]
+                for a in range(LANES):
+                    q[i, a] += dt6 * (kv[0, i, a] + 2.0 * kv[1, i, a] + 2.0 * kv[2, i, a]
+                                      + kv[3, i, a])
+                    qd[i, a] += dt6 * (kq[0, i, a] + 2.0 * kq[1, i, a] + 2.0 * kq[2, i, a]
+                                       + kq[3, i, a])
+            for m in range(nm):
+                f00, f01, f10, f11 = E[m, 0, 0], E[m, 0, 1], E[m, 1, 0], E[m, 1, 1]
+                h01 = 2.0 * Eh[m, 0, 1]
+                h11 = 2.0 * Eh[m, 1, 1]
+                for a in range(LANES):
+                    zz = z[m, a]
+                    vv = zd[m, a]
+                    g23 = kz[1, m, a] + kz[2, m, a]
+                    z[m, a] = f00 * zz + f01 * vv + dt6 * (f01 * kz[0, m, a] + h01 * g23)
+                    zd[m, a] = (f10 * zz + f11 * vv
+                                + dt6 * (f11 * kz[0, m, a] + h11 * g23 + kz[3, m, a]))
+            # leaf friction: exact map over the step's stroke (monotone within one short step)
+            for l in range(nl):
+                for a in range(LANES):
+                    acc[a] = -d0[l, a]
+                for i in range(n):
+                    for a in range(LANES):
+                        acc[a] += Lmg[l, i, a] * q[i, a]
+                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl)
+                for a in range(LANES):
+                    h[l, a] = hl[a]
+        Sq[g] = q; Sqd[g] = qd; Sz[g] = z; Szd[g] = zd; Sh[g] = h
+        rmax[g] = mx; rmin[g] = mn; lift[g] = lf; minp[g] = mp
 
 
-@njit(cache=True, parallel=True)
-def run_chunk(idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1, n_steps,
-              lift_off, need_dphi, record):
-    """Advance every crossing of a batch over steps ``[step0, step1)``.
+@njit(cache=_CACHE, nogil=True, inline="always")
+def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out):
+    """Fancher's exponential map of every lane: friction force after a monotone stroke ``dd``.
 
-    Each crossing reads its vehicle, profiles (one per contact: its lane) and geometry through
-    ``idx = (vidx, pidx, gidx)``, ``pidx`` of shape ``(B, n_contacts)``
-    and writes only its own rows of ``state`` and ``out``.
+    ``fc + (h0 - fc) exp(-dd / beta)`` for ``dd > 0``, ``-fc + (h0 + fc) exp(dd / beta)`` for
+    ``dd < 0``, ``h0`` for ``dd = 0``, as one branch-free expression
+    ``s fc + (h0 - s fc) exp(-|dd| / beta)`` with ``s = sign(dd)``. Exact for linear parallel
+    envelopes and unconditionally stable, however fast the stroke: an explicit step of the
+    equivalent ODE would not be once ``|d delta| > ~2.8 beta`` per step.
     """
-    for b in prange(idx[0].shape[0]):
-        _crossing(b, idx, veh, road, brg, state, out, x_front0, speed, dt, step0, step1,
-                  n_steps, lift_off, need_dphi, record)
+    for a in range(LANES):
+        d = dd[a]
+        sg[a] = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
+        x = -abs(d) * ibeta[l, a]
+        arg[a] = x if d != 0.0 else 0.0
+    for a in range(LANES):
+        arg[a] = math.exp(arg[a])
+    for a in range(LANES):
+        sf = sg[a] * fc[l, a]
+        out[a] = sf + (h[l, a] - sf) * arg[a]
+
+
+def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool = True) -> int:
+    """Floating-point operations of one crossing over one time step of :func:`run_groups`.
+
+    Counted from the loop body (an add, multiply, divide, min/max or select is 1; ``exp`` is
+    counted as 20), for the estimated GFLOP/s of ``dlfkit bench``.
+
+    Parameters
+    ----------
+    n, nm, nc, nl, nr : int
+        Vehicle DOFs, bridge modes, contacts, leaf springs and responses [-].
+    need_dphi : bool
+        Whether the deck velocity under the contacts is formed (damped tires).
+
+    Returns
+    -------
+    int
+        Operations per crossing-step [-].
+    """
+    road = 2 * nc * 11                                   # two half-steps interpolated
+    stage_state = 3 * (4 * n + 6 * nm)
+    deriv = 4 * n * n
+    contact = nc * (2 * nm + (4 * nm if need_dphi else 0) + 4 * n + 14 + 2 * n + 3 * nm)
+    leaf = nl * (2 * n + 1 + 26 + 2 * n)
+    stage = deriv + contact + leaf
+    book = nr * (2 * nc + 4 * nm + 2) + 3 * nc
+    combine = 2 * n * 8 + nm * 18 + nl * (2 * n + 1 + 26)
+    return road + stage_state + 4 * stage + book + nl * 2 * n + combine
+
+
+def engine_is_compiled() -> bool:
+    """Whether the first :func:`dlfkit.simulate` will start at once (no compilation).
+
+    True when this process already holds the compiled loop, or numba's cache holds it (loading
+    takes about a second); False when the first crossing will compile it (several seconds), so
+    that an interface can say "compiling the engine once..." first.
+
+    Returns
+    -------
+    bool
+    """
+    if run_groups.signatures:
+        return True
+    try:
+        return bool(run_groups._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - private numba API; unknown means "may compile"
+        return False

@@ -36,7 +36,7 @@ import warnings
 import numpy as np
 
 from . import _validate as V
-from ._kernel import run_chunk
+from ._kernel import LANES, engine_is_compiled, run_groups
 from .bridges.base import BeamBridge
 from .results import SimulationResult
 from .road import RoadProfile
@@ -44,7 +44,8 @@ from .vehicles.system import VehicleSystem
 
 __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEGA_DT",
            "MAX_VEHICLE_OMEGA_DT", "MAX_STEPS", "MAX_HISTORY_BYTES", "ROAD_SPEED_RANGE",
-           "MODAL_METHODS", "SpeedWarning", "required_profile_range", "largest_time_step"]
+           "MODAL_METHODS", "SpeedWarning", "required_profile_range", "largest_time_step",
+           "engine_is_compiled", "warm_up"]
 
 #: Default time step [s] [P: "the time step used is 0.001 sec"].
 DEFAULT_DT = 0.001
@@ -269,21 +270,136 @@ def _check_time_step(dt, bridge: BeamBridge, systems, where):
 
 
 def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):
-    """Static equilibrium on the profile under each axle at t = 0 (velocities zero)."""
+    """Static equilibrium on the profile under each axle at t = 0 (velocities zero).
+
+    Vectorised over the batch; every crossing's numbers come from elementwise operations and
+    one LAPACK solve of its own, so they do not depend on the batch it sits in.
+    """
     B = vidx.size
     n = st["AK"].shape[1]
-    q0 = np.zeros((B, n))
     if n == 0:
-        return q0
-    for b in range(B):
-        iv, ip = vidx[b], pidx[b]
-        xk = x_front0 - st["offs"][iv]
-        grid = np.arange(elev.shape[1])
-        r = np.array([np.interp(x, px0[p] + pdx[p] * grid, elev[p]) for x, p in zip(xk, ip)])
-        # M^-1 K q0 = M^-1 (sum_k C_k^T k_t r_k) - M^-1 L^T h0, i.e. A_K q0 = G_c (k_t r) + G_l h0
-        rhs = st["Gc"][iv] @ (st["kt"][iv] * r) + st["Gl"][iv] @ st["h0"][iv]
-        q0[b] = np.linalg.solve(st["AK"][iv], rhs)
-    return q0
+        return np.zeros((B, n))
+    xk = x_front0 - st["offs"][vidx]                                  # (B, nc)
+    x0, dx = px0[pidx], pdx[pidx]
+    # np.interp on the uniform grid of each contact's profile: the interval holding x, then
+    # the same formula (slope from the two samples)
+    j = np.clip(np.floor((xk - x0) / dx).astype(np.int64), 0, elev.shape[1] - 2)
+    j = np.clip(j - (xk < x0 + dx * j) + (xk >= x0 + dx * (j + 1)), 0, elev.shape[1] - 2)
+    xa, xb = x0 + dx * j, x0 + dx * (j + 1)
+    ea, eb = elev[pidx, j], elev[pidx, j + 1]
+    r = (eb - ea) / (xb - xa) * (xk - xa) + ea
+    # M^-1 K q0 = M^-1 (sum_k C_k^T k_t r_k) - M^-1 L^T h0, i.e. A_K q0 = G_c (k_t r) + G_l h0
+    Gc, Gl = st["Gc"][vidx], st["Gl"][vidx]
+    force = st["kt"][vidx] * r
+    rhs = np.zeros((B, n))
+    for k in range(force.shape[1]):
+        rhs += Gc[:, :, k] * force[:, k, None]
+    hv = st["h0"][vidx]
+    for l in range(hv.shape[1]):
+        rhs += Gl[:, :, l] * hv[:, l, None]
+    return np.linalg.solve(st["AK"][vidx], rhs[:, :, None])[:, :, 0]
+
+
+def _lane_groups(gidx, lanes):
+    """Crossings in lock-step groups of ``lanes`` sharing one geometry.
+
+    Returns ``(src, dst, geo)``: the crossing each lane computes ``(G, lanes)`` (a short group
+    is padded with copies of its last crossing), the row its outputs go to (``B``, a scratch
+    row, for padding) and each group's geometry.
+    """
+    B = gidx.size
+    src, dst, geo = [], [], []
+    for g in np.unique(gidx):
+        members = np.flatnonzero(gidx == g)
+        n_grp = -(-members.size // lanes)
+        pad = n_grp * lanes - members.size
+        src.append(np.concatenate([members, np.full(pad, members[-1])]).reshape(n_grp, lanes))
+        dst.append(np.concatenate([members, np.full(pad, B)]).reshape(n_grp, lanes))
+        geo.append(np.full(n_grp, g))
+    return (np.concatenate(src).astype(np.int64), np.concatenate(dst).astype(np.int64),
+            np.concatenate(geo).astype(np.int64))
+
+
+def _lanes_last(a, src):
+    """Rows ``src (G, L)`` of a per-crossing array ``(B, ...)`` as ``(G, ..., L)``, C-ordered."""
+    return np.ascontiguousarray(np.moveaxis(a[src], 1, -1), dtype=a.dtype)
+
+
+def _f64(a):
+    """Float64, C-ordered and writeable: the one array type the compiled loop is built for."""
+    return np.require(a, np.float64, ["C", "W"])
+
+
+_PROPAGATORS: dict = {}
+
+
+def _propagators(bridge, dt):
+    """``bridge.modal_propagators(dt)``, remembered for the last few bridges (an expm per mode
+    costs more than a whole crossing's set-up otherwise)."""
+    key = (bridge.angular_frequencies.tobytes(), np.asarray(bridge.damping_ratios).tobytes(),
+           float(dt))
+    E = _PROPAGATORS.get(key)
+    if E is None:
+        if len(_PROPAGATORS) > 64:
+            _PROPAGATORS.clear()
+        E = _PROPAGATORS[key] = _f64(np.array(bridge.modal_propagators(dt), dtype=float))
+    return E.copy()
+
+
+_POOL = None
+
+
+def _pool(threads):
+    """The worker threads that run lane groups side by side (the loop releases the GIL)."""
+    global _POOL
+    if _POOL is None or _POOL._max_workers < threads:
+        from concurrent.futures import ThreadPoolExecutor
+        _POOL = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="dlfkit-engine")
+    return _POOL
+
+
+def _threads() -> int:
+    import numba
+    return max(1, int(numba.get_num_threads()))
+
+
+def _run_chunk(n_groups, threads, args, step0, step1):
+    """One chunk of steps of every group, the groups cut in contiguous shares per thread."""
+    if threads <= 1 or n_groups <= 1:
+        run_groups(0, n_groups, *args[0], step0, step1, *args[1])
+        return
+    cuts = np.linspace(0, n_groups, min(threads, n_groups) + 1).round().astype(int)
+    futures = [_pool(threads).submit(run_groups, int(a), int(b), *args[0], step0, step1, *args[1])
+               for a, b in zip(cuts[:-1], cuts[1:])]
+    try:
+        for f in futures:
+            f.result()
+    except KeyboardInterrupt:
+        for f in futures:          # let the running shares end before the state is dropped
+            f.cancel()
+        from concurrent.futures import wait
+        wait(futures)
+        raise
+
+
+def warm_up() -> float:
+    """Compile (or load from numba's cache) the engine now, with a tiny crossing.
+
+    Interfaces call it behind a "compiling the engine once..." message when
+    :func:`engine_is_compiled` is False, so that the first real crossing starts at once.
+
+    Returns
+    -------
+    float
+        Wall time it took [s].
+    """
+    import time
+    from .bridges import Bridge
+    from .vehicles import paper_truck
+    t0 = time.perf_counter()
+    simulate(paper_truck("S2", 150e3), Bridge.paper_example(), 24.6, approach_length=0.0,
+             history=False, dt=0.002)
+    return time.perf_counter() - t0
 
 
 def _geometries(offs):
@@ -463,24 +579,49 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
                                                          dt, n_steps, modal_method)
     q0 = _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0)
     nm = bridge.n_modes
-    state = (q0, np.zeros((B, n)), np.zeros((B, nm)), np.zeros((B, nm)),
-             np.ascontiguousarray(st["h0"][vidx]))
+    gidx = g_of_vehicle[vidx]
+    threads = _threads()
+    lanes = LANES
+    src, dst, ggeo = _lane_groups(gidx, lanes)
+    G = src.shape[0]
+    vs = vidx[src]                                                   # (G, L) distinct vehicle
+    lanes_of = lambda name: _f64(np.moveaxis(st[name][vs], 1, -1))
+    state = (_f64(np.moveaxis(q0[src], 1, -1)), np.zeros((G, n, lanes)),
+             np.zeros((G, nm, lanes)), np.zeros((G, nm, lanes)), lanes_of("h0"),
+             np.full((G, nr, lanes), -np.inf), np.full((G, nr, lanes), np.inf),
+             np.full((G, nc, lanes), -1, np.int64), np.full((G, nc, lanes), np.inf))
     rec = nt if history else 1
-    out = (np.zeros((B, rec, nr)), np.zeros((B, rec, nc)), np.zeros((B, rec, n)),
-           np.zeros((B, rec, nl)), np.full((B, nr), -np.inf), np.full((B, nr), np.inf),
-           np.full((B, nc), -1, np.int64), np.full((B, nc), np.inf))
-    veh = (st["AK"], st["AC"], st["Gc"], st["Gl"], st["Cc"], st["kt"], st["ct"], st["W"],
-           st["offs"], st["Lm"], st["fc"], st["beta"])
-    brg = (phi, vphi, infl_k, coef, corr, 1.0 / bridge.modal_masses,
-           bridge.modal_propagators(dt), bridge.modal_propagators(dt / 2))
-    idx = (vidx, pidx, g_of_vehicle[vidx])
+    # one scratch row (index B) takes the outputs of padding lanes
+    hist = (np.zeros((B + 1, rec, nr)), np.zeros((B + 1, rec, nc)), np.zeros((B + 1, rec, n)),
+            np.zeros((B + 1, rec, nl)))
+    ibeta = 1.0 / np.where(st["beta"] > 0, st["beta"], np.inf)
+    veh = (lanes_of("AK"), lanes_of("AC"), lanes_of("Gc"), lanes_of("Gl"), lanes_of("Cc"),
+           lanes_of("kt"), lanes_of("ct"), lanes_of("W"), lanes_of("Lm"), lanes_of("fc"),
+           _f64(np.moveaxis(ibeta[vs], 1, -1)),
+           np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
+    road = (_f64(elev), _f64(px0), _f64(1.0 / pdx))
+    brg = (_f64(phi), _f64(vphi), _f64(infl_k), _f64(coef), _f64(corr),
+           _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
+    args = ((src, dst, ggeo, _f64(geoms)) + veh + road + brg + state + hist,
+            (float(x_front0), float(speed), float(dt)),
+            (int(n_steps), lift_off, need_dphi, history))
     chunk = max(1, _CHUNK_WORK // B)
+    tail = args[1]
     for step0 in range(0, nt, chunk):
-        run_chunk(idx, veh, (elev, px0, pdx), brg, state, out, float(x_front0), speed, dt,
-                  step0, min(step0 + chunk, nt), n_steps, lift_off, need_dphi, history)
+        _run_chunk(G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
 
-    r_hist, pout, qout, hout, rmax, rmin, lift, minp = out
+    real = dst.ravel() < B
+    order = dst.ravel()[real]
+
+    def back(a):
+        flat = np.moveaxis(a, -1, 1).reshape((G * lanes,) + a.shape[1:-1])[real]
+        res = np.empty_like(flat)
+        res[order] = flat
+        return res
+
+    rmax, rmin, lift, minp = (back(a) for a in state[5:])
+    r_hist, pout, qout, hout = (a[:B] for a in hist)
     t = np.arange(nt) * dt
     front = x_front0 + speed * t
     # Static responses under the static loads at the same positions, exact.
