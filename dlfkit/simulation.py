@@ -31,12 +31,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import time
 import warnings
 
 import numpy as np
 
 from . import _validate as V
-from ._kernel import LANES, engine_is_compiled, run_groups
+from ._kernel import LANES, engine_is_compiled, flops_per_step, run_groups
 from .bridges.base import BeamBridge
 from .results import SimulationResult
 from .road import RoadProfile
@@ -330,6 +331,10 @@ def _f64(a):
     return np.require(a, np.float64, ["C", "W"])
 
 
+#: What the compiled loop did in this process, for ``dlfkit bench``: wall time in the loop
+#: [s], crossing-steps of real crossings [-] and their estimated floating-point operations [-].
+ENGINE_STATS = {"seconds": 0.0, "crossing_steps": 0, "flops": 0.0}
+
 _PROPAGATORS: dict = {}
 
 
@@ -393,7 +398,6 @@ def warm_up() -> float:
     float
         Wall time it took [s].
     """
-    import time
     from .bridges import Bridge
     from .vehicles import paper_truck
     t0 = time.perf_counter()
@@ -608,8 +612,12 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
             (int(n_steps), lift_off, need_dphi, history))
     chunk = max(1, _CHUNK_WORK // B)
     tail = args[1]
+    t_loop = time.perf_counter()
     for step0 in range(0, nt, chunk):
         _run_chunk(G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
+    ENGINE_STATS["seconds"] += time.perf_counter() - t_loop
+    ENGINE_STATS["crossing_steps"] += B * nt
+    ENGINE_STATS["flops"] += float(B * nt) * flops_per_step(n, nm, nc, nl, nr, need_dphi)
 
     real = dst.ravel() < B
     order = dst.ravel()[real]

@@ -2,9 +2,12 @@
 
 Measured in one run: wall time of 4 trucks x ``n_weights`` x ``n_profiles`` crossings, crossings
 per second, peak resident memory, where the time goes (sampling, profile synthesis, the compiled
-crossing loop), and - on a few of the same samples - the time per crossing of the independent
-``solve_ivp`` reference of the test suite (``tests/reference.py``, found in a source checkout)
-with the DLF difference between the two.
+crossing loop), the estimated GFLOP/s of the compiled loop (operations counted from its body,
+:func:`dlfkit._kernel.flops_per_step`), and - on a few of the same samples - the time per
+crossing of the independent ``solve_ivp`` reference of the test suite (``tests/reference.py``,
+found in a source checkout) with the DLF difference between the two: the ratio is given against
+the tight reference (DOP853, rtol 1e-10) and at equal accuracy (the loosest rtol of 1e-4 ...
+1e-8 whose DLF error against the tight run is no larger than the engine's).
 """
 
 from __future__ import annotations
@@ -55,16 +58,30 @@ def _reference_comparison(spectrum, n_samples: int, bridge, out: list):
     eng = simulate(trucks, bridge, opt.speed, prof, approach_length=opt.approach_length,
                    dt=opt.dt, lift_off=opt.lift_off, history=False)
     t_eng = (time.perf_counter() - t0) / n_samples
-    t0 = time.perf_counter()
-    dlf_ref = [ref.reference_crossing(trucks[i], bridge, opt.speed, prof.x, prof.as_batch()[i],
+    def run(rtol):
+        t0 = time.perf_counter()
+        dlf = [ref.reference_crossing(trucks[i], bridge, opt.speed, prof.x, prof.as_batch()[i],
                                       approach_length=opt.approach_length,
-                                      lift_off=opt.lift_off).dlf
+                                      lift_off=opt.lift_off, rtol=rtol).dlf
                for i in range(n_samples)]
-    t_ref = (time.perf_counter() - t0) / n_samples
+        return np.array(dlf), (time.perf_counter() - t0) / n_samples
+
+    dlf_ref, t_ref = run(1e-10)
+    err_eng = np.abs(eng.dlf_all[:n_samples] / dlf_ref - 1).max()
+    t_equal, rtol_equal = t_ref, 1e-10
+    for rtol in _EQUAL_ACCURACY_RTOLS:          # loosest first: the first good enough is it
+        dlf, t = run(rtol)
+        if np.abs(dlf / dlf_ref - 1).max() <= err_eng:
+            t_equal, rtol_equal = t, rtol
+            break
     for i in range(n_samples):
         out.append({"truck": spectrum.params["truck"], "sample": i, "dlf_engine": eng.dlf_all[i],
                     "dlf_reference": dlf_ref[i]})
-    return t_eng, t_ref
+    return t_eng, t_ref, t_equal, rtol_equal
+
+
+#: Tolerances tried for the reference at the engine's accuracy, loosest first.
+_EQUAL_ACCURACY_RTOLS = (1e-4, 1e-6, 1e-8)
 
 
 def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
@@ -91,9 +108,11 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
 
     from .. import Bridge, dlf_spectrum
     from ..montecarlo import table5
+    from ..simulation import ENGINE_STATS
 
     bridge = Bridge.paper_example()
     dlf_spectrum("S2", 1, 2, seed=seed, progress=False)          # compile outside the timing
+    ENGINE_STATS.update(seconds=0.0, crossing_steps=0, flops=0.0)
     timings = {}
     spectra = {}
     t_all = time.perf_counter()
@@ -114,25 +133,38 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
         total = phases.sum()
         print_fn("  where the time goes: " + ", ".join(
             f"{k} {v:.2f} s ({v / total:.0%})" for k, v in phases.items()))
+    loop_s = ENGINE_STATS["seconds"]
+    gflops = ENGINE_STATS["flops"] / loop_s / 1e9 if loop_s > 0 else float("nan")
+    print_fn(f"  compiled loop {loop_s:.2f} s: {n / loop_s:.0f} crossings/s, "
+             f"{ENGINE_STATS['crossing_steps'] / loop_s / 1e6:.2f} M crossing-steps/s, "
+             f"estimated {gflops:.2f} GFLOP/s ({gflops / numba.get_num_threads():.2f} per thread)")
     print_fn(table5(spectra).round(3).to_string(index=False))
     result = {"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
-              "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb()}
+              "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb(),
+              "loop_s": loop_s, "gflops": gflops}
     rows = []
     per = [_reference_comparison(spectra[t], reference_samples, bridge, rows) for t in spectra]
     per = [p for p in per if p is not None]
     if per:
         t_eng = np.mean([p[0] for p in per])
         t_ref = np.mean([p[1] for p in per])
+        t_equal = np.mean([p[2] for p in per])
+        rtol_equal = "/".join(f"{r:g}" for r in sorted({p[3] for p in per}))
         df = pd.DataFrame(rows)
         rel = (df["dlf_engine"] / df["dlf_reference"] - 1).abs()
         # The engine's per-crossing cost in the full run (batches of 250) is what counts.
         ratio = t_ref / (wall / n)
         print_fn(f"solve_ivp reference (tests/reference.py, DOP853 rtol 1e-10, compiled RHS): "
                  f"{t_ref:.2f} s per crossing on {len(df)} of the same samples")
+        ratio_equal = t_equal / (wall / n)
         print_fn(f"  engine {wall / n * 1e3:.2f} ms per crossing in the full run: {ratio:.0f}x "
                  f"faster; DLF difference max {rel.max():.2e}, mean {rel.mean():.2e}")
+        print_fn(f"  at equal accuracy (reference rtol {rtol_equal}, DLF error <= the "
+                 f"engine's): {t_equal:.2f} s per crossing, reference ratio {ratio_equal:.0f}x")
         result.update(reference_s_per_crossing=t_ref, speedup=ratio,
-                      dlf_rel_diff_max=float(rel.max()))
+                      dlf_rel_diff_max=float(rel.max()),
+                      reference_equal_s_per_crossing=t_equal, speedup_equal=ratio_equal,
+                      reference_equal_rtol=rtol_equal)
     else:
         print_fn("solve_ivp reference not found (needs a source checkout with tests/); skipped")
     return result
