@@ -164,7 +164,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     re = np.empty((3, nc, L)); rs = np.empty((3, nc, L))
     acc = np.empty(L); acc2 = np.empty(L); v = np.empty(L); vd = np.empty(L)
     tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
-    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L)
+    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L); bits = np.empty(L, np.int64)
+    scale = bits.view(np.float64)
     mx = np.empty((nr, L)); mn = np.empty((nr, L)); lf = np.empty((nc, L), np.int64); mp = np.empty((nc, L))
     for g in range(g0, g1):
         ig = ggeo[g]
@@ -172,8 +173,23 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
         phg, vphg, infg, offg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig]
         dsg = dst[g]
-        q[:, :] = Sq[g]; qd[:, :] = Sqd[g]; z[:, :] = Sz[g]; zd[:, :] = Szd[g]; h[:, :] = Sh[g]
-        mx[:, :] = rmax[g]; mn[:, :] = rmin[g]; lf[:, :] = lift[g]; mp[:, :] = minp[g]
+        Sqg, Sqdg, Szg, Szdg, Shg = Sq[g], Sqd[g], Sz[g], Szd[g], Sh[g]
+        rmxg, rmng, lfg, mpg = rmax[g], rmin[g], lift[g], minp[g]
+        for a in range(LANES):
+            for i in range(n):
+                q[i, a] = Sqg[i, a]
+                qd[i, a] = Sqdg[i, a]
+            for m in range(nm):
+                z[m, a] = Szg[m, a]
+                zd[m, a] = Szdg[m, a]
+            for l in range(nl):
+                h[l, a] = Shg[l, a]
+            for r in range(nr):
+                mx[r, a] = rmxg[r, a]
+                mn[r, a] = rmng[r, a]
+            for k in range(nc):
+                lf[k, a] = lfg[k, a]
+                mp[k, a] = mpg[k, a]
         for step in range(step0, step1):
             t = step * dt
             # ---- the road at the half-steps of this step (slot 0 from the previous step)
@@ -326,7 +342,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for i in range(n):
                         for a in range(LANES):
                             acc[a] += Lmg[l, i, a] * qs[i, a]
-                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl)
+                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale)
                     for i in range(n):
                         for a in range(LANES):
                             kq[s, i, a] += Glg[i, l, a] * hl[a]
@@ -393,15 +409,40 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 for i in range(n):
                     for a in range(LANES):
                         acc[a] += Lmg[l, i, a] * q[i, a]
-                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl)
+                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale)
                 for a in range(LANES):
                     h[l, a] = hl[a]
-        Sq[g] = q; Sqd[g] = qd; Sz[g] = z; Szd[g] = zd; Sh[g] = h
-        rmax[g] = mx; rmin[g] = mn; lift[g] = lf; minp[g] = mp
+        for a in range(LANES):
+            for i in range(n):
+                Sqg[i, a] = q[i, a]
+                Sqdg[i, a] = qd[i, a]
+            for m in range(nm):
+                Szg[m, a] = z[m, a]
+                Szdg[m, a] = zd[m, a]
+            for l in range(nl):
+                Shg[l, a] = h[l, a]
+            for r in range(nr):
+                rmxg[r, a] = mx[r, a]
+                rmng[r, a] = mn[r, a]
+            for k in range(nc):
+                lfg[k, a] = lf[k, a]
+                mpg[k, a] = mp[k, a]
+
+
+# exp(x) for x <= 0 in the lane loop: x = k ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor
+# polynomial of degree 13 (truncation < 5e-18 relative) and 2^k built in the exponent bits. A
+# libm call per lane does not vectorise and was most of the loop's time; this does, and gives
+# the same bits in every lane (plain IEEE operations, no fastmath).
+_LN2_HI = 6.93147180369123816490e-01      # fdlibm's split of ln 2: k * _LN2_HI is exact
+_LN2_LO = 1.90821492927058770002e-10
+_INV_LN2 = 1.44269504088896338700e+00
+_EXP_MIN = -708.0                          # exp(-708) ~ 3e-308, the last normal range
+_C = (1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040, 1.0 / 40320,
+      1.0 / 362880, 1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600, 1.0 / 6227020800)
 
 
 @njit(cache=_CACHE, nogil=True, inline="always")
-def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out):
+def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale):
     """Fancher's exponential map of every lane: friction force after a monotone stroke ``dd``.
 
     ``fc + (h0 - fc) exp(-dd / beta)`` for ``dd > 0``, ``-fc + (h0 + fc) exp(dd / beta)`` for
@@ -414,12 +455,29 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out):
         d = dd[a]
         sg[a] = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
         x = -abs(d) * ibeta[l, a]
-        arg[a] = x if d != 0.0 else 0.0
-    for a in range(LANES):
-        arg[a] = math.exp(arg[a])
+        x = x if d != 0.0 else 0.0
+        x = max(x, _EXP_MIN)
+        kf = math.floor(x * _INV_LN2 + 0.5)
+        r = (x - kf * _LN2_HI) - kf * _LN2_LO
+        p = _C[13]
+        p = _C[12] + r * p
+        p = _C[11] + r * p
+        p = _C[10] + r * p
+        p = _C[9] + r * p
+        p = _C[8] + r * p
+        p = _C[7] + r * p
+        p = _C[6] + r * p
+        p = _C[5] + r * p
+        p = _C[4] + r * p
+        p = _C[3] + r * p
+        p = _C[2] + r * p
+        p = _C[1] + r * p
+        p = _C[0] + r * p
+        arg[a] = p
+        bits[a] = (np.int64(kf) + 1023) << 52
     for a in range(LANES):
         sf = sg[a] * fc[l, a]
-        out[a] = sf + (h[l, a] - sf) * arg[a]
+        out[a] = sf + (h[l, a] - sf) * (arg[a] * scale[a])
 
 
 def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool = True) -> int:
