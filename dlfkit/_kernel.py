@@ -55,8 +55,9 @@ import numpy as np
 
 __all__ = ["run_groups", "LANES", "flops_per_step", "engine_is_compiled", "cache_dir"]
 
-#: Crossings per lock-step group [-] (two AVX-512 or four AVX2 vectors of float64).
-LANES = 8
+#: Most crossings per lock-step group [-] (two AVX-512 or four AVX2 vectors of float64); a
+#: batch of fewer crossings runs them all in one group.
+LANES = 16
 
 
 # ---------------------------------------------------------------------------------------------
@@ -144,7 +145,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     ``r_out, p_out, q_out, h_out`` (a scratch row for padding lanes). ``src`` is not read here
     (the crossing each lane copies, kept for the caller).
     """
-    L = LANES
+    L = Sq.shape[2]
     n = Sq.shape[1]
     nm = E.shape[0]
     nc = W.shape[1]
@@ -175,7 +176,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
         dsg = dst[g]
         Sqg, Sqdg, Szg, Szdg, Shg = Sq[g], Sqd[g], Sz[g], Szd[g], Sh[g]
         rmxg, rmng, lfg, mpg = rmax[g], rmin[g], lift[g], minp[g]
-        for a in range(LANES):
+        for a in range(L):
             for i in range(n):
                 q[i, a] = Sqg[i, a]
                 qd[i, a] = Sqdg[i, a]
@@ -196,7 +197,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
             for slot in range(3):
                 if slot == 0 and step > step0:
                     for k in range(nc):
-                        for a in range(LANES):
+                        for a in range(L):
                             re[0, k, a] = re[2, k, a]
                             rs[0, k, a] = rs[2, k, a]
                     continue
@@ -209,23 +210,23 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 xf = x_front0 + speed * tau
                 for k in range(nc):
                     xk = xf - offg[k]
-                    for a in range(LANES):
-                        ip = pig[k, a]
+                    for a in range(L):
+                        ip = np.uint64(pig[k, a])
                         f = (xk - px0[ip]) * ipdx[ip]
-                        fl = min(max(math.floor(f), 0.0), hi_j)
-                        j0 = int(fl)
+                        fl = min(max(np.floor(f), 0.0), hi_j)
+                        j0 = np.uint64(fl)
                         w = f - fl
                         e0 = elev[ip, j0]
-                        e1 = elev[ip, j0 + 1]
+                        e1 = elev[ip, j0 + np.uint64(1)]
                         re[slot, k, a] = e0 * (1.0 - w) + e1 * w
                         rs[slot, k, a] = speed * (e1 - e0) * ipdx[ip]
             for l in range(nl):
-                for a in range(LANES):
+                for a in range(L):
                     acc[a] = 0.0
                 for i in range(n):
-                    for a in range(LANES):
+                    for a in range(L):
                         acc[a] += Lmg[l, i, a] * q[i, a]
-                for a in range(LANES):
+                for a in range(L):
                     d0[l, a] = acc[a]
             for s in range(4):
                 # ---- the stage state: vehicle by RK4, bridge through the modal propagators
@@ -233,23 +234,23 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     jj = 2 * step
                     slot = 0
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             qs[i, a] = q[i, a]
                             qds[i, a] = qd[i, a]
                     for m in range(nm):
-                        for a in range(LANES):
+                        for a in range(L):
                             zs[m, a] = z[m, a]
                             zds[m, a] = zd[m, a]
                 elif s == 1:
                     jj = 2 * step + 1
                     slot = 1
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             qs[i, a] = q[i, a] + hh * kv[0, i, a]
                             qds[i, a] = qd[i, a] + hh * kq[0, i, a]
                     for m in range(nm):
                         e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
-                        for a in range(LANES):
+                        for a in range(L):
                             zz = z[m, a]
                             vv = zd[m, a] + hh * kz[0, m, a]
                             zs[m, a] = e00 * zz + e01 * vv
@@ -258,63 +259,63 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     jj = 2 * step + 1
                     slot = 1
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             qs[i, a] = q[i, a] + hh * kv[1, i, a]
                             qds[i, a] = qd[i, a] + hh * kq[1, i, a]
                     for m in range(nm):
                         e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
-                        for a in range(LANES):
+                        for a in range(L):
                             zs[m, a] = e00 * z[m, a] + e01 * zd[m, a]
                             zds[m, a] = e10 * z[m, a] + e11 * zd[m, a] + hh * kz[1, m, a]
                 else:
                     jj = 2 * step + 2
                     slot = 2
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             qs[i, a] = q[i, a] + dt * kv[2, i, a]
                             qds[i, a] = qd[i, a] + dt * kq[2, i, a]
                     for m in range(nm):
                         f00, f01, f10, f11 = E[m, 0, 0], E[m, 0, 1], E[m, 1, 0], E[m, 1, 1]
                         h01 = dt * Eh[m, 0, 1]
                         h11 = dt * Eh[m, 1, 1]
-                        for a in range(LANES):
+                        for a in range(L):
                             zs[m, a] = f00 * z[m, a] + f01 * zd[m, a] + h01 * kz[2, m, a]
                             zds[m, a] = f10 * z[m, a] + f11 * zd[m, a] + h11 * kz[2, m, a]
                 # ---- the derivatives at the stage
                 for i in range(n):
-                    for a in range(LANES):
+                    for a in range(L):
                         kv[s, i, a] = qds[i, a]
                         acc[a] = 0.0
                     for j in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             acc[a] -= AKg[i, j, a] * qs[j, a] + ACg[i, j, a] * qds[j, a]
-                    for a in range(LANES):
+                    for a in range(L):
                         kq[s, i, a] = acc[a]
                 for m in range(nm):
-                    for a in range(LANES):
+                    for a in range(L):
                         kz[s, m, a] = 0.0
                 for k in range(nc):
-                    for a in range(LANES):
+                    for a in range(L):
                         v[a] = 0.0
                         vd[a] = 0.0
                     for m in range(nm):
                         ph = phg[jj, k, m]
-                        for a in range(LANES):
+                        for a in range(L):
                             v[a] += ph * zs[m, a]
                     if need_dphi:
                         for m in range(nm):
                             ph = phg[jj, k, m]
                             vph = vphg[jj, k, m]
-                            for a in range(LANES):
+                            for a in range(L):
                                 vd[a] += ph * zds[m, a] + vph * zs[m, a]
-                    for a in range(LANES):
+                    for a in range(L):
                         acc[a] = 0.0
                         acc2[a] = 0.0
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             acc[a] += Ccg[k, i, a] * qs[i, a]
                             acc2[a] += Ccg[k, i, a] * qds[i, a]
-                    for a in range(LANES):
+                    for a in range(L):
                         u = re[slot, k, a] - v[a]
                         ud = rs[slot, k, a] - vd[a]
                         tfa = ktg[k, a] * (acc[a] - u) + ctg[k, a] * (acc2[a] - ud)
@@ -325,54 +326,54 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         pk[a] = Wg[k, a] - tfa + e
                         fk[a] = ktg[k, a] * u + ctg[k, a] * ud + e
                     if s == 0:
-                        for a in range(LANES):
+                        for a in range(L):
                             p[k, a] = pk[a]
                             ex[k, a] = ek[a]
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             kq[s, i, a] += Gcg[i, k, a] * fk[a]
                     for m in range(nm):
                         ph = phg[jj, k, m]
                         im = inv_mass[m]
-                        for a in range(LANES):
+                        for a in range(L):
                             kz[s, m, a] += pk[a] * ph * im
                 for l in range(nl):
-                    for a in range(LANES):
+                    for a in range(L):
                         acc[a] = -d0[l, a]
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             acc[a] += Lmg[l, i, a] * qs[i, a]
-                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale)
+                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
                     for i in range(n):
-                        for a in range(LANES):
+                        for a in range(L):
                             kq[s, i, a] += Glg[i, l, a] * hl[a]
                 if s == 0:
                     # ---- bookkeeping at the full step: responses by mode acceleration
                     for r in range(nr):
-                        for a in range(LANES):
+                        for a in range(L):
                             acc[a] = 0.0
                         for k in range(nc):
                             iv = infg[step, k, r]
-                            for a in range(LANES):
+                            for a in range(L):
                                 acc[a] += p[k, a] * iv
                         for m in range(nm):
                             cf = coef[r, m]
                             cr = corr[r, m]
-                            for a in range(LANES):
+                            for a in range(L):
                                 acc[a] += cf * z[m, a] - cr * kz[0, m, a]
-                        for a in range(LANES):
+                        for a in range(L):
                             mx[r, a] = max(mx[r, a], acc[a])
                             mn[r, a] = min(mn[r, a], acc[a])
                         if record:
-                            for a in range(LANES):
+                            for a in range(L):
                                 r_out[dsg[a], step, r] = acc[a]
                     for k in range(nc):
-                        for a in range(LANES):
+                        for a in range(L):
                             first = (ex[k, a] > 0.0) & (lf[k, a] < 0)
                             lf[k, a] = step if first else lf[k, a]
                             mp[k, a] = min(mp[k, a], p[k, a])
                     if record:
-                        for a in range(LANES):
+                        for a in range(L):
                             b = dsg[a]
                             for k in range(nc):
                                 p_out[b, step, k] = p[k, a]
@@ -386,7 +387,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 break
             # ---- combine: RK4 for the vehicle, Lawson-RK4 for the bridge modes
             for i in range(n):
-                for a in range(LANES):
+                for a in range(L):
                     q[i, a] += dt6 * (kv[0, i, a] + 2.0 * kv[1, i, a] + 2.0 * kv[2, i, a]
                                       + kv[3, i, a])
                     qd[i, a] += dt6 * (kq[0, i, a] + 2.0 * kq[1, i, a] + 2.0 * kq[2, i, a]
@@ -395,7 +396,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 f00, f01, f10, f11 = E[m, 0, 0], E[m, 0, 1], E[m, 1, 0], E[m, 1, 1]
                 h01 = 2.0 * Eh[m, 0, 1]
                 h11 = 2.0 * Eh[m, 1, 1]
-                for a in range(LANES):
+                for a in range(L):
                     zz = z[m, a]
                     vv = zd[m, a]
                     g23 = kz[1, m, a] + kz[2, m, a]
@@ -404,15 +405,15 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                                 + dt6 * (f11 * kz[0, m, a] + h11 * g23 + kz[3, m, a]))
             # leaf friction: exact map over the step's stroke (monotone within one short step)
             for l in range(nl):
-                for a in range(LANES):
+                for a in range(L):
                     acc[a] = -d0[l, a]
                 for i in range(n):
-                    for a in range(LANES):
+                    for a in range(L):
                         acc[a] += Lmg[l, i, a] * q[i, a]
-                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale)
-                for a in range(LANES):
+                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
+                for a in range(L):
                     h[l, a] = hl[a]
-        for a in range(LANES):
+        for a in range(L):
             for i in range(n):
                 Sqg[i, a] = q[i, a]
                 Sqdg[i, a] = qd[i, a]
@@ -442,7 +443,7 @@ _C = (1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040, 1.
 
 
 @njit(cache=_CACHE, nogil=True, inline="always")
-def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale):
+def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale, L):
     """Fancher's exponential map of every lane: friction force after a monotone stroke ``dd``.
 
     ``fc + (h0 - fc) exp(-dd / beta)`` for ``dd > 0``, ``-fc + (h0 + fc) exp(dd / beta)`` for
@@ -451,13 +452,13 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale):
     envelopes and unconditionally stable, however fast the stroke: an explicit step of the
     equivalent ODE would not be once ``|d delta| > ~2.8 beta`` per step.
     """
-    for a in range(LANES):
+    for a in range(L):
         d = dd[a]
         sg[a] = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
         x = -abs(d) * ibeta[l, a]
         x = x if d != 0.0 else 0.0
         x = max(x, _EXP_MIN)
-        kf = math.floor(x * _INV_LN2 + 0.5)
+        kf = np.floor(x * _INV_LN2 + 0.5)
         r = (x - kf * _LN2_HI) - kf * _LN2_LO
         p = _C[13]
         p = _C[12] + r * p
@@ -475,7 +476,7 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale):
         p = _C[0] + r * p
         arg[a] = p
         bits[a] = (np.int64(kf) + 1023) << 52
-    for a in range(LANES):
+    for a in range(L):
         sf = sg[a] * fc[l, a]
         out[a] = sf + (h[l, a] - sf) * (arg[a] * scale[a])
 
