@@ -55,9 +55,10 @@ import numpy as np
 
 __all__ = ["run_groups", "LANES", "flops_per_step", "engine_is_compiled", "cache_dir"]
 
-#: Most crossings per lock-step group [-] (two AVX-512 or four AVX2 vectors of float64); a
+#: Most crossings per lock-step group [-] (8 AVX2 vectors of float64: the loop overheads are
+#: paid once per 32 crossings); a
 #: batch of fewer crossings runs them all in one group.
-LANES = 16
+LANES = 32
 
 
 # ---------------------------------------------------------------------------------------------

@@ -51,6 +51,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -321,17 +322,44 @@ def _synthesize_cosine(xr, gamma, amplitude, phase) -> np.ndarray:
     return out
 
 
+def _synthesis_threads() -> int:
+    """Threads for profile synthesis: numba's count if set (NUMBA_NUM_THREADS), else the CPUs."""
+    try:
+        n = int(os.environ.get("NUMBA_NUM_THREADS", "0"))
+    except ValueError:
+        n = 0
+    if n <= 0:
+        n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, n or 1)
+
+
 def _synthesize_fft(n_points, n_fft, index, amplitude, phase) -> np.ndarray:
-    """Same cosine sum on bins m / (n_fft dx), by inverse real FFT, in blocks of profiles."""
+    """Same cosine sum on bins m / (n_fft dx), by inverse real FFT, in blocks of profiles.
+
+    The blocks run on threads side by side (NumPy and pocketfft release the GIL); every row is
+    computed on its own, so the result does not depend on the blocking.
+    """
     n_prof = amplitude.shape[0]
     out = np.empty((n_prof, n_points))
-    block = max(1, _BLOCK_ELEMENTS // n_fft)
-    for p in range(0, n_prof, block):
-        spec = np.zeros((min(block, n_prof - p), n_fft // 2 + 1), dtype=complex)
+
+    def fill(p0, p1):
+        spec = np.zeros((p1 - p0, n_fft // 2 + 1), dtype=complex)
         # irfft gives x_j = (1/M) [C_0 + 2 Re sum_m C_m e^{2 pi i m j / M}], so
         # C_m = (M/2) A_m e^{-i theta_m} yields sum_m A_m cos(2 pi m j / M - theta_m).
-        spec[:, index] = (0.5 * n_fft) * amplitude[p:p + block] * np.exp(-1j * phase[p:p + block])
-        out[p:p + block] = scipy.fft.irfft(spec, n=n_fft, axis=-1)[:, :n_points]
+        spec[:, index] = (0.5 * n_fft) * amplitude[p0:p1] * np.exp(-1j * phase[p0:p1])
+        out[p0:p1] = scipy.fft.irfft(spec, n=n_fft, axis=-1)[:, :n_points]
+
+    threads = _synthesis_threads()
+    block = max(1, _BLOCK_ELEMENTS // n_fft)
+    step = max(1, min(block, -(-n_prof // threads)))
+    ranges = [(p, min(p + step, n_prof)) for p in range(0, n_prof, step)]
+    if threads == 1 or len(ranges) == 1:
+        for r in ranges:
+            fill(*r)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(min(threads, len(ranges))) as pool:
+            list(pool.map(lambda r: fill(*r), ranges))
     return out
 
 
