@@ -98,6 +98,18 @@ def _decimate(n: int, most: int = 4000) -> slice:
     return slice(None, None, max(1, math.ceil(n / most)))
 
 
+def _announce_compiling(div) -> None:
+    """Say "compiling the engine once..." before a first crossing that will compile (issue #11).
+
+    A fresh install compiles the crossing loop on its first call (several seconds; cached
+    after). ``dlfkit.simulation.engine_is_compiled`` tells whether that is still to come.
+    """
+    from ..simulation import engine_is_compiled
+    if not engine_is_compiled():
+        div.text = ("<i>compiling the engine once&hellip; (a few seconds, on the first crossing "
+                    "of a fresh install only)</i>")
+
+
 class Panel:
     """Base of the workbench panels (see the module docstring for the interface).
 
@@ -195,6 +207,7 @@ class Panel:
     # ------------------------------------------------------------------ compute and draw
     def update(self) -> None:
         """Recompute from the settings and assign the figures' data."""
+        _announce_compiling(self._div)
         try:
             self._compute()
             self.error = None

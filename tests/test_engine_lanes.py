@@ -1,0 +1,165 @@
+"""The lock-step lane kernel (issue #11): bit-identical results whatever the lane count and
+batch, the compiled-kernel cache of a read-only install, and the benchmark's report.
+
+No timings are asserted here: speed is measured with ``dlfkit bench``.
+"""
+
+import os
+import shutil
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dlfkit
+from dlfkit import simulation as S
+from dlfkit.road import RoadProfile
+from dlfkit.simulation import required_profile_range
+
+ROOT = Path(__file__).resolve().parents[1]
+FIELDS = ("response_max", "response_min", "min_contact_force", "lift_off_time")
+HISTORIES = ("response_dynamic_all", "contact_force_all", "vehicle_displacement_all",
+             "leaf_friction_force_all")
+
+
+def _batch(truck="T5", n=11, a=2e-5, seed0=0):
+    bridge = dlfkit.Bridge.paper_example()
+    trucks = [dlfkit.paper_truck(truck, w) for w in np.linspace(150e3, 300e3, n)]
+    lo, hi = required_profile_range(trucks[0].length, bridge.length, 24.6, 50.0)
+    prof = RoadProfile.from_psd(np.full(n, a), np.full(n, 2.0), start=lo - 1, end=hi + 1,
+                                dx=0.05, method="fft", n_profiles=n,
+                                seed=list(range(seed0, seed0 + n)))
+    return trucks, bridge, prof
+
+
+def _same(a, b, i=None, history=True):
+    for name in FIELDS + (HISTORIES if history else ()):
+        x, y = getattr(a, name), getattr(b, name)
+        if i is not None:           # b is a lone crossing: a batch axis of 1
+            x, y = x[i], y[0]
+        assert np.array_equal(x, y, equal_nan=True), name
+
+
+@pytest.mark.parametrize("truck", ["S2", "T5"])
+def test_lane_count_does_not_change_a_bit(truck, monkeypatch):
+    # rough enough for lift-off (the branch-free select) and leaf springs slipping
+    trucks, bridge, prof = _batch(truck)
+    wide = S.simulate(trucks, bridge, 24.6, prof)
+    assert np.isfinite(wide.lift_off_time).any()
+    for lanes in (1, 3, 4):
+        monkeypatch.setattr(S, "LANES", lanes)
+        _same(S.simulate(trucks, bridge, 24.6, prof), wide)
+
+
+def test_alone_or_anywhere_in_a_batch_is_the_same():
+    trucks, bridge, prof = _batch("T4", n=37, a=5e-6)
+    full = S.simulate(trucks, bridge, 24.6, prof, history=False)
+    z = prof.as_batch()
+    for i in (0, 17, 36):          # first lane, middle, the padded last group
+        one = S.simulate(trucks[i], bridge, 24.6, RoadProfile(prof.x, z[i]), history=False)
+        _same(full, one, i, history=False)
+    part = S.simulate(trucks[5:30], bridge, 24.6, RoadProfile(prof.x, z[5:30]), history=False)
+    for name in FIELDS:
+        assert np.array_equal(getattr(part, name), getattr(full, name)[5:30], equal_nan=True)
+
+
+def test_threads_do_not_change_a_bit(monkeypatch):
+    trucks, bridge, prof = _batch("S3", n=40)
+    two = S.simulate(trucks, bridge, 24.6, prof, history=False)
+    monkeypatch.setattr(S, "_threads", lambda: 1)
+    _same(S.simulate(trucks, bridge, 24.6, prof, history=False), two, history=False)
+
+
+def test_mixed_geometries_group_apart():
+    bridge = dlfkit.Bridge.paper_example()
+    a, b = dlfkit.paper_truck("T5", 200e3), dlfkit.paper_truck("T5", 260e3)
+    # the same truck type: one layout, here the same geometry, in an interleaved batch
+    res = S.simulate([a, b, a, b, a], bridge, 24.6)
+    alone = S.simulate(b, bridge, 24.6)
+    _same(res, alone, 3)
+
+
+def test_engine_is_compiled_after_a_crossing():
+    S.simulate(dlfkit.paper_truck("S2", 150e3), dlfkit.Bridge.paper_example(), 24.6,
+               history=False)
+    assert S.engine_is_compiled()
+
+
+def test_read_only_install_caches_elsewhere(tmp_path):
+    """A read-only package directory and an unwritable home: import works, the kernel is
+    cached in a per-user temporary directory (subprocess; compiles once, ~10 s).
+
+    Unwritable for root too: every ``__pycache__`` and ``~/.cache`` is a plain file, so no
+    directory can be made there, on top of the permission bits.
+    """
+    site = tmp_path / "site"
+    shutil.copytree(ROOT / "dlfkit", site / "dlfkit",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    shutil.copytree(ROOT / "data", site / "dlfkit" / "data")
+    for d in [p for p in (site / "dlfkit").rglob("*") if p.is_dir()] + [site / "dlfkit"]:
+        (d / "__pycache__").write_text("not a directory")
+    home = tmp_path / "home"
+    home.mkdir()
+    (home / ".cache").write_text("not a directory")
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    for d in (site, home):
+        for p in [d, *d.rglob("*")]:
+            p.chmod(p.stat().st_mode & ~(stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH))
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_CACHE_DIR", "XDG_CACHE_HOME", "PYTHONPATH")}
+    env.update(HOME=str(home), TMPDIR=str(tmp), PYTHONPATH=str(site))
+    code = ("import dlfkit, dlfkit._kernel as K, dlfkit.simulation as S;"
+            "assert K.__file__.startswith(%r), K.__file__;"
+            "print(K.cache_dir()); print(S.engine_is_compiled());"
+            "S.warm_up(); print(S.engine_is_compiled())" % str(site))
+    try:
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, timeout=600, cwd=tmp)
+        assert out.returncode == 0, out.stderr
+        cache, before, after = out.stdout.split()
+        assert cache.startswith(str(tmp)), cache
+        assert before == "False" and after == "True"
+        assert list(Path(cache).rglob("*.nbi")), "nothing was cached"
+        # a second process loads it from there
+        again = subprocess.run([sys.executable, "-c", "import dlfkit.simulation as S;"
+                                "print(S.engine_is_compiled())"], env=env,
+                               capture_output=True, text=True, timeout=600, cwd=tmp)
+        assert again.stdout.split() == ["True"], again.stderr
+    finally:
+        for p in [site, home, *site.rglob("*"), *home.rglob("*")]:
+            if p.is_dir():
+                p.chmod(p.stat().st_mode | stat.S_IWUSR)
+
+
+def test_cache_fallback_order(tmp_path, monkeypatch):
+    """The choice itself, without compiling: unwritable package dir -> user cache -> temp."""
+    from dlfkit import _kernel as K
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(K, "__file__", str(tmp_path / "ro" / "_kernel.py"))
+    real = K._writable_dir
+    monkeypatch.setattr(K, "_writable_dir",
+                        lambda p: False if "ro" in p.parts or "home" in p.parts else real(p))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    monkeypatch.setitem(sys.modules, "platformdirs", None)
+    chosen, cache = K._choose_cache_dir()
+    assert cache and chosen == str(tmp_path / "xdg" / "dlfkit" / "numba")
+    monkeypatch.setattr(K, "_writable_dir", lambda p: False)
+    assert K._choose_cache_dir() == (None, False)
+
+
+def test_bench_reports_rates_flops_and_reference_ratio():
+    pytest.importorskip("pandas")
+    out = subprocess.run([sys.executable, "-m", "dlfkit", "bench", "--weights", "2",
+                          "--profiles", "2", "--reference", "1"], capture_output=True,
+                         text=True, timeout=900, cwd=ROOT,
+                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert "crossings/s" in text
+    assert "GFLOP/s" in text
+    assert "reference ratio" in text and "x faster" in text
