@@ -157,9 +157,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     dt6 = dt / 6.0
     lo = 1.0 if lift_off else 0.0
     hi_j = n_el - 2.0
-    q = np.empty((n, L)); qd = np.empty((n, L)); z = np.empty((nm, L)); zd = np.empty((nm, L))
-    h = np.empty((nl, L)); d0 = np.empty((nl, L))
-    qs = np.empty((n, L)); qds = np.empty((n, L)); zs = np.empty((nm, L)); zds = np.empty((nm, L))
+    d0 = np.empty((nl, L))
+    qsb = np.empty((n, L)); qdsb = np.empty((n, L)); zsb = np.empty((nm, L))
+    zdsb = np.empty((nm, L))
     kq = np.empty((4, n, L)); kv = np.empty((4, n, L)); kz = np.empty((4, nm, L))
     p = np.empty((nc, L)); ex = np.empty((nc, L))
     # road elevation and speed x slope under each contact at half-steps 2i, 2i+1, 2i+2
@@ -168,30 +168,15 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
     hl = np.empty(L); arg = np.empty(L); sg = np.empty(L); bits = np.empty(L, np.int64)
     scale = bits.view(np.float64)
-    mx = np.empty((nr, L)); mn = np.empty((nr, L)); lf = np.empty((nc, L), np.int64); mp = np.empty((nc, L))
     for g in range(g0, g1):
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
         phg, vphg, infg, offg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig]
         dsg = dst[g]
-        Sqg, Sqdg, Szg, Szdg, Shg = Sq[g], Sqd[g], Sz[g], Szd[g], Sh[g]
-        rmxg, rmng, lfg, mpg = rmax[g], rmin[g], lift[g], minp[g]
-        for a in range(L):
-            for i in range(n):
-                q[i, a] = Sqg[i, a]
-                qd[i, a] = Sqdg[i, a]
-            for m in range(nm):
-                z[m, a] = Szg[m, a]
-                zd[m, a] = Szdg[m, a]
-            for l in range(nl):
-                h[l, a] = Shg[l, a]
-            for r in range(nr):
-                mx[r, a] = rmxg[r, a]
-                mn[r, a] = rmng[r, a]
-            for k in range(nc):
-                lf[k, a] = lfg[k, a]
-                mp[k, a] = mpg[k, a]
+        # the group's state and running extremes, updated in place (views, lane index last)
+        q, qd, z, zd, h = Sq[g], Sqd[g], Sz[g], Szd[g], Sh[g]
+        mx, mn, lf, mp = rmax[g], rmin[g], lift[g], minp[g]
         for step in range(step0, step1):
             t = step * dt
             # ---- the road at the half-steps of this step (slot 0 from the previous step)
@@ -234,21 +219,17 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 if s == 0:
                     jj = 2 * step
                     slot = 0
+                    qs, qds, zs, zds = q, qd, z, zd          # read only: no copy
+                else:
+                    qs, qds, zs, zds = qsb, qdsb, zsb, zdsb
+                    jj = 2 * step + (1 if s < 3 else 2)
+                    slot = 1 if s < 3 else 2
+                    cs = hh if s < 3 else dt
                     for i in range(n):
                         for a in range(L):
-                            qs[i, a] = q[i, a]
-                            qds[i, a] = qd[i, a]
-                    for m in range(nm):
-                        for a in range(L):
-                            zs[m, a] = z[m, a]
-                            zds[m, a] = zd[m, a]
-                elif s == 1:
-                    jj = 2 * step + 1
-                    slot = 1
-                    for i in range(n):
-                        for a in range(L):
-                            qs[i, a] = q[i, a] + hh * kv[0, i, a]
-                            qds[i, a] = qd[i, a] + hh * kq[0, i, a]
+                            qs[i, a] = q[i, a] + cs * kv[s - 1, i, a]
+                            qds[i, a] = qd[i, a] + cs * kq[s - 1, i, a]
+                if s == 1:
                     for m in range(nm):
                         e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
                         for a in range(L):
@@ -257,24 +238,12 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                             zs[m, a] = e00 * zz + e01 * vv
                             zds[m, a] = e10 * zz + e11 * vv
                 elif s == 2:
-                    jj = 2 * step + 1
-                    slot = 1
-                    for i in range(n):
-                        for a in range(L):
-                            qs[i, a] = q[i, a] + hh * kv[1, i, a]
-                            qds[i, a] = qd[i, a] + hh * kq[1, i, a]
                     for m in range(nm):
                         e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
                         for a in range(L):
                             zs[m, a] = e00 * z[m, a] + e01 * zd[m, a]
                             zds[m, a] = e10 * z[m, a] + e11 * zd[m, a] + hh * kz[1, m, a]
-                else:
-                    jj = 2 * step + 2
-                    slot = 2
-                    for i in range(n):
-                        for a in range(L):
-                            qs[i, a] = q[i, a] + dt * kv[2, i, a]
-                            qds[i, a] = qd[i, a] + dt * kq[2, i, a]
+                elif s == 3:
                     for m in range(nm):
                         f00, f01, f10, f11 = E[m, 0, 0], E[m, 0, 1], E[m, 1, 0], E[m, 1, 1]
                         h01 = dt * Eh[m, 0, 1]
@@ -414,21 +383,6 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
                 for a in range(L):
                     h[l, a] = hl[a]
-        for a in range(L):
-            for i in range(n):
-                Sqg[i, a] = q[i, a]
-                Sqdg[i, a] = qd[i, a]
-            for m in range(nm):
-                Szg[m, a] = z[m, a]
-                Szdg[m, a] = zd[m, a]
-            for l in range(nl):
-                Shg[l, a] = h[l, a]
-            for r in range(nr):
-                rmxg[r, a] = mx[r, a]
-                rmng[r, a] = mn[r, a]
-            for k in range(nc):
-                lfg[k, a] = lf[k, a]
-                mpg[k, a] = mp[k, a]
 
 
 # exp(x) for x <= 0 in the lane loop: x = k ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor

@@ -72,6 +72,7 @@ ROAD_SPEED_RANGE = (0.1, 45.0)
 MODAL_METHODS = ("acceleration", "displacement")
 #: Crossing-steps per compiled call: about 0.2 s of work, so Ctrl-C is seen promptly.
 _CHUNK_WORK = 400_000
+_MIN_LANES = 1
 
 
 class SpeedWarning(UserWarning):
@@ -585,7 +586,7 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     nm = bridge.n_modes
     gidx = g_of_vehicle[vidx]
     threads = _threads()
-    lanes = int(min(LANES, B))
+    lanes = int(max(_MIN_LANES, min(LANES, B)))
     src, dst, ggeo = _lane_groups(gidx, lanes)
     G = src.shape[0]
     vs = vidx[src]                                                   # (G, L) distinct vehicle
