@@ -128,7 +128,7 @@ def cache_dir() -> str | None:
     return _CACHE_DIR or os.environ.get("NUMBA_CACHE_DIR") or None
 
 
-@njit(cache=_CACHE, nogil=True, error_model="numpy")
+@njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True)
 def run_groups(g0, g1, src, dst, ggeo, offs,
                AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx,
                elev, px0, ipdx, phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh,
