@@ -39,9 +39,13 @@ constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1
 
 The loop runs steps ``[step0, step1)`` of groups ``[g0, g1)`` and keeps its state in arrays, so
 :func:`dlfkit.simulate` advances a batch in chunks (Ctrl-C is seen between them) and spreads the
-groups over threads (the function releases the GIL). Nothing here allocates per step, and there
-is one compiled signature: every integer array is int64, every float array float64, C-ordered
-and writeable, for smooth and rough roads alike.
+groups over threads (the function releases the GIL). Nothing here allocates per step. Every
+integer array is int64, every float array float64, C-ordered and writeable, for smooth and
+rough roads, with or without histories, so the loop compiles once per specialization - and there
+are two, chosen by the rank of ``lanes_tag``: lanes (batches) and scalar (a 2-d tag: one lane,
+known when compiling, so the lane loops compile away; a single crossing runs about twice as fast
+as in one lane of the lanes version, and compiles faster). Both do the same operations per
+crossing: results are the same bits in either.
 """
 
 from __future__ import annotations
@@ -134,7 +138,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                elev, px0, ipdx, phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh,
                Sq, Sqd, Sz, Szd, Sh, rmax, rmin, lift, minp,
                r_out, p_out, q_out, h_out,
-               x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi, record):
+               lanes_tag, x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi,
+               record):
     """Advance the crossing groups ``[g0, g1)`` over steps ``[step0, step1)``.
 
     Per group ``g`` (lane index last): vehicle arrays ``AK, AC (G, n, n, L)``, ``Gc (G, n, nc,
@@ -144,9 +149,11 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     L)`` and running extremes ``rmax, rmin (G, nr, L)``, ``lift, minp (G, nc, L)``; ``ggeo[g]``
     its geometry (row of ``offs``, ``phi_t``...). Histories go to row ``dst[g, lane]`` of
     ``r_out, p_out, q_out, h_out`` (a scratch row for padding lanes). ``src`` is not read here
-    (the crossing each lane copies, kept for the caller).
+    (the crossing each lane copies, kept for the caller). ``lanes_tag``: a 1-d array for the
+    lanes specialization, 2-d for the scalar one (one lane per group).
     """
-    L = Sq.shape[2]
+    # a 2-d tag: one lane, known when compiling (the lane loops vanish: scalar code)
+    L = 1 if lanes_tag.ndim == 2 else Sq.shape[2]
     n = Sq.shape[1]
     nm = E.shape[0]
     nc = W.shape[1]
@@ -465,20 +472,42 @@ def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool =
     return road + stage_state + 4 * stage + book + nl * 2 * n + combine
 
 
-def engine_is_compiled() -> bool:
-    """Whether the first :func:`dlfkit.simulate` will start at once (no compilation).
+#: Position of ``lanes_tag`` among run_groups' arguments.
+_TAG_ARG = 42
 
-    True when this process already holds the compiled loop, or numba's cache holds it (loading
-    takes about a second); False when the first crossing will compile it (several seconds), so
-    that an interface can say "compiling the engine once..." first.
+
+def _has_kind(signatures, batch: bool) -> bool:
+    ndim = 1 if batch else 2
+    for sig in signatures:
+        args = getattr(sig, "args", sig)
+        if len(args) > _TAG_ARG and getattr(args[_TAG_ARG], "ndim", None) == ndim:
+            return True
+    return False
+
+
+def engine_is_compiled(batch: bool = False) -> bool:
+    """Whether the next :func:`dlfkit.simulate` will start at once (no compilation).
+
+    The loop has two specializations: the scalar one (batches of a few crossings, one crossing
+    per group) and the lock-step lanes one (larger batches); each compiles once, on its first
+    use, and is cached. True when this process already holds the one asked about or numba's
+    cache does (loading takes well under a second); False when the next call will compile it
+    (several seconds), so that an interface can say "compiling the engine once..." first.
+
+    Parameters
+    ----------
+    batch : bool
+        Ask about the lanes specialization (batches, Monte Carlo) instead of the scalar one
+        (a single crossing, as the workbench panels run).
 
     Returns
     -------
     bool
     """
-    if run_groups.signatures:
+    if _has_kind(run_groups.signatures, batch):
         return True
     try:
-        return bool(run_groups._cache._cache_file._load_index())
+        index = run_groups._cache._cache_file._load_index()
+        return _has_kind([key[0] for key in index], batch)
     except Exception:  # noqa: BLE001 - private numba API; unknown means "may compile"
         return False

@@ -72,7 +72,9 @@ ROAD_SPEED_RANGE = (0.1, 45.0)
 MODAL_METHODS = ("acceleration", "displacement")
 #: Crossing-steps per compiled call: about 0.2 s of work, so Ctrl-C is seen promptly.
 _CHUNK_WORK = 400_000
-_MIN_LANES = 1
+#: Batches of at most this many crossings run one crossing per group, in the kernel's scalar
+#: specialization (lane loops compiled away); larger ones in lock-step lanes (_kernel.LANES).
+_SCALAR_BATCH = 4
 
 
 class SpeedWarning(UserWarning):
@@ -388,11 +390,17 @@ def _run_chunk(n_groups, threads, args, step0, step1):
         raise
 
 
-def warm_up() -> float:
+def warm_up(batch: bool = False) -> float:
     """Compile (or load from numba's cache) the engine now, with a tiny crossing.
 
     Interfaces call it behind a "compiling the engine once..." message when
     :func:`engine_is_compiled` is False, so that the first real crossing starts at once.
+
+    Parameters
+    ----------
+    batch : bool
+        Prepare the lanes specialization (batches of more than a few crossings, Monte Carlo)
+        instead of the scalar one (single crossings).
 
     Returns
     -------
@@ -402,7 +410,8 @@ def warm_up() -> float:
     from .bridges import Bridge
     from .vehicles import paper_truck
     t0 = time.perf_counter()
-    simulate(paper_truck("S2", 150e3), Bridge.paper_example(), 24.6, approach_length=0.0,
+    n = _SCALAR_BATCH + 1 if batch else 1
+    simulate([paper_truck("S2", 150e3)] * n, Bridge.paper_example(), 24.6, approach_length=0.0,
              history=False, dt=0.002)
     return time.perf_counter() - t0
 
@@ -586,7 +595,9 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     nm = bridge.n_modes
     gidx = g_of_vehicle[vidx]
     threads = _threads()
-    lanes = int(max(_MIN_LANES, min(LANES, B)))
+    # lanes per group: 1 (the scalar specialization) for a few crossings, else enough for every
+    # thread to get a group, at most LANES. Results do not depend on it.
+    lanes = 1 if B <= _SCALAR_BATCH else int(min(LANES, -(-B // threads)))
     src, dst, ggeo = _lane_groups(gidx, lanes)
     G = src.shape[0]
     vs = vidx[src]                                                   # (G, L) distinct vehicle
@@ -609,7 +620,8 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
     args = ((src, dst, ggeo, _f64(geoms)) + veh + road + brg + state + hist,
-            (float(x_front0), float(speed), float(dt)),
+            (np.zeros((1, 1)) if lanes == 1 else np.zeros(1), float(x_front0), float(speed),
+             float(dt)),
             (int(n_steps), lift_off, need_dphi, history))
     chunk = max(1, _CHUNK_WORK // B)
     tail = args[1]

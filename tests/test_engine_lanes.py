@@ -163,3 +163,20 @@ def test_bench_reports_rates_flops_and_reference_ratio():
     assert "crossings/s" in text
     assert "GFLOP/s" in text
     assert "reference ratio" in text and "x faster" in text
+
+
+def test_one_specialization_per_kind():
+    """Smooth or rough road, histories or not, any batch size: never a new compilation beyond
+    the two kinds (scalar for a few crossings, lanes for more)."""
+    from dlfkit._kernel import run_groups
+    bridge = dlfkit.Bridge.paper_example()
+    prof = RoadProfile.from_psd(5e-6, 2.0, start=-80, end=80, dx=0.05, method="fft", seed=1)
+    S.simulate(dlfkit.paper_truck("T5", 200e3), bridge, 24.6)
+    S.simulate(dlfkit.paper_truck("S2", 200e3), bridge, 20.0, prof, history=False)
+    S.simulate([dlfkit.paper_truck("T4", w) for w in (150e3, 200e3)], bridge, 24.6, prof)
+    S.simulate([dlfkit.paper_truck("T4", w) for w in np.linspace(150e3, 250e3, 9)], bridge,
+               24.6, prof, history=False)
+    S.simulate([dlfkit.paper_truck("S3", 200e3)] * 7, bridge, 24.6)
+    dlfkit.dlf_spectrum("S3", 2, 3, progress=False)
+    assert len(run_groups.signatures) == 2
+    assert S.engine_is_compiled() and S.engine_is_compiled(batch=True)
