@@ -275,16 +275,18 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for a in range(L):
                         v[a] = 0.0
                         vd[a] = 0.0
-                    for m in range(nm):
-                        ph = phg[jj, k, m]
-                        for a in range(L):
-                            v[a] += ph * zs[m, a]
                     if need_dphi:
                         for m in range(nm):
                             ph = phg[jj, k, m]
                             vph = vphg[jj, k, m]
                             for a in range(L):
+                                v[a] += ph * zs[m, a]
                                 vd[a] += ph * zds[m, a] + vph * zs[m, a]
+                    else:
+                        for m in range(nm):
+                            ph = phg[jj, k, m]
+                            for a in range(L):
+                                v[a] += ph * zs[m, a]
                     for a in range(L):
                         acc[a] = 0.0
                         acc2[a] = 0.0
