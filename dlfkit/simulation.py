@@ -362,6 +362,8 @@ def _pool(threads):
     global _POOL
     if _POOL is None or _POOL._max_workers < threads:
         from concurrent.futures import ThreadPoolExecutor
+        if _POOL is not None:
+            _POOL.shutdown(wait=False)
         _POOL = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="dlfkit-engine")
     return _POOL
 
@@ -390,7 +392,7 @@ def _run_chunk(n_groups, threads, args, step0, step1):
         raise
 
 
-def warm_up(batch: bool = False) -> float:
+def warm_up(batch: bool = False, background: bool = False):
     """Compile (or load from numba's cache) the engine now, with a tiny crossing.
 
     Interfaces call it behind a "compiling the engine once..." message when
@@ -401,12 +403,21 @@ def warm_up(batch: bool = False) -> float:
     batch : bool
         Prepare the lanes specialization (batches of more than a few crossings, Monte Carlo)
         instead of the scalar one (single crossings).
+    background : bool
+        Do it on a daemon thread and return at once (e.g. the lanes specialization while a
+        student looks at the first single crossing); a crossing that needs it meanwhile waits
+        for the compilation instead of starting another.
 
     Returns
     -------
-    float
-        Wall time it took [s].
+    float or threading.Thread
+        Wall time it took [s], or the thread doing it when ``background``.
     """
+    if background:
+        import threading
+        th = threading.Thread(target=warm_up, args=(batch,), name="dlfkit-warm-up", daemon=True)
+        th.start()
+        return th
     from .bridges import Bridge
     from .vehicles import paper_truck
     t0 = time.perf_counter()

@@ -180,3 +180,10 @@ def test_one_specialization_per_kind():
     dlfkit.dlf_spectrum("S3", 2, 3, progress=False)
     assert len(run_groups.signatures) == 2
     assert S.engine_is_compiled() and S.engine_is_compiled(batch=True)
+
+
+def test_warm_up_in_the_background():
+    th = S.warm_up(batch=True, background=True)
+    th.join(timeout=600)
+    assert not th.is_alive() and S.engine_is_compiled(batch=True)
+    assert S.warm_up() >= 0.0
