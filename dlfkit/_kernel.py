@@ -57,7 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["run_groups", "LANES", "flops_per_step", "engine_is_compiled", "cache_dir"]
+__all__ = ["run_groups", "LANES", "nonzeros", "flops_per_step", "engine_is_compiled", "cache_dir"]
 
 #: Most crossings per lock-step group [-] (8 AVX2 vectors of float64: the loop overheads are
 #: paid once per 32 crossings); a
@@ -134,7 +134,7 @@ def cache_dir() -> str | None:
 
 @njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True)
 def run_groups(g0, g1, src, dst, ggeo, offs,
-               AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx,
+               AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx, nzi,
                elev, px0, ipdx, phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh,
                Sq, Sqd, Sz, Szd, Sh, rmax, rmin, lift, minp,
                r_out, p_out, q_out, h_out,
@@ -145,7 +145,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     Per group ``g`` (lane index last): vehicle arrays ``AK, AC (G, n, n, L)``, ``Gc (G, n, nc,
     L)``, ``Gl (G, n, nl, L)``, ``Cc (G, nc, n, L)``, ``kt, ct, W (G, nc, L)``, ``Lm (G, nl, n,
     L)``, ``fc, ibeta (G, nl, L)`` (``ibeta = 1 / beta``), the profile row of each contact
-    ``pidx (G, nc, L)``, the state ``Sq, Sqd (G, n, L)``, ``Sz, Szd (G, nm, L)``, ``Sh (G, nl,
+    ``pidx (G, nc, L)``, the sparsity of the group's vehicle matrices ``nzi (G, n + 2 nc + 2 nl,
+    n + 1)`` (:func:`nonzeros`), the state ``Sq, Sqd (G, n, L)``, ``Sz, Szd (G, nm, L)``, ``Sh (G, nl,
     L)`` and running extremes ``rmax, rmin (G, nr, L)``, ``lift, minp (G, nc, L)``; ``ggeo[g]``
     its geometry (row of ``offs``, ``phi_t``...). Histories go to row ``dst[g, lane]`` of
     ``r_out, p_out, q_out, h_out`` (a scratch row for padding lanes). ``src`` is not read here
@@ -164,6 +165,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     dt6 = dt / 6.0
     lo = 1.0 if lift_off else 0.0
     hi_j = n_el - 2.0
+    oc, og, olm, ogl = n, n + nc, n + 2 * nc, n + 2 * nc + nl
     d0 = np.empty((nl, L))
     qsb = np.empty((n, L)); qdsb = np.empty((n, L)); zsb = np.empty((nm, L))
     zdsb = np.empty((nm, L))
@@ -181,6 +183,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
         phg, vphg, infg, offg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig]
         dsg = dst[g]
+        # the nonzero DOFs of each row of AK|AC, Cc, Gc^T, Lm and Gl^T in this group, in order:
+        # the zero terms of the dense rows are skipped (the same sums, without the +0's)
+        nz = nzi[g]
         # the group's state and running extremes, updated in place (views, lane index last)
         q, qd, z, zd, h = Sq[g], Sqd[g], Sz[g], Szd[g], Sh[g]
         mx, mn, lf, mp = rmax[g], rmin[g], lift[g], minp[g]
@@ -216,7 +221,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
             for l in range(nl):
                 for a in range(L):
                     acc[a] = 0.0
-                for i in range(n):
+                for t in range(nz[olm + l, 0]):
+                    i = nz[olm + l, 1 + t]
                     for a in range(L):
                         acc[a] += Lmg[l, i, a] * q[i, a]
                 for a in range(L):
@@ -263,7 +269,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for a in range(L):
                         kv[s, i, a] = qds[i, a]
                         acc[a] = 0.0
-                    for j in range(n):
+                    for t in range(nz[i, 0]):
+                        j = nz[i, 1 + t]
                         for a in range(L):
                             acc[a] -= AKg[i, j, a] * qs[j, a] + ACg[i, j, a] * qds[j, a]
                     for a in range(L):
@@ -290,7 +297,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for a in range(L):
                         acc[a] = 0.0
                         acc2[a] = 0.0
-                    for i in range(n):
+                    for t in range(nz[oc + k, 0]):
+                        i = nz[oc + k, 1 + t]
                         for a in range(L):
                             acc[a] += Ccg[k, i, a] * qs[i, a]
                             acc2[a] += Ccg[k, i, a] * qds[i, a]
@@ -308,7 +316,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for a in range(L):
                             p[k, a] = pk[a]
                             ex[k, a] = ek[a]
-                    for i in range(n):
+                    for t in range(nz[og + k, 0]):
+                        i = nz[og + k, 1 + t]
                         for a in range(L):
                             kq[s, i, a] += Gcg[i, k, a] * fk[a]
                     for m in range(nm):
@@ -319,11 +328,13 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 for l in range(nl):
                     for a in range(L):
                         acc[a] = -d0[l, a]
-                    for i in range(n):
+                    for t in range(nz[olm + l, 0]):
+                        i = nz[olm + l, 1 + t]
                         for a in range(L):
                             acc[a] += Lmg[l, i, a] * qs[i, a]
                     _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
-                    for i in range(n):
+                    for t in range(nz[ogl + l, 0]):
+                        i = nz[ogl + l, 1 + t]
                         for a in range(L):
                             kq[s, i, a] += Glg[i, l, a] * hl[a]
                 if s == 0:
@@ -386,7 +397,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
             for l in range(nl):
                 for a in range(L):
                     acc[a] = -d0[l, a]
-                for i in range(n):
+                for t in range(nz[olm + l, 0]):
+                    i = nz[olm + l, 1 + t]
                     for a in range(L):
                         acc[a] += Lmg[l, i, a] * q[i, a]
                 _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
@@ -445,6 +457,35 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale, L):
         out[a] = sf + (h[l, a] - sf) * (arg[a] * scale[a])
 
 
+def nonzeros(AK, AC, Cc, Gc, Lm, Gl) -> np.ndarray:
+    """Nonzero DOFs of every row the loop sums over, per group (lanes last).
+
+    Rows: ``AK|AC[i, :]`` (n), ``Cc[k, :]`` (nc), ``Gc[:, k]`` (nc), ``Lm[l, :]`` (nl),
+    ``Gl[:, l]`` (nl); each as ``[count, j_0 < j_1 < ..., padding]``. A DOF counts when any lane
+    has a nonzero entry, so every lane sums the same terms in the same order as the dense row
+    less its exact zeros.
+
+    Parameters
+    ----------
+    AK, AC : numpy.ndarray
+        ``(G, n, n, L)``.
+    Cc, Gc, Lm, Gl : numpy.ndarray
+        ``(G, nc, n, L)``, ``(G, n, nc, L)``, ``(G, nl, n, L)``, ``(G, n, nl, L)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        int64, ``(G, n + 2 nc + 2 nl, n + 1)``.
+    """
+    nzr = lambda a: (a != 0).any(axis=-1)
+    mask = np.concatenate([nzr(AK) | nzr(AC), nzr(Cc), np.swapaxes(nzr(Gc), 1, 2), nzr(Lm),
+                           np.swapaxes(nzr(Gl), 1, 2)], axis=1)            # (G, R, n)
+    out = np.zeros(mask.shape[:2] + (mask.shape[2] + 1,), np.int64)
+    out[:, :, 0] = mask.sum(axis=-1)
+    out[:, :, 1:] = np.argsort(~mask, axis=-1, kind="stable")             # nonzeros first
+    return out
+
+
 def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool = True) -> int:
     """Floating-point operations of one crossing over one time step of :func:`run_groups`.
 
@@ -475,7 +516,7 @@ def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool =
 
 
 #: Position of ``lanes_tag`` among run_groups' arguments.
-_TAG_ARG = 42
+_TAG_ARG = 43
 
 
 def _has_kind(signatures, batch: bool) -> bool:

@@ -37,7 +37,7 @@ import warnings
 import numpy as np
 
 from . import _validate as V
-from ._kernel import LANES, engine_is_compiled, flops_per_step, run_groups
+from ._kernel import LANES, engine_is_compiled, flops_per_step, nonzeros, run_groups
 from .bridges.base import BeamBridge
 from .results import SimulationResult
 from .road import RoadProfile
@@ -626,6 +626,7 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
            lanes_of("kt"), lanes_of("ct"), lanes_of("W"), lanes_of("Lm"), lanes_of("fc"),
            _f64(np.moveaxis(ibeta[vs], 1, -1)),
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
+    veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
     road = (_f64(elev), _f64(px0), _f64(1.0 / pdx))
     brg = (_f64(phi), _f64(vphi), _f64(infl_k), _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
