@@ -486,11 +486,12 @@ def nonzeros(AK, AC, Cc, Gc, Lm, Gl) -> np.ndarray:
     return out
 
 
-def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool = True) -> int:
+def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool = True,
+                   nnz=None) -> float:
     """Floating-point operations of one crossing over one time step of :func:`run_groups`.
 
-    Counted from the loop body (an add, multiply, divide, min/max or select is 1; ``exp`` is
-    counted as 20), for the estimated GFLOP/s of ``dlfkit bench``.
+    Counted from the loop body (an add, multiply, min/max or select is 1; the leaf map's
+    ``exp`` 35), for the estimated GFLOP/s of ``dlfkit bench``.
 
     Parameters
     ----------
@@ -498,21 +499,25 @@ def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool =
         Vehicle DOFs, bridge modes, contacts, leaf springs and responses [-].
     need_dphi : bool
         Whether the deck velocity under the contacts is formed (damped tires).
+    nnz : tuple of float, optional
+        Terms summed in the rows of ``AK|AC``, ``Cc``, ``Gc``, ``Lm`` and ``Gl`` (totals over the
+        rows, :func:`nonzeros`); default dense.
 
     Returns
     -------
-    int
+    float
         Operations per crossing-step [-].
     """
+    ak, cc, gc, lm, gl = nnz if nnz is not None else (n * n, nc * n, nc * n, nl * n, nl * n)
     road = 2 * nc * 11                                   # two half-steps interpolated
     stage_state = 3 * (4 * n + 6 * nm)
-    deriv = 4 * n * n
-    contact = nc * (2 * nm + (4 * nm if need_dphi else 0) + 4 * n + 14 + 2 * n + 3 * nm)
-    leaf = nl * (2 * n + 1 + 26 + 2 * n)
+    deriv = 4 * ak
+    contact = nc * (2 * nm + (4 * nm if need_dphi else 0) + 14 + 3 * nm) + 4 * cc + 2 * gc
+    leaf = nl * (1 + 41) + 2 * lm + 2 * gl
     stage = deriv + contact + leaf
     book = nr * (2 * nc + 4 * nm + 2) + 3 * nc
-    combine = 2 * n * 8 + nm * 18 + nl * (2 * n + 1 + 26)
-    return road + stage_state + 4 * stage + book + nl * 2 * n + combine
+    combine = 2 * n * 8 + nm * 18 + nl * (1 + 41) + 2 * lm
+    return float(road + stage_state + 4 * stage + book + 2 * lm + combine)
 
 
 #: Position of ``lanes_tag`` among run_groups' arguments.

@@ -642,7 +642,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         _run_chunk(G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
     ENGINE_STATS["seconds"] += time.perf_counter() - t_loop
     ENGINE_STATS["crossing_steps"] += B * nt
-    ENGINE_STATS["flops"] += float(B * nt) * flops_per_step(n, nm, nc, nl, nr, need_dphi)
+    counts = veh[-1][:, :, 0].mean(axis=0)                          # terms per row
+    rows = np.cumsum([0, n, nc, nc, nl, nl])
+    nnz = tuple(float(counts[a:b].sum()) for a, b in zip(rows[:-1], rows[1:]))
+    ENGINE_STATS["flops"] += float(B * nt) * flops_per_step(n, nm, nc, nl, nr, need_dphi, nnz)
 
     real = dst.ravel() < B
     order = dst.ravel()[real]
