@@ -171,6 +171,12 @@ def _decimate(n: int, most: int = 4000) -> slice:
     return slice(None, None, max(1, math.ceil(n / most)))
 
 
+def _engine_ready() -> bool:
+    """Whether the next single crossing runs without compiling the engine first."""
+    from ..simulation import engine_is_compiled
+    return engine_is_compiled()
+
+
 class Panel:
     """Base of the workbench panels (see the module docstring for the interface).
 
@@ -307,8 +313,10 @@ class Panel:
         if self._status is None:
             return
         if self.busy:
-            text = ("<span class='dlf-busy-text' style='color:#8a5a00'>&#9203; computing…"
-                    "</span>")
+            # a fresh install compiles the crossing loop on its first call (issue #11)
+            what = "computing…" if _engine_ready() else \
+                "compiling the engine once… (a few seconds, on a fresh install only)"
+            text = f"<span class='dlf-busy-text' style='color:#8a5a00'>&#9203; {what}</span>"
         elif self.message:
             text = f"<span class='dlf-message' style='color:#b00'>{html.escape(self.message)}</span>"
         elif self.error:
