@@ -1,7 +1,8 @@
 """Calibrate Table 5 over TABLE5_PARAMETERS (docs/calibration.md §9, issue #13).
 
-Usage: python docs/scripts/calibrate_table5.py [BUDGET [SEED [--resume]]]
-(default 360 runs, seed 13). The same search as
+Usage: python docs/scripts/calibrate_table5.py [BUDGET [SEED [--resume] [--tag NAME]]]
+(default 360 runs, seed 13; ``--tag NAME`` writes the outputs as ``..._NAME`` so that a second
+search does not replace the first). The same search as
 
     dlfkit calibrate --target data/table5_dlf.csv --parameters table5 --budget 360 --seed 13 \\
         --tolerance 0.03 --out docs/scripts/out/calibrate_table5
@@ -27,12 +28,18 @@ from dlfkit.calibration import TABLE5_PARAMETERS, spectrum_statistics, calibrate
 from dlfkit.data import load_table
 from dlfkit.units import INCH, LB_PER_IN, MPH
 
-C.usage(__doc__, n_max=3)
-args = [a for a in sys.argv[1:] if a != "--resume"]
+C.usage(__doc__, n_max=5)
+argv = sys.argv[1:]
+TAG = ""
+if "--tag" in argv:
+    k = argv.index("--tag")
+    TAG = "_" + argv[k + 1]
+    del argv[k:k + 2]
+args = [a for a in argv if a != "--resume"]
 BUDGET = int(args[0]) if args else 360
 SEED = int(args[1]) if len(args) > 1 else 13
 RESUME = "--resume" in sys.argv
-RUN = C.OUT / "calibrate_table5"
+RUN = C.OUT / f"calibrate_table5{TAG}"
 SHOW = {"speed": (MPH, "mph"), "decay_length": (INCH, "in"),
         "spring_rate_front": (LB_PER_IN, "lb/in"), "spring_rate_drive": (LB_PER_IN, "lb/in"),
         "spring_rate_trailer": (LB_PER_IN, "lb/in")}
@@ -73,15 +80,15 @@ note = (f"search {BUDGET} runs at 30x5 per truck, seed {SEED}; final best 3 at 1
         f"{wall:.0f} s{' (resumed: evaluated candidates read back)' if RESUME else ''}; "
         f"nominal comparison {wall_nominal:.0f} s")
 res.meta = {"header": C.header(note=note)}
-res.save(C.OUT / "calibration_table5.json")
+res.save(C.OUT / f"calibration_table5{TAG}.json")
 opts = {"parameters": [p.to_dict() for p in TABLE5_PARAMETERS], "budget": BUDGET, "seed": SEED,
         "final_seed": fs}
-C.save_csv(res.residuals, "calibration_table5_residuals.csv", options=opts, note=note)
-C.save_csv(res.front, "calibration_table5_front.csv", options=opts, note=note)
-C.save_csv(res.sensitivity.reset_index(), "calibration_table5_sensitivity.csv", options=opts,
+C.save_csv(res.residuals, f"calibration_table5{TAG}_residuals.csv", options=opts, note=note)
+C.save_csv(res.front, f"calibration_table5{TAG}_front.csv", options=opts, note=note)
+C.save_csv(res.sensitivity.reset_index(), f"calibration_table5{TAG}_sensitivity.csv", options=opts,
            note=note)
 
-with C.Output("calibration_table5.txt", options=opts, note=note) as out:
+with C.Output(f"calibration_table5{TAG}.txt", options=opts, note=note) as out:
     out.print(f"run time: search {t_search:.0f} s ({t_search / 60:.1f} min) for "
               f"{(ev['stage'] != 'final').sum()} distinct search runs, final {t_final:.0f} s for "
               f"{(ev['stage'] == 'final').sum()} runs; this invocation {wall:.0f} s; nominal at "
