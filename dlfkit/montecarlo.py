@@ -298,6 +298,11 @@ def _run_batch(task: dict) -> dict:
                        **({"two_truck_events": t4 - t3} if events else {})}}
 
 
+#: Two-truck events per engine call: each has its own geometry (its own lane group), so calls
+#: of at most simulation._SCALAR_BATCH crossings run the scalar loop without padding lanes.
+_EVENTS_PER_CALL = 4
+
+
 def _two_truck_events(task, trucks, profiles) -> dict:
     """Each crossing again with its following truck (same deck); convoys of one follower type
     run as one batch."""
@@ -308,14 +313,19 @@ def _two_truck_events(task, trucks, profiles) -> dict:
     dlf = np.empty(n)
     batch = profiles.as_batch()
     for kind in sorted(set(ev["follower_truck"])):
-        rows = [r for r in range(n) if ev["follower_truck"][r] == kind]
-        convoys = [tr.convoy(trucks[r], kind, ev["follower_weight_n"][r], ev["gap_m"][r],
-                             opt.assumptions) for r in rows]
-        prof = RoadProfile(profiles.x, batch[rows] if len(rows) > 1 else batch[rows[0]])
-        res = simulate(convoys if len(rows) > 1 else convoys[0], bridge, opt.speed, prof,
-                       approach_length=opt.approach_length, dt=opt.dt, lift_off=opt.lift_off,
-                       history=False, responses=task.get("responses"))
-        dlf[rows] = res.dlf_all
+        same = [r for r in range(n) if ev["follower_truck"][r] == kind]
+        # every pair has its own gap, hence its own axle geometry and bridge tables: a few
+        # pairs per call keep the tables' memory small (results do not depend on it)
+        for k in range(0, len(same), _EVENTS_PER_CALL):
+            rows = same[k:k + _EVENTS_PER_CALL]
+            convoys = [tr.convoy(trucks[r], kind, ev["follower_weight_n"][r], ev["gap_m"][r],
+                                 opt.assumptions) for r in rows]
+            prof = RoadProfile(profiles.x, batch[rows] if len(rows) > 1 else batch[rows[0]])
+            res = simulate(convoys if len(rows) > 1 else convoys[0], bridge, opt.speed, prof,
+                           approach_length=opt.approach_length, dt=opt.dt,
+                           lift_off=opt.lift_off, history=False,
+                           responses=task.get("responses"))
+            dlf[rows] = res.dlf_all
     return {"follower_truck": np.array(ev["follower_truck"], dtype=object),
             "follower_weight_n": np.array(ev["follower_weight_n"]),
             "gap_m": np.array(ev["gap_m"]), "dlf_two_truck": dlf}
