@@ -33,6 +33,8 @@ constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1
 
 * ``phi[g, j, k, m]`` - mode ``m`` at axle ``k`` (zero off the deck); ``vphi`` the same for
   ``speed * dphi/dx`` (the convective part of the deck velocity under a damped tire);
+  ``deck[g, j]`` 1 where some mode shape under some axle is nonzero, else 0 (no axle on the
+  deck: while the bridge is at rest, such steps skip the modal sums);
 * ``infl[g, i, k, r]`` - the exact static response ``r`` per newton at axle ``k`` at step ``i``;
 * ``coef[r, m]`` and ``corr[r, m] = coef / w_m^2``: the mode-acceleration method
   ``R = sum_k P_k infl + sum_m coef z_m - sum_m corr F_m / M_m`` (docs/model.md §8.2).
@@ -41,11 +43,11 @@ The loop runs steps ``[step0, step1)`` of groups ``[g0, g1)`` and keeps its stat
 :func:`dlfkit.simulate` advances a batch in chunks (Ctrl-C is seen between them) and spreads the
 groups over threads (the function releases the GIL). Nothing here allocates per step. Every
 integer array is int64, every float array float64, C-ordered and writeable, for smooth and
-rough roads, with or without histories, so the loop compiles once per specialization - and there
-are two, chosen by the rank of ``lanes_tag``: lanes (batches) and scalar (a 2-d tag: one lane,
-known when compiling, so the lane loops compile away; a single crossing runs about twice as fast
-as in one lane of the lanes version, and compiles faster). Both do the same operations per
-crossing: results are the same bits in either.
+rough roads, with or without histories, so each loop compiles once. There are two loops:
+:func:`run_groups` (lanes, for batches) and :func:`run_single` (one lane per group: a single
+crossing or a few, written with scalar accumulators, so it runs about twice as fast as one lane
+of the lanes loop and compiles in less time). Both do the same operations per crossing in the
+same order: results are the same bits in either.
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["run_groups", "LANES", "nonzeros", "flops_per_step", "engine_is_compiled", "cache_dir"]
+__all__ = ["run_groups", "run_single", "prepare", "LANES", "nonzeros", "flops_per_step", "engine_is_compiled", "cache_dir"]
 
 #: Most crossings per lock-step group [-] (8 AVX2 vectors of float64: the loop overheads are
 #: paid once per 32 crossings); a
@@ -116,6 +118,20 @@ if _CACHE_DIR is not None:
     os.environ["NUMBA_CACHE_DIR"] = _CACHE_DIR
 
 from numba import config as _nb_config, njit  # noqa: E402 - after NUMBA_CACHE_DIR is set
+from numba.core.compiler import Compiler as _Compiler  # noqa: E402
+
+
+class _NoAliasCompiler(_Compiler):
+    """numba's pipeline with its ``noalias`` flag set: every array argument of the loop is its
+    own memory (simulation.py allocates each one), so LLVM may keep values in registers across
+    stores and vectorise the lane loops without run-time overlap checks. numba sets this flag
+    itself for the kernels it generates for parallel loops; without it (an older or newer
+    numba that lacks the flag) the loop is only slower, never different."""
+
+    def __init__(self, typingctx, targetctx, library, args, return_type, flags, locals):
+        if hasattr(flags, "noalias"):
+            flags.noalias = True
+        super().__init__(typingctx, targetctx, library, args, return_type, flags, locals)
 
 if _CACHE_DIR is not None:
     _nb_config.CACHE_DIR = _CACHE_DIR     # numba may have been imported before dlfkit
@@ -132,14 +148,14 @@ def cache_dir() -> str | None:
     return _CACHE_DIR or os.environ.get("NUMBA_CACHE_DIR") or None
 
 
-@njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True)
+@njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True,
+      pipeline_class=_NoAliasCompiler)
 def run_groups(g0, g1, src, dst, ggeo, offs,
                AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx, nzi,
-               elev, px0, ipdx, phi_t, vphi_t, infl_t, coef, corr, inv_mass, E, Eh,
+               elev, px0, ipdx, phi_t, vphi_t, deck_t, infl_t, coef, corr, inv_mass, E, Eh,
                Sq, Sqd, Sz, Szd, Sh, rmax, rmin, lift, minp,
                r_out, p_out, q_out, h_out,
-               lanes_tag, x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi,
-               record):
+               x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi, record):
     """Advance the crossing groups ``[g0, g1)`` over steps ``[step0, step1)``.
 
     Per group ``g`` (lane index last): vehicle arrays ``AK, AC (G, n, n, L)``, ``Gc (G, n, nc,
@@ -150,11 +166,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     L)`` and running extremes ``rmax, rmin (G, nr, L)``, ``lift, minp (G, nc, L)``; ``ggeo[g]``
     its geometry (row of ``offs``, ``phi_t``...). Histories go to row ``dst[g, lane]`` of
     ``r_out, p_out, q_out, h_out`` (a scratch row for padding lanes). ``src`` is not read here
-    (the crossing each lane copies, kept for the caller). ``lanes_tag``: a 1-d array for the
-    lanes specialization, 2-d for the scalar one (one lane per group).
+    (the crossing each lane copies, kept for the caller).
     """
-    # a 2-d tag: one lane, known when compiling (the lane loops vanish: scalar code)
-    L = 1 if lanes_tag.ndim == 2 else Sq.shape[2]
+    L = Sq.shape[2]
     n = Sq.shape[1]
     nm = E.shape[0]
     nc = W.shape[1]
@@ -167,8 +181,8 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     hi_j = n_el - 2.0
     oc, og, olm, ogl = n, n + nc, n + 2 * nc, n + 2 * nc + nl
     d0 = np.empty((nl, L))
-    qsb = np.empty((n, L)); qdsb = np.empty((n, L)); zsb = np.empty((nm, L))
-    zdsb = np.empty((nm, L))
+    qs = np.empty((n, L)); qds = np.empty((n, L)); zs = np.empty((nm, L))
+    zds = np.empty((nm, L))
     kq = np.empty((4, n, L)); kv = np.empty((4, n, L)); kz = np.empty((4, nm, L))
     p = np.empty((nc, L)); ex = np.empty((nc, L))
     # road elevation and speed x slope under each contact at half-steps 2i, 2i+1, 2i+2
@@ -181,7 +195,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
-        phg, vphg, infg, offg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig]
+        phg, vphg, infg, offg, dkg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig], deck_t[ig]
         dsg = dst[g]
         # the nonzero DOFs of each row of AK|AC, Cc, Gc^T, Lm and Gl^T in this group, in order:
         # the zero terms of the dense rows are skipped (the same sums, without the +0's)
@@ -189,7 +203,20 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
         # the group's state and running extremes, updated in place (views, lane index last)
         q, qd, z, zd, h = Sq[g], Sqd[g], Sz[g], Szd[g], Sh[g]
         mx, mn, lf, mp = rmax[g], rmin[g], lift[g], minp[g]
+        # the bridge at rest (every mode exactly zero), kept while no axle is on the deck
+        rest = True
+        for m in range(nm):
+            for a in range(L):
+                rest = rest and z[m, a] == 0.0 and zd[m, a] == 0.0
         for step in range(step0, step1):
+            # quiet: the bridge at rest and no axle on the deck at any stage of this step. Its
+            # modes then stay exactly zero and see no force (every mode shape under an axle is
+            # zero), so the modal sums are skipped: the same numbers, about half the work of a
+            # step on the approach
+            quiet = rest
+            for j in range(2 * step, min(2 * step + 2, 2 * n_steps) + 1):
+                quiet = quiet and dkg[j] == 0
+            rest = quiet
             t = step * dt
             # ---- the road at the half-steps of this step (slot 0 from the previous step)
             for slot in range(3):
@@ -229,12 +256,21 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     d0[l, a] = acc[a]
             for s in range(4):
                 # ---- the stage state: vehicle by RK4, bridge through the modal propagators
+                # fixed stage arrays (stage 0: a copy of the step's state): rebinding an array
+                # name updates a reference count, an atomic operation on a counter the threads
+                # share, which costs more than the copy
                 if s == 0:
                     jj = 2 * step
                     slot = 0
-                    qs, qds, zs, zds = q, qd, z, zd          # read only: no copy
+                    for i in range(n):
+                        for a in range(L):
+                            qs[i, a] = q[i, a]
+                            qds[i, a] = qd[i, a]
+                    for m in range(nm):
+                        for a in range(L):
+                            zs[m, a] = z[m, a]
+                            zds[m, a] = zd[m, a]
                 else:
-                    qs, qds, zs, zds = qsb, qdsb, zsb, zdsb
                     jj = 2 * step + (1 if s < 3 else 2)
                     slot = 1 if s < 3 else 2
                     cs = hh if s < 3 else dt
@@ -242,7 +278,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for a in range(L):
                             qs[i, a] = q[i, a] + cs * kv[s - 1, i, a]
                             qds[i, a] = qd[i, a] + cs * kq[s - 1, i, a]
-                if s == 1:
+                if quiet:
+                    pass
+                elif s == 1:
                     for m in range(nm):
                         e00, e01, e10, e11 = Eh[m, 0, 0], Eh[m, 0, 1], Eh[m, 1, 0], Eh[m, 1, 1]
                         for a in range(L):
@@ -264,17 +302,24 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for a in range(L):
                             zs[m, a] = f00 * z[m, a] + f01 * zd[m, a] + h01 * kz[2, m, a]
                             zds[m, a] = f10 * z[m, a] + f11 * zd[m, a] + h11 * kz[2, m, a]
-                # ---- the derivatives at the stage
+                # ---- the derivatives at the stage; the terms of a row two per lane loop (the
+                # same subtractions in the same order: half the loads, stores and loop set-ups)
                 for i in range(n):
+                    cnt = nz[i, 0]
                     for a in range(L):
                         kv[s, i, a] = qds[i, a]
-                        acc[a] = 0.0
-                    for t in range(nz[i, 0]):
+                        kq[s, i, a] = 0.0
+                    for t in range(0, cnt - 1, 2):
                         j = nz[i, 1 + t]
+                        j2 = nz[i, 2 + t]
                         for a in range(L):
-                            acc[a] -= AKg[i, j, a] * qs[j, a] + ACg[i, j, a] * qds[j, a]
-                    for a in range(L):
-                        kq[s, i, a] = acc[a]
+                            kq[s, i, a] = ((kq[s, i, a] - (AKg[i, j, a] * qs[j, a]
+                                                           + ACg[i, j, a] * qds[j, a]))
+                                           - (AKg[i, j2, a] * qs[j2, a] + ACg[i, j2, a] * qds[j2, a]))
+                    if cnt % 2:
+                        j = nz[i, cnt]
+                        for a in range(L):
+                            kq[s, i, a] -= AKg[i, j, a] * qs[j, a] + ACg[i, j, a] * qds[j, a]
                 for m in range(nm):
                     for a in range(L):
                         kz[s, m, a] = 0.0
@@ -282,7 +327,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for a in range(L):
                         v[a] = 0.0
                         vd[a] = 0.0
-                    if need_dphi:
+                    if quiet:
+                        pass
+                    elif need_dphi:
                         for m in range(nm):
                             ph = phg[jj, k, m]
                             vph = vphg[jj, k, m]
@@ -320,7 +367,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         i = nz[og + k, 1 + t]
                         for a in range(L):
                             kq[s, i, a] += Gcg[i, k, a] * fk[a]
-                    for m in range(nm):
+                    for m in range(0 if quiet else nm):
                         ph = phg[jj, k, m]
                         im = inv_mass[m]
                         for a in range(L):
@@ -382,7 +429,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                                       + kv[3, i, a])
                     qd[i, a] += dt6 * (kq[0, i, a] + 2.0 * kq[1, i, a] + 2.0 * kq[2, i, a]
                                        + kq[3, i, a])
-            for m in range(nm):
+            for m in range(0 if quiet else nm):
                 f00, f01, f10, f11 = E[m, 0, 0], E[m, 0, 1], E[m, 1, 0], E[m, 1, 1]
                 h01 = 2.0 * Eh[m, 0, 1]
                 h11 = 2.0 * Eh[m, 1, 1]
@@ -416,6 +463,9 @@ _INV_LN2 = 1.44269504088896338700e+00
 _EXP_MIN = -708.0                          # exp(-708) ~ 3e-308, the last normal range
 _C = (1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040, 1.0 / 40320,
       1.0 / 362880, 1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600, 1.0 / 6227020800)
+# the coefficients as plain globals, which numba freezes into the code as constants: indexing
+# the tuple inside the lane loop kept it from vectorising and was most of the loop's time
+(_C0, _C1, _C2, _C3, _C4, _C5, _C6, _C7, _C8, _C9, _C10, _C11, _C12, _C13) = _C
 
 
 @njit(cache=_CACHE, nogil=True, inline="always")
@@ -436,25 +486,285 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale, L):
         x = max(x, _EXP_MIN)
         kf = np.floor(x * _INV_LN2 + 0.5)
         r = (x - kf * _LN2_HI) - kf * _LN2_LO
-        p = _C[13]
-        p = _C[12] + r * p
-        p = _C[11] + r * p
-        p = _C[10] + r * p
-        p = _C[9] + r * p
-        p = _C[8] + r * p
-        p = _C[7] + r * p
-        p = _C[6] + r * p
-        p = _C[5] + r * p
-        p = _C[4] + r * p
-        p = _C[3] + r * p
-        p = _C[2] + r * p
-        p = _C[1] + r * p
-        p = _C[0] + r * p
+        p = _C13
+        p = _C12 + r * p
+        p = _C11 + r * p
+        p = _C10 + r * p
+        p = _C9 + r * p
+        p = _C8 + r * p
+        p = _C7 + r * p
+        p = _C6 + r * p
+        p = _C5 + r * p
+        p = _C4 + r * p
+        p = _C3 + r * p
+        p = _C2 + r * p
+        p = _C1 + r * p
+        p = _C0 + r * p
         arg[a] = p
         bits[a] = (np.int64(kf) + 1023) << 52
     for a in range(L):
         sf = sg[a] * fc[l, a]
         out[a] = sf + (h[l, a] - sf) * (arg[a] * scale[a])
+
+
+
+@njit(cache=_CACHE, nogil=True, inline="always")
+def _leaf_one(h0, d, fc, ibeta, bits, scale):
+    """:func:`_leaf_lanes` of one lane, the same operations: the friction force after ``d``."""
+    sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
+    x = -abs(d) * ibeta
+    x = x if d != 0.0 else 0.0
+    x = max(x, _EXP_MIN)
+    kf = np.floor(x * _INV_LN2 + 0.5)
+    r = (x - kf * _LN2_HI) - kf * _LN2_LO
+    p = _C13
+    p = _C12 + r * p
+    p = _C11 + r * p
+    p = _C10 + r * p
+    p = _C9 + r * p
+    p = _C8 + r * p
+    p = _C7 + r * p
+    p = _C6 + r * p
+    p = _C5 + r * p
+    p = _C4 + r * p
+    p = _C3 + r * p
+    p = _C2 + r * p
+    p = _C1 + r * p
+    p = _C0 + r * p
+    bits[0] = (np.int64(kf) + 1023) << 52
+    sf = sg * fc
+    return sf + (h0 - sf) * (p * scale[0])
+
+
+@njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True,
+      pipeline_class=_NoAliasCompiler)
+def run_single(g0, g1, src, dst, ggeo, offs,
+               AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx, nzi,
+               elev, px0, ipdx, phi_t, vphi_t, deck_t, infl_t, coef, corr, inv_mass, E, Eh,
+               Sq, Sqd, Sz, Szd, Sh, rmax, rmin, lift, minp,
+               r_out, p_out, q_out, h_out,
+               x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi, record):
+    """:func:`run_groups` for groups of one lane: the same operations in the same order.
+
+    The arguments are those of :func:`run_groups` with ``L = 1``. The sums run in scalar
+    accumulators (registers) instead of lane rows in memory: a lone crossing's loop is a chain
+    of short dependent sums, and a store and reload of each partial sum was most of its time.
+    Every expression is written as in :func:`run_groups`, so a crossing gives the same bits
+    in either; ``tests/test_engine_lanes.py`` holds them to it.
+    """
+    n = Sq.shape[1]
+    nm = E.shape[0]
+    nc = W.shape[1]
+    nl = Sh.shape[1]
+    nr = coef.shape[0]
+    n_el = elev.shape[1]
+    hh = 0.5 * dt
+    dt6 = dt / 6.0
+    lo = 1.0 if lift_off else 0.0
+    hi_j = n_el - 2.0
+    oc, og, olm, ogl = n, n + nc, n + 2 * nc, n + 2 * nc + nl
+    q = np.empty(n); qd = np.empty(n); z = np.empty(nm); zd = np.empty(nm); h = np.empty(nl)
+    qs = np.empty(n); qds = np.empty(n); zs = np.empty(nm); zds = np.empty(nm)
+    kq = np.empty((4, n)); kv = np.empty((4, n)); kz = np.empty((4, nm))
+    d0 = np.empty(nl); p = np.empty(nc); ex = np.empty(nc)
+    re = np.empty((3, nc)); rs = np.empty((3, nc))
+    bits = np.empty(1, np.int64)
+    scale = bits.view(np.float64)
+    for g in range(g0, g1):
+        ig = ggeo[g]
+        AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
+        ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
+        phg, vphg, infg, offg, dkg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig], deck_t[ig]
+        row = dst[g, 0]
+        nz = nzi[g]
+        for i in range(n):
+            q[i] = Sq[g, i, 0]
+            qd[i] = Sqd[g, i, 0]
+        for m in range(nm):
+            z[m] = Sz[g, m, 0]
+            zd[m] = Szd[g, m, 0]
+        for l in range(nl):
+            h[l] = Sh[g, l, 0]
+        rest = True
+        for m in range(nm):
+            rest = rest and z[m] == 0.0 and zd[m] == 0.0
+        for step in range(step0, step1):
+            quiet = rest
+            for j in range(2 * step, min(2 * step + 2, 2 * n_steps) + 1):
+                quiet = quiet and dkg[j] == 0
+            rest = quiet
+            t = step * dt
+            for slot in range(3):
+                if slot == 0 and step > step0:
+                    for k in range(nc):
+                        re[0, k] = re[2, k]
+                        rs[0, k] = rs[2, k]
+                    continue
+                if slot == 0:
+                    tau = t
+                elif slot == 1:
+                    tau = t + hh
+                else:
+                    tau = (step + 1) * dt
+                xf = x_front0 + speed * tau
+                for k in range(nc):
+                    xk = xf - offg[k]
+                    ip = np.uint64(pig[k, 0])
+                    f = (xk - px0[ip]) * ipdx[ip]
+                    fl = min(max(np.floor(f), 0.0), hi_j)
+                    j0 = np.uint64(fl)
+                    w = f - fl
+                    e0 = elev[ip, j0]
+                    e1 = elev[ip, j0 + np.uint64(1)]
+                    re[slot, k] = e0 * (1.0 - w) + e1 * w
+                    rs[slot, k] = speed * (e1 - e0) * ipdx[ip]
+            for l in range(nl):
+                acc = 0.0
+                for t in range(nz[olm + l, 0]):
+                    i = nz[olm + l, 1 + t]
+                    acc += Lmg[l, i, 0] * q[i]
+                d0[l] = acc
+            for s in range(4):
+                # the stage state in fixed arrays (stage 0: a copy of the step's): rebinding an
+                # array name costs a reference-count update, which here would cost more than
+                # the copy
+                if s == 0:
+                    jj = 2 * step
+                    slot = 0
+                    for i in range(n):
+                        qs[i] = q[i]
+                        qds[i] = qd[i]
+                    for m in range(nm):
+                        zs[m] = z[m]
+                        zds[m] = zd[m]
+                else:
+                    jj = 2 * step + (1 if s < 3 else 2)
+                    slot = 1 if s < 3 else 2
+                    cs = hh if s < 3 else dt
+                    for i in range(n):
+                        qs[i] = q[i] + cs * kv[s - 1, i]
+                        qds[i] = qd[i] + cs * kq[s - 1, i]
+                if quiet:
+                    pass
+                elif s == 1:
+                    for m in range(nm):
+                        zz = z[m]
+                        vv = zd[m] + hh * kz[0, m]
+                        zs[m] = Eh[m, 0, 0] * zz + Eh[m, 0, 1] * vv
+                        zds[m] = Eh[m, 1, 0] * zz + Eh[m, 1, 1] * vv
+                elif s == 2:
+                    for m in range(nm):
+                        zs[m] = Eh[m, 0, 0] * z[m] + Eh[m, 0, 1] * zd[m]
+                        zds[m] = Eh[m, 1, 0] * z[m] + Eh[m, 1, 1] * zd[m] + hh * kz[1, m]
+                elif s == 3:
+                    for m in range(nm):
+                        h01 = dt * Eh[m, 0, 1]
+                        h11 = dt * Eh[m, 1, 1]
+                        zs[m] = E[m, 0, 0] * z[m] + E[m, 0, 1] * zd[m] + h01 * kz[2, m]
+                        zds[m] = E[m, 1, 0] * z[m] + E[m, 1, 1] * zd[m] + h11 * kz[2, m]
+                for i in range(n):
+                    kv[s, i] = qds[i]
+                    acc = 0.0
+                    for t in range(nz[i, 0]):
+                        j = nz[i, 1 + t]
+                        acc -= AKg[i, j, 0] * qs[j] + ACg[i, j, 0] * qds[j]
+                    kq[s, i] = acc
+                for m in range(nm):
+                    kz[s, m] = 0.0
+                for k in range(nc):
+                    v = 0.0
+                    vd = 0.0
+                    if quiet:
+                        pass
+                    elif need_dphi:
+                        for m in range(nm):
+                            ph = phg[jj, k, m]
+                            v += ph * zs[m]
+                            vd += ph * zds[m] + vphg[jj, k, m] * zs[m]
+                    else:
+                        for m in range(nm):
+                            v += phg[jj, k, m] * zs[m]
+                    acc = 0.0
+                    acc2 = 0.0
+                    for t in range(nz[oc + k, 0]):
+                        i = nz[oc + k, 1 + t]
+                        acc += Ccg[k, i, 0] * qs[i]
+                        acc2 += Ccg[k, i, 0] * qds[i]
+                    u = re[slot, k] - v
+                    ud = rs[slot, k] - vd
+                    tfa = ktg[k, 0] * (acc - u) + ctg[k, 0] * (acc2 - ud)
+                    over = tfa - Wg[k, 0]
+                    e = (over if over > 0.0 else 0.0) * lo
+                    pk = Wg[k, 0] - tfa + e
+                    fk = ktg[k, 0] * u + ctg[k, 0] * ud + e
+                    if s == 0:
+                        p[k] = pk
+                        ex[k] = e
+                    for t in range(nz[og + k, 0]):
+                        i = nz[og + k, 1 + t]
+                        kq[s, i] += Gcg[i, k, 0] * fk
+                    for m in range(0 if quiet else nm):
+                        kz[s, m] += pk * phg[jj, k, m] * inv_mass[m]
+                for l in range(nl):
+                    acc = -d0[l]
+                    for t in range(nz[olm + l, 0]):
+                        i = nz[olm + l, 1 + t]
+                        acc += Lmg[l, i, 0] * qs[i]
+                    hl = _leaf_one(h[l], acc, fcg[l, 0], ibg[l, 0], bits, scale)
+                    for t in range(nz[ogl + l, 0]):
+                        i = nz[ogl + l, 1 + t]
+                        kq[s, i] += Glg[i, l, 0] * hl
+                if s == 0:
+                    for r in range(nr):
+                        acc = 0.0
+                        for k in range(nc):
+                            acc += p[k] * infg[step, k, r]
+                        for m in range(nm):
+                            acc += coef[r, m] * z[m] - corr[r, m] * kz[0, m]
+                        rmax[g, r, 0] = max(rmax[g, r, 0], acc)
+                        rmin[g, r, 0] = min(rmin[g, r, 0], acc)
+                        if record:
+                            r_out[row, step, r] = acc
+                    for k in range(nc):
+                        first = (ex[k] > 0.0) & (lift[g, k, 0] < 0)
+                        lift[g, k, 0] = step if first else lift[g, k, 0]
+                        minp[g, k, 0] = min(minp[g, k, 0], p[k])
+                    if record:
+                        for k in range(nc):
+                            p_out[row, step, k] = p[k]
+                        for i in range(n):
+                            q_out[row, step, i] = q[i]
+                        for l in range(nl):
+                            h_out[row, step, l] = h[l]
+                    if step == n_steps:
+                        break
+            if step == n_steps:
+                break
+            for i in range(n):
+                q[i] += dt6 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
+                qd[i] += dt6 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+            for m in range(0 if quiet else nm):
+                zz = z[m]
+                vv = zd[m]
+                g23 = kz[1, m] + kz[2, m]
+                z[m] = E[m, 0, 0] * zz + E[m, 0, 1] * vv + dt6 * (E[m, 0, 1] * kz[0, m]
+                                                                   + 2.0 * Eh[m, 0, 1] * g23)
+                zd[m] = (E[m, 1, 0] * zz + E[m, 1, 1] * vv
+                         + dt6 * (E[m, 1, 1] * kz[0, m] + 2.0 * Eh[m, 1, 1] * g23 + kz[3, m]))
+            for l in range(nl):
+                acc = -d0[l]
+                for t in range(nz[olm + l, 0]):
+                    i = nz[olm + l, 1 + t]
+                    acc += Lmg[l, i, 0] * q[i]
+                h[l] = _leaf_one(h[l], acc, fcg[l, 0], ibg[l, 0], bits, scale)
+        for i in range(n):
+            Sq[g, i, 0] = q[i]
+            Sqd[g, i, 0] = qd[i]
+        for m in range(nm):
+            Sz[g, m, 0] = z[m]
+            Szd[g, m, 0] = zd[m]
+        for l in range(nl):
+            Sh[g, l, 0] = h[l]
 
 
 def nonzeros(AK, AC, Cc, Gc, Lm, Gl) -> np.ndarray:
@@ -520,24 +830,45 @@ def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool =
     return float(road + stage_state + 4 * stage + book + 2 * lm + combine)
 
 
-#: Position of ``lanes_tag`` among run_groups' arguments.
-_TAG_ARG = 43
+def prepare(kernel, args) -> None:
+    """Compile ``kernel`` for the types of ``args`` (or load it from the cache) before its first
+    call in this process.
 
+    :func:`run_single` is compiled with LLVM's loop and SLP vectorisers off: its loops run over a
+    handful of DOFs and modes, where vector code only adds run-time checks and remainder loops,
+    and leaving them out saves about a fifth of its compile time (the first crossing of a fresh
+    install) at the same speed. :func:`run_groups` keeps them: its lane loops are what they are
+    for. The switch is made under numba's compiler lock, so no other compilation sees it.
 
-def _has_kind(signatures, batch: bool) -> bool:
-    ndim = 1 if batch else 2
-    for sig in signatures:
-        args = getattr(sig, "args", sig)
-        if len(args) > _TAG_ARG and getattr(args[_TAG_ARG], "ndim", None) == ndim:
-            return True
-    return False
+    Parameters
+    ----------
+    kernel : numba dispatcher
+        :func:`run_single` or :func:`run_groups`.
+    args : tuple
+        The full argument tuple of a call.
+    """
+    if kernel.signatures:
+        return
+    from numba import typeof
+    from numba.core import config
+    from numba.core.compiler_lock import global_compiler_lock
+    sig = tuple(typeof(a) for a in args)
+    with global_compiler_lock:
+        saved = config.LOOP_VECTORIZE, config.SLP_VECTORIZE
+        if kernel is run_single:
+            config.LOOP_VECTORIZE = config.SLP_VECTORIZE = False
+        try:
+            kernel.compile(sig)
+        finally:
+            config.LOOP_VECTORIZE, config.SLP_VECTORIZE = saved
 
 
 def engine_is_compiled(batch: bool = False) -> bool:
     """Whether the next :func:`dlfkit.simulate` will start at once (no compilation).
 
-    The loop has two specializations: the scalar one (batches of a few crossings, one crossing
-    per group) and the lock-step lanes one (larger batches); each compiles once, on its first
+    The engine has two loops: the scalar one (:func:`run_single`: batches of a few crossings,
+    one crossing per group) and the lock-step lanes one (:func:`run_groups`: larger batches);
+    each compiles once, on its first
     use, and is cached. True when this process already holds the one asked about or numba's
     cache does (loading takes well under a second); False when the next call will compile it
     (several seconds), so that an interface can say "compiling the engine once..." first.
@@ -552,10 +883,10 @@ def engine_is_compiled(batch: bool = False) -> bool:
     -------
     bool
     """
-    if _has_kind(run_groups.signatures, batch):
+    kernel = run_groups if batch else run_single
+    if kernel.signatures:
         return True
     try:
-        index = run_groups._cache._cache_file._load_index()
-        return _has_kind([key[0] for key in index], batch)
+        return bool(kernel._cache._cache_file._load_index())
     except Exception:  # noqa: BLE001 - private numba API; unknown means "may compile"
         return False

@@ -37,7 +37,8 @@ import warnings
 import numpy as np
 
 from . import _validate as V
-from ._kernel import LANES, engine_is_compiled, flops_per_step, nonzeros, run_groups
+from ._kernel import (LANES, engine_is_compiled, flops_per_step, nonzeros, prepare, run_groups,
+                      run_single)
 from .bridges.base import BeamBridge
 from .results import SimulationResult
 from .road import RoadProfile
@@ -73,7 +74,7 @@ MODAL_METHODS = ("acceleration", "displacement")
 #: Crossing-steps per compiled call: about 0.2 s of work, so Ctrl-C is seen promptly.
 _CHUNK_WORK = 400_000
 #: Batches of at most this many crossings run one crossing per group, in the kernel's scalar
-#: specialization (lane loops compiled away); larger ones in lock-step lanes (_kernel.LANES).
+#: loop (_kernel.run_single); larger ones in lock-step lanes (_kernel.run_groups, LANES).
 _SCALAR_BATCH = 4
 
 
@@ -373,13 +374,13 @@ def _threads() -> int:
     return max(1, int(numba.get_num_threads()))
 
 
-def _run_chunk(n_groups, threads, args, step0, step1):
+def _run_chunk(kernel, n_groups, threads, args, step0, step1):
     """One chunk of steps of every group, the groups cut in contiguous shares per thread."""
     if threads <= 1 or n_groups <= 1:
-        run_groups(0, n_groups, *args[0], step0, step1, *args[1])
+        kernel(0, n_groups, *args[0], step0, step1, *args[1])
         return
     cuts = np.linspace(0, n_groups, min(threads, n_groups) + 1).round().astype(int)
-    futures = [_pool(threads).submit(run_groups, int(a), int(b), *args[0], step0, step1, *args[1])
+    futures = [_pool(threads).submit(kernel, int(a), int(b), *args[0], step0, step1, *args[1])
                for a, b in zip(cuts[:-1], cuts[1:])]
     try:
         for f in futures:
@@ -401,10 +402,10 @@ def warm_up(batch: bool = False, background: bool = False):
     Parameters
     ----------
     batch : bool
-        Prepare the lanes specialization (batches of more than a few crossings, Monte Carlo)
+        Prepare the lanes loop (batches of more than a few crossings, Monte Carlo)
         instead of the scalar one (single crossings).
     background : bool
-        Do it on a daemon thread and return at once (e.g. the lanes specialization while a
+        Do it on a daemon thread and return at once (e.g. the lanes loop while a
         student looks at the first single crossing); a crossing that needs it meanwhile waits
         for the compilation instead of starting another.
 
@@ -454,6 +455,13 @@ def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, metho
     else:
         infl_k = infl
     return phi, vphi, np.ascontiguousarray(infl_k), infl, coef, corr
+
+
+def _on_deck(phi):
+    """``(G, 2 n + 1)`` int64: 1 at the half-steps where some axle of the geometry is on the
+    deck (some mode shape under it is nonzero), else 0. The loop skips the modal sums of steps
+    with no axle on the deck while the bridge is at rest, which changes no number."""
+    return np.ascontiguousarray(np.any(phi != 0.0, axis=(2, 3)), dtype=np.int64)
 
 
 def _static_extremes(bridge, responses, offs, W, front, static):
@@ -617,7 +625,7 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     nm = bridge.n_modes
     gidx = g_of_vehicle[vidx]
     threads = _threads()
-    # lanes per group: 1 (the scalar specialization) for a few crossings, else enough for every
+    # lanes per group: 1 (the scalar loop) for a few crossings, else enough for every
     # thread to get a group, at most LANES. Results do not depend on it.
     lanes = 1 if B <= _SCALAR_BATCH else int(min(LANES, -(-B // threads)))
     src, dst, ggeo = _lane_groups(gidx, lanes)
@@ -639,18 +647,20 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
     veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
     road = (_f64(elev), _f64(px0), _f64(1.0 / pdx))
-    brg = (_f64(phi), _f64(vphi), _f64(infl_k), _f64(coef), _f64(corr),
+    deck = _on_deck(phi)
+    brg = (_f64(phi), _f64(vphi), deck, _f64(infl_k), _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
     args = ((src, dst, ggeo, _f64(geoms)) + veh + road + brg + state + hist,
-            (np.zeros((1, 1)) if lanes == 1 else np.zeros(1), float(x_front0), float(speed),
-             float(dt)),
+            (float(x_front0), float(speed), float(dt)),
             (int(n_steps), lift_off, need_dphi, history))
     chunk = max(1, _CHUNK_WORK // B)
     tail = args[1]
+    kernel = run_single if lanes == 1 else run_groups
+    prepare(kernel, (0, G) + args[0] + tail + (0, 1) + args[2])
     t_loop = time.perf_counter()
     for step0 in range(0, nt, chunk):
-        _run_chunk(G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
+        _run_chunk(kernel, G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
     ENGINE_STATS["seconds"] += time.perf_counter() - t_loop
     ENGINE_STATS["crossing_steps"] += B * nt
     counts = veh[-1][:, :, 0].mean(axis=0)                          # terms per row

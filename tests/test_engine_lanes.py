@@ -73,6 +73,20 @@ def test_threads_do_not_change_a_bit(monkeypatch):
     _same(S.simulate(trucks, bridge, 24.6, prof, history=False), two, history=False)
 
 
+@pytest.mark.parametrize("n", [1, 9])
+def test_skipping_the_quiet_approach_changes_no_number(n, monkeypatch):
+    """Steps with no axle on the deck and the bridge at rest skip the modal sums; marking every
+    half-step as 'on the deck' (nothing skipped) gives the same numbers, histories included."""
+    trucks, bridge, prof = _batch("T5", n=n)
+    real, seen = S._on_deck, []
+    monkeypatch.setattr(S, "_on_deck", lambda phi: seen.append(real(phi)) or seen[-1])
+    skip = S.simulate(trucks, bridge, 24.6, prof)
+    # the 50 m approach is quiet (about half the steps), the crossing is not
+    assert 0.3 < (seen[0] == 0).mean() < 0.7
+    monkeypatch.setattr(S, "_on_deck", lambda phi: np.ones(phi.shape[:2], np.int64))
+    _same(S.simulate(trucks, bridge, 24.6, prof), skip)
+
+
 def test_mixed_geometries_group_apart():
     bridge = dlfkit.Bridge.paper_example()
     a, b = dlfkit.paper_truck("T5", 200e3), dlfkit.paper_truck("T5", 260e3)
@@ -167,8 +181,8 @@ def test_bench_reports_rates_flops_and_reference_ratio():
 
 def test_one_specialization_per_kind():
     """Smooth or rough road, histories or not, any batch size: never a new compilation beyond
-    the two kinds (scalar for a few crossings, lanes for more)."""
-    from dlfkit._kernel import run_groups
+    one signature of each loop (scalar for a few crossings, lanes for more)."""
+    from dlfkit._kernel import run_groups, run_single
     bridge = dlfkit.Bridge.paper_example()
     prof = RoadProfile.from_psd(5e-6, 2.0, start=-80, end=80, dx=0.05, method="fft", seed=1)
     S.simulate(dlfkit.paper_truck("T5", 200e3), bridge, 24.6)
@@ -178,7 +192,7 @@ def test_one_specialization_per_kind():
                24.6, prof, history=False)
     S.simulate([dlfkit.paper_truck("S3", 200e3)] * 7, bridge, 24.6)
     dlfkit.dlf_spectrum("S3", 2, 3, progress=False)
-    assert len(run_groups.signatures) == 2
+    assert len(run_groups.signatures) == 1 and len(run_single.signatures) == 1
     assert S.engine_is_compiled() and S.engine_is_compiled(batch=True)
 
 
