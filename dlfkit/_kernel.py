@@ -61,10 +61,11 @@ import numpy as np
 
 __all__ = ["run_groups", "run_single", "prepare", "LANES", "nonzeros", "flops_per_step", "engine_is_compiled", "cache_dir"]
 
-#: Most crossings per lock-step group [-] (8 AVX2 vectors of float64: the loop overheads are
-#: paid once per 32 crossings); a
-#: batch of fewer crossings runs them all in one group.
-LANES = 32
+#: Most crossings per lock-step group [-]: the set-up of each lane loop is paid once per this
+#: many crossings (64 ran 10-20 % faster than 32 here; the arrays of a group, ~120 kB for a
+#: T5, stay in the core's L2 cache). A batch of fewer crossings per thread runs them in
+#: narrower groups.
+LANES = 64
 
 
 # ---------------------------------------------------------------------------------------------
@@ -797,7 +798,7 @@ def nonzeros(AK, AC, Cc, Gc, Lm, Gl) -> np.ndarray:
 
 
 def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool = True,
-                   nnz=None) -> float:
+                   nnz=None, quiet: bool = False) -> float:
     """Floating-point operations of one crossing over one time step of :func:`run_groups`.
 
     Counted from the loop body (an add, multiply, min/max or select is 1; the leaf map's
@@ -812,6 +813,8 @@ def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool =
     nnz : tuple of float, optional
         Terms summed in the rows of ``AK|AC``, ``Cc``, ``Gc``, ``Lm`` and ``Gl`` (totals over the
         rows, :func:`nonzeros`); default dense.
+    quiet : bool
+        A step with no axle on the deck and the bridge at rest, whose modal sums are skipped.
 
     Returns
     -------
@@ -820,13 +823,15 @@ def flops_per_step(n: int, nm: int, nc: int, nl: int, nr: int, need_dphi: bool =
     """
     ak, cc, gc, lm, gl = nnz if nnz is not None else (n * n, nc * n, nc * n, nl * n, nl * n)
     road = 2 * nc * 11                                   # two half-steps interpolated
-    stage_state = 3 * (4 * n + 6 * nm)
+    modal = 0 if quiet else 1
+    stage_state = 3 * (4 * n + 6 * nm * modal)
     deriv = 4 * ak
-    contact = nc * (2 * nm + (4 * nm if need_dphi else 0) + 14 + 3 * nm) + 4 * cc + 2 * gc
+    contact = (nc * ((2 * nm + (4 * nm if need_dphi else 0) + 3 * nm) * modal + 14)
+               + 4 * cc + 2 * gc)
     leaf = nl * (1 + 41) + 2 * lm + 2 * gl
     stage = deriv + contact + leaf
     book = nr * (2 * nc + 4 * nm + 2) + 3 * nc
-    combine = 2 * n * 8 + nm * 18 + nl * (1 + 41) + 2 * lm
+    combine = 2 * n * 8 + nm * 18 * modal + nl * (1 + 41) + 2 * lm
     return float(road + stage_state + 4 * stage + book + 2 * lm + combine)
 
 

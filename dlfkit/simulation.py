@@ -666,7 +666,12 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     counts = veh[-1][:, :, 0].mean(axis=0)                          # terms per row
     rows = np.cumsum([0, n, nc, nc, nl, nl])
     nnz = tuple(float(counts[a:b].sum()) for a, b in zip(rows[:-1], rows[1:]))
-    ENGINE_STATS["flops"] += float(B * nt) * flops_per_step(n, nm, nc, nl, nr, need_dphi, nnz)
+    # quiet steps (the approach, no axle on the deck yet) skip the modal sums
+    first_on = np.where(deck.any(axis=1), deck.argmax(axis=1), deck.shape[1])[gidx]
+    n_quiet = float(np.minimum(first_on // 2, nt).sum())
+    full = flops_per_step(n, nm, nc, nl, nr, need_dphi, nnz)
+    ENGINE_STATS["flops"] += (float(B * nt) - n_quiet) * full + n_quiet * flops_per_step(
+        n, nm, nc, nl, nr, need_dphi, nnz, quiet=True)
 
     real = dst.ravel() < B
     order = dst.ravel()[real]

@@ -111,7 +111,10 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     from ..simulation import ENGINE_STATS
 
     bridge = Bridge.paper_example()
-    dlf_spectrum("S2", 1, 2, seed=seed, progress=False)          # compile outside the timing
+    from ..simulation import warm_up
+    warm_up()                                                   # both loops compiled (or
+    warm_up(batch=True)                                         # loaded) outside the timing
+    dlf_spectrum("S2", 1, 2, seed=seed, progress=False)
     ENGINE_STATS.update(seconds=0.0, crossing_steps=0, flops=0.0)
     timings = {}
     spectra = {}
