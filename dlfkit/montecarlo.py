@@ -263,10 +263,11 @@ def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
     prof = RoadProfile.from_psd(part["a_m3"].to_numpy(), part["n"].to_numpy(), start=lo - 1.0,
                                 end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
                                 convention=opt.convention, method="fft", n_profiles=len(part),
-                                seed=[int(s) for s in part["profile_seed"]])
+                                seed=[int(s) for s in part["profile_seed"]],
+                                fade_in_length=opt.fade_in_length)
     if prof.n_profiles == 1:
         prof = RoadProfile(prof.x, prof.as_batch())
-    return prof.faded_in(opt.fade_in_length)
+    return prof
 
 
 def _run_batch(task: dict) -> dict:

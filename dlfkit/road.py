@@ -159,9 +159,22 @@ def _per_profile(name: str, value, n_profiles: int, check) -> np.ndarray:
     if arr.ndim != 1 or arr.size not in (1, n_profiles):
         raise ValueError(f"{name} must be a scalar or have n_profiles={n_profiles} values, "
                          f"got shape {np.shape(value)}")
-    for v in arr:
-        check(name, v)
+    # The checks are interval tests, so when the extremes pass every value does; otherwise
+    # each value in turn, so that the error names the first bad one.
+    if not (np.isfinite(arr).all() and _passes(check, name, arr.min())
+            and _passes(check, name, arr.max())):
+        for v in arr:
+            check(name, v)
     return np.broadcast_to(arr, (n_profiles,)).copy()
+
+
+def _passes(check, name: str, value) -> bool:
+    """True if ``check(name, value)`` raises no ValueError or TypeError."""
+    try:
+        check(name, value)
+    except (TypeError, ValueError):
+        return False
+    return True
 
 
 def _rng(seed) -> np.random.Generator:
@@ -322,6 +335,18 @@ def _synthesize_cosine(xr, gamma, amplitude, phase) -> np.ndarray:
     return out
 
 
+def _fade_ramp(x: np.ndarray, length: float) -> np.ndarray:
+    """Head of the fade-in ramp ``(1 - cos(pi s / length)) / 2`` over the grid x [m] [-].
+
+    ``s`` is the distance from ``x[0]``.  The ramp is cut after its last value other than
+    exactly 1: beyond it ``z * 1.0`` is ``z`` bit for bit, so only the head need be applied.
+    """
+    s = np.clip((x - x[0]) / length, 0.0, 1.0)
+    ramp = 0.5 * (1.0 - np.cos(np.pi * s))
+    below = np.flatnonzero(ramp != 1.0)
+    return ramp[:below[-1] + 1] if below.size else ramp[:0]
+
+
 def _synthesis_threads() -> int:
     """Threads for profile synthesis: numba's count if set (NUMBA_NUM_THREADS), else the CPUs."""
     try:
@@ -333,33 +358,55 @@ def _synthesis_threads() -> int:
     return max(1, n or 1)
 
 
-def _synthesize_fft(n_points, n_fft, index, amplitude, phase) -> np.ndarray:
+#: Profiles per block of the FFT synthesis: the block's spectrum and output (~1.5 MB each at
+#: the Monte Carlo's 5,600-point FFTs) stay in cache, and 2 threads get several blocks each.
+_FFT_BLOCK_ROWS = 16
+_POOL = None
+_POOL_PID = None
+
+
+def _pool(threads: int):
+    """The synthesis threads, kept between calls (starting them costs more than a block)."""
+    global _POOL, _POOL_PID
+    # a forked child inherits the pool object but not its threads: it needs its own
+    if _POOL is None or _POOL_PID != os.getpid() or _POOL._max_workers != threads:
+        from concurrent.futures import ThreadPoolExecutor
+        if _POOL is not None and _POOL_PID == os.getpid():
+            _POOL.shutdown(wait=False)
+        _POOL = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="dlfkit-profiles")
+        _POOL_PID = os.getpid()
+    return _POOL
+
+
+def _synthesize_fft(n_points, n_fft, index, amplitude, phase, ramp) -> np.ndarray:
     """Same cosine sum on bins m / (n_fft dx), by inverse real FFT, in blocks of profiles.
 
     The blocks run on threads side by side (NumPy and pocketfft release the GIL); every row is
-    computed on its own, so the result does not depend on the blocking.
+    computed on its own, so the result does not depend on the blocking.  Each block's first
+    ``ramp.size`` samples are multiplied by ``ramp`` (the fade-in) while still in cache.
     """
     n_prof = amplitude.shape[0]
     out = np.empty((n_prof, n_points))
+    # the bins form a run: a slice writes them without the gather of an index array
+    cols = slice(index[0], index[-1] + 1) if np.array_equal(
+        index, np.arange(index[0], index[-1] + 1)) else index
 
     def fill(p0, p1):
         spec = np.zeros((p1 - p0, n_fft // 2 + 1), dtype=complex)
         # irfft gives x_j = (1/M) [C_0 + 2 Re sum_m C_m e^{2 pi i m j / M}], so
         # C_m = (M/2) A_m e^{-i theta_m} yields sum_m A_m cos(2 pi m j / M - theta_m).
-        spec[:, index] = (0.5 * n_fft) * amplitude[p0:p1] * np.exp(-1j * phase[p0:p1])
+        spec[:, cols] = (0.5 * n_fft) * amplitude[p0:p1] * np.exp(-1j * phase[p0:p1])
         out[p0:p1] = scipy.fft.irfft(spec, n=n_fft, axis=-1)[:, :n_points]
+        out[p0:p1, :ramp.size] *= ramp
 
     threads = _synthesis_threads()
-    block = max(1, _BLOCK_ELEMENTS // n_fft)
-    step = max(1, min(block, -(-n_prof // threads)))
-    ranges = [(p, min(p + step, n_prof)) for p in range(0, n_prof, step)]
+    block = max(1, min(_FFT_BLOCK_ROWS, _BLOCK_ELEMENTS // n_fft))
+    ranges = [(p, min(p + block, n_prof)) for p in range(0, n_prof, block)]
     if threads == 1 or len(ranges) == 1:
         for r in ranges:
             fill(*r)
     else:
-        from concurrent.futures import ThreadPoolExecutor
-        with ThreadPoolExecutor(min(threads, len(ranges))) as pool:
-            list(pool.map(lambda r: fill(*r), ranges))
+        list(_pool(threads).map(lambda r: fill(*r), ranges))
     return out
 
 
@@ -408,6 +455,21 @@ class RoadProfile:
             raise ValueError("elevation must hold at least one profile, got shape (0, n)")
         object.__setattr__(self, "x", _readonly(x))
         object.__setattr__(self, "elevation", _readonly(z))
+
+    @classmethod
+    def _adopt(cls, x: np.ndarray, elevation: np.ndarray) -> "RoadProfile":
+        """A profile holding these float arrays themselves, made read-only: no copy, no checks.
+
+        Only for arrays this module has just made from checked inputs (finite elevations on a
+        valid grid) and hands over: copying and re-checking a Monte Carlo batch (~11 MB) costs
+        as much as synthesising it.
+        """
+        x.setflags(write=False)
+        elevation.setflags(write=False)
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "x", x)
+        object.__setattr__(obj, "elevation", elevation)
+        return obj
 
     # ---- basic properties --------------------------------------------------------------------
 
@@ -481,9 +543,10 @@ class RoadProfile:
         length = nonnegative("length", length, "m")
         if length == 0.0:
             return self
-        s = np.clip((self.x - self.x[0]) / length, 0.0, 1.0)
-        ramp = 0.5 * (1.0 - np.cos(np.pi * s))
-        return RoadProfile(self.x, self.elevation * ramp)
+        ramp = _fade_ramp(self.x, length)
+        z = self.elevation.copy()
+        z[..., :ramp.size] *= ramp
+        return RoadProfile._adopt(self.x, z)
 
     def covers(self, lo, hi) -> bool:
         """True if ``[lo, hi]`` lies inside ``[start, end]``.
@@ -622,7 +685,8 @@ class RoadProfile:
 
     @classmethod
     def from_psd(cls, a, n, *, start, end, dx=0.02, gamma_range=DEFAULT_GAMMA_RANGE, convention="paper",
-                 method="cosine", n_frequencies=None, n_profiles=1, seed=None) -> "RoadProfile":
+                 method="cosine", n_frequencies=None, n_profiles=1, seed=None,
+                 fade_in_length=0.0) -> "RoadProfile":
         """Random profiles with the PSD ``S(gamma) = a gamma^-n`` (Eqs 8-17).
 
         Parameters
@@ -659,6 +723,10 @@ class RoadProfile:
             seeds gives profile ``i`` the phases of ``seed[i]`` alone (one call, same rows).  Phases are drawn profile by
             profile, so with the same seed and spectrum a larger batch starts with the profiles
             of a smaller one (common random numbers; equal to rounding).
+        fade_in_length : float
+            Fade the start in from flat over this length [m], >= 0: the same samples as
+            ``.faded_in(fade_in_length)`` on the result, without its copy of the batch.
+            Default 0 (no fade).
 
         Returns
         -------
@@ -674,6 +742,8 @@ class RoadProfile:
         _choice("method", method, _METHODS)
         x = _grid(start, end, dx)
         dx = float(dx)
+        fade = nonnegative("fade_in_length", fade_in_length, "m")
+        ramp = _fade_ramp(x, fade) if fade > 0.0 else x[:0]
         if gamma_b >= 0.5 / dx:
             raise ValueError(f"dx must be < 1/(2 gamma_b) = {0.5 / gamma_b:g} m so that "
                              f"gamma_b = {gamma_b} c/m lies below the Nyquist frequency, "
@@ -702,6 +772,8 @@ class RoadProfile:
             index, width, xi = _fft_bins(gamma_a, gamma_b, n_fft, step)
         psd = a_arr[:, None] * xi[None, :] ** (-n_arr[:, None])
         amplitude = np.sqrt(c * psd * width[None, :])                       # Eq 15
+        if not np.isfinite(amplitude).all():    # then every sample is finite too (no re-check)
+            raise ValueError("a is too large: the amplitudes sqrt(c S d_gamma) overflow")
         if per_profile_seeds:   # row i is what seed[i] alone would give: batching changes nothing
             phase = np.stack([_rng(s).uniform(0.0, 2.0 * np.pi, size=amplitude.shape[1])
                               for s in seed])
@@ -709,9 +781,10 @@ class RoadProfile:
             phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)    # Eq 10
         if method == "cosine":
             z = _synthesize_cosine(xr, gamma, amplitude, phase)
+            z[:, :ramp.size] *= ramp
         else:
-            z = _synthesize_fft(x.size, n_fft, index, amplitude, phase)
-        return cls(x, z[0] if n_profiles == 1 else z)
+            z = _synthesize_fft(x.size, n_fft, index, amplitude, phase, ramp)
+        return cls._adopt(x, z[0] if n_profiles == 1 else z)
 
     @classmethod
     def iso8608(cls, road_class, *, start, end, dx=0.02, gamma_range=(0.011, 2.83), n_profiles=1,

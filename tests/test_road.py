@@ -455,3 +455,33 @@ def test_per_profile_seeds_give_the_rows_of_single_calls():
                                       RoadProfile.from_psd(a, n, seed=s, **kw).elevation)
     with pytest.raises(ValueError, match="seed"):
         RoadProfile.from_psd(1e-6, 1.9, n_profiles=2, seed=[1, 2, 3], **kw)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("length", [0.0, 3.3, 10.0, 1e4])
+def test_fade_in_is_the_raised_cosine_bit_for_bit(method, length):
+    # faded_in applies only the ramp's head and from_psd(fade_in_length=) fuses it into the
+    # synthesis: both must give exactly the samples of the whole ramp multiplied in.
+    kw = dict(start=-20.0, end=30.0, dx=0.02, method=method, n_profiles=3, seed=[4, 5, 6])
+    plain = RoadProfile.from_psd([1e-6, 2e-6, 5e-7], 1.92, **kw)
+    if length == 0.0:
+        ramp = np.ones_like(plain.x)
+    else:
+        s = np.clip((plain.x - plain.x[0]) / length, 0.0, 1.0)
+        ramp = 0.5 * (1.0 - np.cos(np.pi * s))
+    expected = plain.elevation * ramp
+    np.testing.assert_array_equal(plain.faded_in(length).elevation, expected)
+    fused = RoadProfile.from_psd([1e-6, 2e-6, 5e-7], 1.92, fade_in_length=length, **kw)
+    np.testing.assert_array_equal(fused.elevation, expected)
+    assert not fused.elevation.flags.writeable and not fused.x.flags.writeable
+    np.testing.assert_array_equal(plain.elevation, RoadProfile.from_psd(  # input untouched
+        [1e-6, 2e-6, 5e-7], 1.92, **kw).elevation)
+    with pytest.raises(ValueError, match="fade_in_length must be >= 0"):
+        RoadProfile.from_psd(1e-6, 1.92, fade_in_length=-1.0, **kw)
+
+
+def test_per_profile_check_names_the_first_bad_value():
+    with pytest.raises(ValueError, match=r"\ba must be >= 0 m\^3, got -2e-06"):
+        RoadProfile.from_psd([1e-6, -2e-6, -3e-6], 2.0, start=0.0, end=10.0, n_profiles=3)
+    with pytest.raises(ValueError, match=r"\bn must be in \(0, 5\], got 6"):
+        RoadProfile.from_psd(1e-6, [2.0, 6.0, 7.0], start=0.0, end=10.0, n_profiles=3)
