@@ -29,7 +29,6 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from . import _seeding
 from . import _validate as V
 from .bridges import BeamBridge, Bridge
 from .data import load_table
@@ -254,14 +253,6 @@ def _profile_seed(seed: int, i: int, j: int) -> int:
     """Integer seed of crossing (weight i, profile j): the same for every truck type (CRN)."""
     ss = np.random.SeedSequence(seed, spawn_key=(_KEY_PROFILE, i, j))
     return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))
-
-
-def _profile_seeds(seed: int, wi: np.ndarray, pj: np.ndarray) -> np.ndarray:
-    """:func:`_profile_seed` of crossings ``(wi[k], pj[k])``, as int64, hashed all at once."""
-    if not _seeding.available() or max(wi.max(initial=0), pj.max(initial=0)) >= 2**32:
-        return np.array([_profile_seed(seed, i, j) for i, j in zip(wi, pj)], dtype=np.int64)
-    keys = np.stack([np.full(wi.shape, _KEY_PROFILE), wi, pj], axis=1)
-    return (_seeding.spawned_seeds(seed, keys) >> np.uint64(1)).astype(np.int64)
 
 
 def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
@@ -686,7 +677,7 @@ class _Draws:
         return pd.DataFrame({
             "truck": self.truck, "weight_index": wi, "profile_index": pj,
             "gross_weight_n": weights[wi - w0], "a_m3": a_used, "n": idx,
-            "profile_seed": _profile_seeds(self.seed, wi, pj)})
+            "profile_seed": [_profile_seed(self.seed, i, j) for i, j in zip(wi, pj)]})
 
 
 def _draws(truck, n_weights, n_profiles, seed, opt):

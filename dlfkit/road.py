@@ -61,7 +61,6 @@ import scipy.fft
 import scipy.linalg
 import scipy.signal
 
-from dlfkit import _seeding
 from dlfkit._validate import as_float, finite_array, in_range, nonnegative, positive
 
 __all__ = ["coefficient_per_cycle", "RoadProfile", "iri", "psd_estimate", "profile_variance",
@@ -190,15 +189,6 @@ def _rng(seed) -> np.random.Generator:
     if seed < 0:
         raise ValueError(f"seed must be a non-negative int, got {seed}")
     return np.random.default_rng(int(seed))
-
-
-def _seeded_phases(seeds, n_phases: int) -> np.ndarray:
-    """Eq 10 phases ``theta ~ U(0, 2 pi)`` [rad], shape (len(seeds), n_phases), row i drawn
-    from ``seeds[i]`` alone."""
-    if _seeding.available() and all(type(s) is int and 0 <= s < 2**64 for s in seeds):
-        # the same draws as a Generator per seed, without making one per seed
-        return _seeding.uniform_rows(seeds, 0.0, 2.0 * np.pi, n_phases)
-    return np.stack([_rng(s).uniform(0.0, 2.0 * np.pi, size=n_phases) for s in seeds])
 
 
 def _grid(start, end, dx) -> np.ndarray:
@@ -785,7 +775,8 @@ class RoadProfile:
         if not np.isfinite(amplitude).all():    # then every sample is finite too (no re-check)
             raise ValueError("a is too large: the amplitudes sqrt(c S d_gamma) overflow")
         if per_profile_seeds:   # row i is what seed[i] alone would give: batching changes nothing
-            phase = _seeded_phases(seed, amplitude.shape[1])
+            phase = np.stack([_rng(s).uniform(0.0, 2.0 * np.pi, size=amplitude.shape[1])
+                              for s in seed])
         else:
             phase = rng.uniform(0.0, 2.0 * np.pi, size=amplitude.shape)    # Eq 10
         if method == "cosine":
