@@ -547,7 +547,9 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                x_front0, speed, dt, step0, step1, n_steps, lift_off, need_dphi, record):
     """:func:`run_groups` for groups of one lane: the same operations in the same order.
 
-    The arguments are those of :func:`run_groups` with ``L = 1``. The sums run in scalar
+    The arguments are those of :func:`run_groups` with ``L = 1`` and the lane axis dropped
+    (``AK (G, n, n)``, ``Sq (G, n)``, ``dst (G,)``...: one index less per access, less code to
+    compile). The sums run in scalar
     accumulators (registers) instead of lane rows in memory: a lone crossing's loop is a chain
     of short dependent sums, and a store and reload of each partial sum was most of its time.
     Every expression is written as in :func:`run_groups`, so a crossing gives the same bits
@@ -576,16 +578,16 @@ def run_single(g0, g1, src, dst, ggeo, offs,
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
         phg, vphg, infg, offg, dkg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig], deck_t[ig]
-        row = dst[g, 0]
+        row = dst[g]
         nz = nzi[g]
         for i in range(n):
-            q[i] = Sq[g, i, 0]
-            qd[i] = Sqd[g, i, 0]
+            q[i] = Sq[g, i]
+            qd[i] = Sqd[g, i]
         for m in range(nm):
-            z[m] = Sz[g, m, 0]
-            zd[m] = Szd[g, m, 0]
+            z[m] = Sz[g, m]
+            zd[m] = Szd[g, m]
         for l in range(nl):
-            h[l] = Sh[g, l, 0]
+            h[l] = Sh[g, l]
         rest = True
         for m in range(nm):
             rest = rest and z[m] == 0.0 and zd[m] == 0.0
@@ -610,7 +612,7 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                 xf = x_front0 + speed * tau
                 for k in range(nc):
                     xk = xf - offg[k]
-                    ip = np.uint64(pig[k, 0])
+                    ip = np.uint64(pig[k])
                     f = (xk - px0[ip]) * ipdx[ip]
                     fl = min(max(np.floor(f), 0.0), hi_j)
                     j0 = np.uint64(fl)
@@ -623,7 +625,7 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                 acc = 0.0
                 for t in range(nz[olm + l, 0]):
                     i = nz[olm + l, 1 + t]
-                    acc += Lmg[l, i, 0] * q[i]
+                    acc += Lmg[l, i] * q[i]
                 d0[l] = acc
             for s in range(4):
                 # the stage state in fixed arrays (stage 0: a copy of the step's): rebinding an
@@ -668,7 +670,7 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                     acc = 0.0
                     for t in range(nz[i, 0]):
                         j = nz[i, 1 + t]
-                        acc -= AKg[i, j, 0] * qs[j] + ACg[i, j, 0] * qds[j]
+                        acc -= AKg[i, j] * qs[j] + ACg[i, j] * qds[j]
                     kq[s, i] = acc
                 for m in range(nm):
                     kz[s, m] = 0.0
@@ -689,32 +691,32 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                     acc2 = 0.0
                     for t in range(nz[oc + k, 0]):
                         i = nz[oc + k, 1 + t]
-                        acc += Ccg[k, i, 0] * qs[i]
-                        acc2 += Ccg[k, i, 0] * qds[i]
+                        acc += Ccg[k, i] * qs[i]
+                        acc2 += Ccg[k, i] * qds[i]
                     u = re[slot, k] - v
                     ud = rs[slot, k] - vd
-                    tfa = ktg[k, 0] * (acc - u) + ctg[k, 0] * (acc2 - ud)
-                    over = tfa - Wg[k, 0]
+                    tfa = ktg[k] * (acc - u) + ctg[k] * (acc2 - ud)
+                    over = tfa - Wg[k]
                     e = (over if over > 0.0 else 0.0) * lo
-                    pk = Wg[k, 0] - tfa + e
-                    fk = ktg[k, 0] * u + ctg[k, 0] * ud + e
+                    pk = Wg[k] - tfa + e
+                    fk = ktg[k] * u + ctg[k] * ud + e
                     if s == 0:
                         p[k] = pk
                         ex[k] = e
                     for t in range(nz[og + k, 0]):
                         i = nz[og + k, 1 + t]
-                        kq[s, i] += Gcg[i, k, 0] * fk
+                        kq[s, i] += Gcg[i, k] * fk
                     for m in range(0 if quiet else nm):
                         kz[s, m] += pk * phg[jj, k, m] * inv_mass[m]
                 for l in range(nl):
                     acc = -d0[l]
                     for t in range(nz[olm + l, 0]):
                         i = nz[olm + l, 1 + t]
-                        acc += Lmg[l, i, 0] * qs[i]
-                    hl = _leaf_one(h[l], acc, fcg[l, 0], ibg[l, 0], bits, scale)
+                        acc += Lmg[l, i] * qs[i]
+                    hl = _leaf_one(h[l], acc, fcg[l], ibg[l], bits, scale)
                     for t in range(nz[ogl + l, 0]):
                         i = nz[ogl + l, 1 + t]
-                        kq[s, i] += Glg[i, l, 0] * hl
+                        kq[s, i] += Glg[i, l] * hl
                 if s == 0:
                     for r in range(nr):
                         acc = 0.0
@@ -722,14 +724,14 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                             acc += p[k] * infg[step, k, r]
                         for m in range(nm):
                             acc += coef[r, m] * z[m] - corr[r, m] * kz[0, m]
-                        rmax[g, r, 0] = max(rmax[g, r, 0], acc)
-                        rmin[g, r, 0] = min(rmin[g, r, 0], acc)
+                        rmax[g, r] = max(rmax[g, r], acc)
+                        rmin[g, r] = min(rmin[g, r], acc)
                         if record:
                             r_out[row, step, r] = acc
                     for k in range(nc):
-                        first = (ex[k] > 0.0) & (lift[g, k, 0] < 0)
-                        lift[g, k, 0] = step if first else lift[g, k, 0]
-                        minp[g, k, 0] = min(minp[g, k, 0], p[k])
+                        first = (ex[k] > 0.0) & (lift[g, k] < 0)
+                        lift[g, k] = step if first else lift[g, k]
+                        minp[g, k] = min(minp[g, k], p[k])
                     if record:
                         for k in range(nc):
                             p_out[row, step, k] = p[k]
@@ -756,16 +758,16 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                 acc = -d0[l]
                 for t in range(nz[olm + l, 0]):
                     i = nz[olm + l, 1 + t]
-                    acc += Lmg[l, i, 0] * q[i]
-                h[l] = _leaf_one(h[l], acc, fcg[l, 0], ibg[l, 0], bits, scale)
+                    acc += Lmg[l, i] * q[i]
+                h[l] = _leaf_one(h[l], acc, fcg[l], ibg[l], bits, scale)
         for i in range(n):
-            Sq[g, i, 0] = q[i]
-            Sqd[g, i, 0] = qd[i]
+            Sq[g, i] = q[i]
+            Sqd[g, i] = qd[i]
         for m in range(nm):
-            Sz[g, m, 0] = z[m]
-            Szd[g, m, 0] = zd[m]
+            Sz[g, m] = z[m]
+            Szd[g, m] = zd[m]
         for l in range(nl):
-            Sh[g, l, 0] = h[l]
+            Sh[g, l] = h[l]
 
 
 def nonzeros(AK, AC, Cc, Gc, Lm, Gl) -> np.ndarray:

@@ -651,7 +651,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     brg = (_f64(phi), _f64(vphi), deck, _f64(infl_k), _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
-    args = ((src, dst, ggeo, _f64(geoms)) + veh + road + brg + state + hist,
+    # the scalar loop takes the per-lane arrays without their lane axis of 1 (views)
+    lane = (lambda a: a[..., 0]) if lanes == 1 else (lambda a: a)
+    args = ((lane(src), lane(dst), ggeo, _f64(geoms)) + tuple(lane(a) for a in veh[:-1])
+            + veh[-1:] + road + brg + tuple(lane(a) for a in state) + hist,
             (float(x_front0), float(speed), float(dt)),
             (int(n_steps), lift_off, need_dphi, history))
     chunk = max(1, _CHUNK_WORK // B)
