@@ -441,11 +441,11 @@ def _geometries(offs):
 
 def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
     """Mode shapes, slopes and influence values at every axle position the grid visits."""
-    half = x_front0 + speed * (0.5 * dt) * np.arange(2 * n_steps + 1)
-    pos = half[None, :, None] - geoms[:, None, :]                   # (G, 2n+1, nc)
-    phi = np.ascontiguousarray(np.moveaxis(bridge.mode_shapes(pos), 0, -1))
-    vphi = np.ascontiguousarray(speed * np.moveaxis(bridge.mode_slopes(pos), 0, -1))
-    full = pos[:, ::2, :]                                           # (G, n+1, nc)
+    step = speed * (0.5 * dt)                                       # front axle per half-step
+    phi, vphi = bridge._modes_on_grid(x_front0, step, 2 * n_steps + 1, geoms, speed)
+    # the whole steps: the same positions as the even half-steps (the same bits)
+    full = (x_front0 + step * np.arange(0, 2 * n_steps + 1, 2))[None, :, None] \
+        - geoms[:, None, :]                                         # (G, n+1, nc)
     infl = np.stack([bridge.influence(r, full) for r in responses], axis=-1)
     coef = np.array([bridge.modal_coefficients(r) for r in responses], dtype=float)
     corr = coef / bridge.angular_frequencies ** 2

@@ -106,6 +106,24 @@ def test_mode_shapes_and_propagator(paper_bridge):
         np.testing.assert_allclose(Ej, scipy.linalg.expm(A * dt), rtol=1e-10, atol=1e-14)
 
 
+@pytest.mark.parametrize("n_modes", [1, 2, 5, 9, 20, 60])
+def test_engine_tables_match_mode_shapes(n_modes):
+    # The engine's tables (recurrence and angle addition, on-span points only) against the
+    # direct sin / cos of BeamBridge's generic version: the same zeros, values to rounding.
+    from dlfkit.bridges.base import BeamBridge
+    b = Bridge.paper_example(n_modes=n_modes)
+    offsets = np.array([[0.0, 4.2672, 14.35608], [0.0, 3.1, 40.0]])
+    args = (-50.0, 24.6 * 0.0005, 9000, offsets, 24.6)
+    phi, vphi = b._modes_on_grid(*args)
+    ref, vref = BeamBridge._modes_on_grid(b, *args)
+    assert phi.shape == ref.shape == (2, 9000, 3, n_modes) and phi.flags.c_contiguous
+    np.testing.assert_array_equal(phi == 0, ref == 0)
+    np.testing.assert_array_equal(vphi == 0, vref == 0)
+    np.testing.assert_allclose(phi, ref, rtol=0, atol=1e-13)
+    k = 24.6 * n_modes * np.pi / b.span
+    np.testing.assert_allclose(vphi / k, vref / k, rtol=0, atol=1e-13)
+
+
 def test_damping_per_mode_and_to_frame():
     b = Bridge(30.0, 1e10, 2500.0, damping_ratio=[0.01, 0.02, 0.03], n_modes=3)
     np.testing.assert_allclose(b.damping_ratios, [0.01, 0.02, 0.03])

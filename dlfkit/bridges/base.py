@@ -228,6 +228,38 @@ class BeamBridge(ABC):
             E[n] = expm(np.array([[0.0, 1.0], [-w[n] ** 2, -2.0 * xi[n] * w[n]]]) * dt)
         return E
 
+    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
+        """Mode shapes and scaled slopes at every axle position of a constant-speed crossing.
+
+        The engine's tables (:func:`dlfkit.simulate`): the front axle at ``x0 + step * j``,
+        ``j = 0 .. n_points - 1``, axle ``k`` of geometry ``g`` at that minus ``offsets[g, k]``.
+        This evaluates :meth:`mode_shapes` and :meth:`mode_slopes` there; a bridge with a
+        cheaper way for its own shapes overrides it (the engine calls nothing else for them).
+
+        Parameters
+        ----------
+        x0 : float
+            Front axle position at ``j = 0`` [m].
+        step : float
+            Front axle advance per point [m], > 0.
+        n_points : int
+            Number of points along the path.
+        offsets : numpy.ndarray
+            ``(G, K)`` axle distances behind the front axle [m].
+        slope_scale : float
+            Factor on the slopes (the speed [m/s], for ``speed * dphi/dx``).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``phi`` [-] and ``slope_scale * dphi/dx`` [1/m times its unit], each C-ordered
+            ``(G, n_points, K, n_modes)``, zero off the deck.
+        """
+        pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
+        phi = np.ascontiguousarray(np.moveaxis(self.mode_shapes(pos), 0, -1))
+        dphi = np.ascontiguousarray(slope_scale * np.moveaxis(self.mode_slopes(pos), 0, -1))
+        return phi, dphi
+
     def static_response(self, response: Response, positions, loads) -> np.ndarray:
         """Exact static response under point loads (sum over the last axis).
 

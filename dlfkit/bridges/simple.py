@@ -44,6 +44,9 @@ PAPER_SPAN = 100.0 * FT
 PAPER_FREQUENCY = 3.935
 #: The paper's flexural rigidity, 4.867e12 lb in^2 [N m^2] [P].
 PAPER_FLEXURAL_RIGIDITY = 4.867e12 * LB_IN2
+#: Modes done by the Chebyshev recurrence in :meth:`SimplySupported._modes_on_grid`; higher
+#: ones by angle addition onto them (the recurrence's rounding error grows with the mode).
+_BLOCK = 8
 
 
 def cantieni_frequency(span):
@@ -236,6 +239,90 @@ class SimplySupported(BeamBridge):
         k = (self.modes * np.pi / self.span).reshape((-1,) + (1,) * x.ndim)
         d = k * np.cos(np.multiply.outer(self.modes, np.pi * x / self.span))
         return np.where(on, d, 0.0)
+
+    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
+        """Mode shapes and scaled slopes along a constant-speed crossing (the engine's tables).
+
+        As :meth:`BeamBridge._modes_on_grid`, about ten times faster: only the positions on the
+        span are evaluated (an axle's path is monotone, so they are one run of points per axle,
+        cut with the same ``0 <= x <= L`` test as :meth:`mode_shapes`), with one sine and one
+        cosine of ``theta = pi x / L`` per point; ``sin(n theta)`` and ``cos(n theta)`` follow
+        for ``n <= _BLOCK`` from the Chebyshev recurrence ``s_{n+1} = 2 cos(theta) s_n -
+        s_{n-1}`` (its rounding error grows with ``n``), and above by angle addition onto
+        those from direct ``sin(q _BLOCK theta)``, ``cos(q _BLOCK theta)``. The tables agree
+        with :meth:`mode_shapes` and :meth:`mode_slopes` (over ``n pi / L``) to a few 1e-15 at
+        5 modes and within the direct evaluation's own rounding error (``~ n eps``) at 60.
+
+        Parameters
+        ----------
+        x0 : float
+            Front axle position at ``j = 0`` [m].
+        step : float
+            Front axle advance per point [m], > 0.
+        n_points : int
+            Number of points along the path.
+        offsets : numpy.ndarray
+            ``(G, K)`` axle distances behind the front axle [m].
+        slope_scale : float
+            Factor on the slopes (the speed [m/s]).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``phi`` [-] and ``slope_scale * dphi/dx`` [1/m times its unit], each C-ordered
+            ``(G, n_points, K, n_modes)``, zero off the span.
+        """
+        offsets = np.asarray(offsets, dtype=float)
+        if not (step > 0 and np.isfinite(x0) and np.isfinite(step) and offsets.ndim == 2
+                and np.all(np.isfinite(offsets))):
+            return super()._modes_on_grid(x0, step, n_points, offsets, slope_scale)
+        L, nm = self.span, self.n_modes
+        G, K = offsets.shape
+        front = x0 + step * np.arange(n_points)
+        phi = np.zeros((G, n_points, K, nm))
+        dphi = np.zeros((G, n_points, K, nm))
+        runs, parts = [], []
+        for g in range(G):
+            for k in range(K):
+                x = front - offsets[g, k]              # non-decreasing: the on-span points
+                a = int(np.searchsorted(x, 0.0, "left"))   # are the run [a, b)
+                b = int(np.searchsorted(x, L, "right"))
+                if b > a:
+                    runs.append((g, k, a, b))
+                    parts.append(x[a:b])
+        if not runs:
+            return phi, dphi
+        theta = np.pi * np.concatenate(parts) / L
+        S = np.empty((nm, theta.size))                  # sin(n theta), n = 1 .. nm
+        C = np.empty((nm, theta.size))                  # cos(n theta)
+        np.sin(theta, out=S[0])
+        np.cos(theta, out=C[0])
+        two_c = 2.0 * C[0]
+        for i in range(1, min(nm, _BLOCK)):
+            np.multiply(two_c, S[i - 1], out=S[i])
+            np.multiply(two_c, C[i - 1], out=C[i])
+            if i == 1:                                  # sin 0 = 0, cos 0 = 1
+                C[i] -= 1.0
+            else:
+                S[i] -= S[i - 2]
+                C[i] -= C[i - 2]
+        # higher modes n = q B + r from the first block by angle addition (no error growth)
+        tmp = np.empty_like(theta)
+        for q0 in range(_BLOCK, nm, _BLOCK):
+            sq, cq = np.sin(q0 * theta), np.cos(q0 * theta)
+            for r in range(min(_BLOCK, nm - q0)):
+                i = q0 + r
+                np.multiply(sq, C[r], out=S[i])
+                S[i] += np.multiply(cq, S[r], out=tmp)
+                np.multiply(cq, C[r], out=C[i])
+                C[i] -= np.multiply(sq, S[r], out=tmp)
+        C *= (slope_scale * np.pi / L * self.modes)[:, None]
+        at = 0
+        for g, k, a, b in runs:
+            phi[g, a:b, k] = S[:, at:at + b - a].T
+            dphi[g, a:b, k] = C[:, at:at + b - a].T
+            at += b - a
+        return phi, dphi
 
     def modal_coefficients(self, response: Response) -> np.ndarray:
         """Response of each sine mode at unit amplitude (closed forms).
