@@ -30,7 +30,10 @@ fixed costs are paid once and Ctrl-C stops a long run between chunks.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
+import dataclasses
+import threading
 import time
 import warnings
 
@@ -104,7 +107,8 @@ def required_profile_range(vehicle_length, bridge_span, speed, approach_length,
 
 
 def _as_systems(vehicle):
-    """Compiled systems of the distinct vehicle objects, and each vehicle's index among them.
+    """The distinct vehicle objects prepared (:class:`_Prepared`), each vehicle's index among
+    them, and where each first appears.
 
     A Monte Carlo batch repeats one truck over many profiles; compiling it once keeps the
     set-up and the static reference curves proportional to the distinct vehicles only.
@@ -112,46 +116,119 @@ def _as_systems(vehicle):
     vehicles = list(vehicle) if isinstance(vehicle, Sequence) else [vehicle]
     if not vehicles:
         raise ValueError("vehicle must be a vehicle or a non-empty sequence of vehicles")
-    first_seen, inverse, systems, where = {}, [], [], []
+    first_seen, inverse, prepared, where = {}, [], [], []
     for i, v in enumerate(vehicles):
         if not hasattr(v, "system"):
             raise TypeError(f"vehicle must be a dlfkit vehicle model, got {type(v).__name__}")
         if id(v) not in first_seen:
-            first_seen[id(v)] = len(systems)
-            systems.append(v.system())
+            first_seen[id(v)] = len(prepared)
+            prepared.append(_prepared(v))
             where.append(i)
         inverse.append(first_seen[id(v)])
+    systems = [p.system for p in prepared]
     first = systems[0].layout()
     for i, s in zip(where[1:], systems[1:]):
         if s.layout() != first:
             raise ValueError(f"vehicle[{i}] is a {s.kind} with another layout than vehicle[0] "
                              f"({systems[0].kind}); a batch holds vehicles of one kind")
-    return systems, np.asarray(inverse, dtype=np.int64), where
+    return prepared, np.asarray(inverse, dtype=np.int64), where
 
 
-def _stack(systems: list[VehicleSystem]) -> dict:
-    """Per-vehicle arrays with a leading batch axis, in the form the kernel uses."""
-    s0 = systems[0]
-    n, nc, nl = s0.n_dof, s0.n_contacts, s0.n_leaf
-    B = len(systems)
-    AK = np.zeros((B, n, n)); AC = np.zeros((B, n, n))
-    Gc = np.zeros((B, n, nc)); Gl = np.zeros((B, n, nl))
-    for i, s in enumerate(systems):
-        if n == 0:
-            continue
+class _Prepared(NamedTuple):
+    """What :func:`simulate` needs of one vehicle: its system, time-step limit and arrays."""
+
+    system: VehicleSystem
+    dt_limit: float          # largest dt [s] (_vehicle_dt_limit)
+    damped: bool             # whether the dampers set it
+    arrays: dict             # _stack of this one system (a batch axis of 1), read-only
+
+
+def _prepare(vehicle) -> _Prepared:
+    """Compile ``vehicle`` and work out what depends on it alone."""
+    s = vehicle.system()
+    limit, damped = _vehicle_dt_limit(s)
+    return _Prepared(s, limit, damped, _stack_one(s))
+
+
+#: Prepared vehicles by value (see _prepared), oldest first, at most _PREPARED_MAX.
+_PREPARED: dict = {}
+_PREPARED_MAX = 64
+_PREPARED_LOCK = threading.Lock()
+
+
+def _prepared(vehicle) -> _Prepared:
+    """``_prepare(vehicle)``, remembered for vehicles that are values.
+
+    The workbench and parameter studies run one truck many times, and compiling it, its
+    eigenvalues (the time-step limit) and its kernel arrays cost more than the rest of a
+    crossing's set-up. Only vehicles that compare by value and cannot change (:func:`_is_value`)
+    are remembered, keyed by that value; their arrays are made read-only, so nothing that
+    reads them can change a later run.
+    """
+    if not _is_value(vehicle):
+        return _prepare(vehicle)
+    try:
+        hit = _PREPARED.get(vehicle)
+    except TypeError:                       # unhashable after all: nothing to key on
+        return _prepare(vehicle)
+    if hit is None:
+        hit = _prepare(vehicle)
+        for a in list(vars(hit.system).values()) + list(hit.arrays.values()):
+            if isinstance(a, np.ndarray):
+                a.flags.writeable = False
+        with _PREPARED_LOCK:
+            while len(_PREPARED) >= _PREPARED_MAX:
+                _PREPARED.pop(next(iter(_PREPARED)))
+            _PREPARED[vehicle] = hit
+    return hit
+
+
+def _is_value(obj) -> bool:
+    """Whether ``obj`` is immutable and compares by value all the way down: numbers, strings,
+    None, tuples of values, and frozen dlfkit dataclasses of values (the vehicle models).
+
+    A user's class may be mutable or compare by identity while its ``system()`` changes, so
+    only dlfkit's own frozen models qualify.
+    """
+    if obj is None or isinstance(obj, (bool, int, float, complex, str, np.number)):
+        return True
+    if isinstance(obj, tuple):
+        return all(_is_value(x) for x in obj)
+    cls = type(obj)
+    params = getattr(cls, "__dataclass_params__", None)
+    if params is None or not (params.frozen and params.eq) \
+            or not cls.__module__.startswith("dlfkit."):
+        return False
+    return all(f.compare and _is_value(getattr(obj, f.name)) for f in dataclasses.fields(obj))
+
+
+def _stack_one(s: VehicleSystem) -> dict:
+    """One system's arrays with a leading batch axis of 1, in the form the kernel uses."""
+    n, nc, nl = s.n_dof, s.n_contacts, s.n_leaf
+    AK = np.zeros((1, n, n)); AC = np.zeros((1, n, n))
+    Gc = np.zeros((1, n, nc)); Gl = np.zeros((1, n, nl))
+    if n:
         Minv = np.linalg.inv(s.mass)
-        AK[i], AC[i] = Minv @ s.stiffness, Minv @ s.damping
-        Gc[i] = Minv @ s.contact_matrix.T          # a tire force on its row's DOFs
-        Gl[i] = -Minv @ s.leaf_matrix.T            # +h on the body, -h on the axle
-    get = lambda name: np.array([getattr(s, name) for s in systems], dtype=float).reshape(B, -1)
+        AK[0], AC[0] = Minv @ s.stiffness, Minv @ s.damping
+        Gc[0] = Minv @ s.contact_matrix.T          # a tire force on its row's DOFs
+        Gl[0] = -Minv @ s.leaf_matrix.T            # +h on the body, -h on the axle
+    get = lambda name: np.array(getattr(s, name), dtype=float).reshape(1, -1)
     return dict(AK=AK, AC=AC, Gc=Gc, Gl=Gl,
-                Cc=np.ascontiguousarray([s.contact_matrix for s in systems]).reshape(B, nc, n),
-                Lm=np.ascontiguousarray([s.leaf_matrix for s in systems]).reshape(B, nl, n),
+                Cc=np.array(s.contact_matrix, dtype=float).reshape(1, nc, n),
+                Lm=np.array(s.leaf_matrix, dtype=float).reshape(1, nl, n),
                 kt=get("tire_stiffness"), ct=get("tire_damping"), W=get("static_loads"),
-                offs=get("axle_offsets"), fc=get("leaf_friction").reshape(B, nl),
-                beta=get("leaf_decay_length").reshape(B, nl),
-                h0=get("leaf_initial").reshape(B, nl),
-                lane=np.array([s.contact_lane for s in systems], dtype=np.int64).reshape(B, nc))
+                offs=get("axle_offsets"), fc=get("leaf_friction").reshape(1, nl),
+                beta=get("leaf_decay_length").reshape(1, nl),
+                h0=get("leaf_initial").reshape(1, nl),
+                lane=np.array(s.contact_lane, dtype=np.int64).reshape(1, nc))
+
+
+def _stack(prepared: list[_Prepared]) -> dict:
+    """Per-vehicle arrays with a leading batch axis, in the form the kernel uses (read only)."""
+    if len(prepared) == 1:
+        return prepared[0].arrays
+    return {name: np.concatenate([p.arrays[name] for p in prepared])
+            for name in prepared[0].arrays}
 
 
 def _uniform_profile(profile, lo, hi, name="profile"):
@@ -254,15 +331,15 @@ def largest_time_step(bridge: BeamBridge, vehicle=None) -> float:
     return float(limit)
 
 
-def _check_time_step(dt, bridge: BeamBridge, systems, where):
+def _check_time_step(dt, bridge: BeamBridge, prepared, where):
     limit = _bridge_dt_limit(bridge)
     if dt > limit:
         raise ValueError(
             f"dt={dt:g} s is too coarse for n_modes={bridge.n_modes} (highest mode "
             f"{bridge.natural_frequencies[-1]:.1f} Hz): need dt <= {limit:.3g} s, or fewer "
             "modes")
-    for i, s in zip(where, systems):
-        limit, damped = _vehicle_dt_limit(s)
+    for i, p in zip(where, prepared):
+        s, limit, damped = p.system, p.dt_limit, p.damped
         if dt > limit:
             why = ("its dampers (a heavily damped mode; lower the suspension, shock-absorber or "
                    "tire damping, or the time step)" if damped else
@@ -560,9 +637,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     if modal_method not in MODAL_METHODS:
         raise ValueError(f"modal_method must be one of {MODAL_METHODS}, got {modal_method!r}")
     resp = bridge.check_responses(responses)
-    systems, vehicle_of, where = _as_systems(vehicle)
-    _check_time_step(dt, bridge, systems, where)
-    st = _stack(systems)
+    prepared, vehicle_of, where = _as_systems(vehicle)
+    systems = [p.system for p in prepared]
+    _check_time_step(dt, bridge, prepared, where)
+    st = _stack(prepared)
     if any(s.n_dof for s in systems) and not (ROAD_SPEED_RANGE[0] <= speed <= ROAD_SPEED_RANGE[1]):
         warnings.warn(f"speed={speed:g} m/s ({speed / 0.44704:.3g} mph) is outside the range of "
                       f"road traffic, {ROAD_SPEED_RANGE[0]:g}-{ROAD_SPEED_RANGE[1]:g} m/s",
@@ -683,7 +761,7 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         static_loads=st["W"][vidx], dof_names=systems[0].dof_names, kind=systems[0].kind,
         speed=speed, dt=dt, approach_length=approach_length, free_vibration=free_vibration,
         n_modes=bridge.n_modes, span=L, modal_method=modal_method,
-        contact_vehicle=systems[0].contact_vehicle)
+        contact_vehicle=np.array(systems[0].contact_vehicle))
 
 
 def _flag(name, value) -> bool:

@@ -213,6 +213,38 @@ def test_time_step_too_coarse_for_vehicle(paper_bridge):
         simulate([SprungMass(5750.0, 1.6e6), stiff], paper_bridge, speed=20.0)
 
 
+def test_prepared_vehicles_are_remembered_by_value_only(paper_bridge):
+    # simulate() remembers a frozen dlfkit vehicle's system, time-step limit and arrays by its
+    # value (read-only), and never a user's mutable vehicle: changing it changes the next run.
+    from dlfkit import simulation as S
+    a, b = SprungMass(5750.0, 1.6e6), SprungMass(5750.0, 1.6e6)
+    assert S._is_value(a) and S._is_value(paper_truck("T5", 300e3))
+    assert S._prepared(a) is S._prepared(b)
+    assert not S._prepared(a).arrays["AK"].flags.writeable
+    # the time-step check still runs on a remembered vehicle
+    stiff = SprungMass(100.0, 1e9)
+    for _ in range(2):
+        with pytest.raises(ValueError, match="too coarse for vehicle"):
+            simulate(stiff, paper_bridge, speed=20.0)
+
+    class Mutable:
+        def __init__(self, load):
+            self.load = load
+
+        def system(self):
+            return MovingForce([self.load]).system()
+
+    v = Mutable(1e5)
+    assert not S._is_value(v)
+    first = simulate(v, paper_bridge, speed=20.0, history=False).response_max[0, 0]
+    v.load = 2e5
+    second = simulate(v, paper_bridge, speed=20.0, history=False).response_max[0, 0]
+    assert second == pytest.approx(2 * first, rel=1e-12)
+    res = simulate(a, paper_bridge, speed=20.0, history=False)
+    res.contact_vehicle[:] = 7                  # the result's arrays are the caller's own
+    assert simulate(a, paper_bridge, speed=20.0, history=False).contact_vehicle[0] == 0
+
+
 def test_largest_time_step_is_the_checks_boundary():
     from dlfkit.simulation import largest_time_step
     b = Bridge.paper_example(n_modes=10)
