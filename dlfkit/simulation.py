@@ -188,7 +188,8 @@ def _is_value(obj) -> bool:
     None, tuples of values, and frozen dlfkit dataclasses of values (the vehicle models).
 
     A user's class may be mutable or compare by identity while its ``system()`` changes, so
-    only dlfkit's own frozen models qualify.
+    only dlfkit's own frozen models qualify. Fields left out of the comparison must be derived
+    ones (``init=False``, set from the others in ``__post_init__``, e.g. a bridge's ``_xi``).
     """
     if obj is None or isinstance(obj, (bool, int, float, complex, str, np.number)):
         return True
@@ -199,7 +200,13 @@ def _is_value(obj) -> bool:
     if params is None or not (params.frozen and params.eq) \
             or not cls.__module__.startswith("dlfkit."):
         return False
-    return all(f.compare and _is_value(getattr(obj, f.name)) for f in dataclasses.fields(obj))
+    for f in dataclasses.fields(obj):
+        if not f.compare:
+            if f.init:
+                return False
+        elif not _is_value(getattr(obj, f.name)):
+            return False
+    return True
 
 
 def _stack_one(s: VehicleSystem) -> dict:
@@ -411,6 +418,29 @@ def _f64(a):
     return np.require(a, np.float64, ["C", "W"])
 
 
+#: Largest array a thread keeps as a reused buffer for the kernel's copy of a table [bytes].
+_SCRATCH_MAX_BYTES = 16 * 1024**2
+_SCRATCH = threading.local()
+
+
+def _table_arg(a, slot: str):
+    """A bridge table as the loop takes it: ``_f64(a)``, or for a remembered (read-only) table
+    a copy in this thread's buffer ``slot``.
+
+    Fresh memory costs a page fault per 4 KiB written, more than the copy itself; the buffer
+    belongs to the calling thread, is rewritten by every call and never reaches a result, so
+    nothing the loop does with it can reach the remembered table or a later run.
+    """
+    if a.flags.writeable or a.dtype != np.float64 or a.nbytes > _SCRATCH_MAX_BYTES:
+        return _f64(a)
+    bufs = _SCRATCH.__dict__.setdefault("bufs", {})
+    buf = bufs.get(slot)
+    if buf is None or buf.shape != a.shape:
+        buf = bufs[slot] = np.empty(a.shape)
+    np.copyto(buf, a)
+    return buf
+
+
 #: What the compiled loop did in this process, for ``dlfkit bench``: wall time in the loop
 #: [s], crossing-steps of real crossings [-] and their estimated floating-point operations [-].
 ENGINE_STATS = {"seconds": 0.0, "crossing_steps": 0, "flops": 0.0}
@@ -516,7 +546,46 @@ def _geometries(offs):
     return np.array(rows), np.asarray(gidx, np.int64)
 
 
+#: Bridge tables of the last few crossings (see _bridge_tables), oldest first.
+_TABLES: dict = {}
+_TABLES_MAX = 4
+#: Largest tables remembered [bytes] (a large batch of geometries is not).
+_TABLES_MAX_BYTES = 50 * 1024**2
+_TABLES_LOCK = threading.Lock()
+
+
 def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
+    """:func:`_compute_bridge_tables`, remembered for the last few crossings (read-only).
+
+    The tables depend on the bridge, the responses, the axle geometry, the start, the speed
+    and the time grid only: a weight slider or a Monte Carlo run over profiles repeats them,
+    and they are the largest part of a crossing's set-up. Remembered when the bridge and the
+    responses are values (:func:`_is_value`), keyed by them; the arrays are read-only (the
+    kernel gets copies, ``_f64``).
+    """
+    key = None
+    if _is_value(bridge) and _is_value(tuple(responses)):
+        key = (bridge, tuple(responses), geoms.shape, geoms.tobytes(), float(x_front0),
+               float(speed), float(dt), int(n_steps), method)
+        try:
+            hit = _TABLES.get(key)
+        except TypeError:                   # unhashable after all: nothing to key on
+            key, hit = None, None
+        if hit is not None:
+            return hit
+    out = _compute_bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps,
+                                 method)
+    if key is not None and sum(a.nbytes for a in out) <= _TABLES_MAX_BYTES:
+        for a in out:
+            a.flags.writeable = False
+        with _TABLES_LOCK:
+            while len(_TABLES) >= _TABLES_MAX:
+                _TABLES.pop(next(iter(_TABLES)))
+            _TABLES[key] = out
+    return out
+
+
+def _compute_bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
     """Mode shapes, slopes and influence values at every axle position the grid visits."""
     step = speed * (0.5 * dt)                                       # front axle per half-step
     phi, vphi = bridge._modes_on_grid(x_front0, step, 2 * n_steps + 1, geoms, speed)
@@ -717,7 +786,8 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
     veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
     road = (_f64(elev), _f64(px0), _f64(1.0 / pdx))
-    brg = (_f64(phi), _f64(vphi), _f64(infl_k), _f64(coef), _f64(corr),
+    brg = (_table_arg(phi, "phi"), _table_arg(vphi, "vphi"), _table_arg(infl_k, "infl"),
+           _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
     args = ((src, dst, ggeo, _f64(geoms)) + veh + road + brg + state + hist,

@@ -245,6 +245,23 @@ def test_prepared_vehicles_are_remembered_by_value_only(paper_bridge):
     assert simulate(a, paper_bridge, speed=20.0, history=False).contact_vehicle[0] == 0
 
 
+def test_bridge_tables_are_remembered_read_only(paper_bridge):
+    # A repeated crossing reuses its bridge tables: the same bits, the tables read-only; a
+    # bridge of another value gets its own.
+    from dlfkit import simulation as S
+    truck = paper_truck("T5", 300e3)
+    S._TABLES.clear()
+    first = simulate(truck, paper_bridge, speed=24.6)
+    (tables,) = S._TABLES.values()
+    assert not any(a.flags.writeable for a in tables)
+    again = simulate(truck, Bridge.paper_example(), speed=24.6)
+    assert len(S._TABLES) == 1
+    np.testing.assert_array_equal(again.response_dynamic_all, first.response_dynamic_all)
+    np.testing.assert_array_equal(again.contact_force_all, first.contact_force_all)
+    other = simulate(truck, Bridge.paper_example(damping_ratio=0.03), speed=24.6)
+    assert len(S._TABLES) == 2 and other.dlf != first.dlf
+
+
 def test_largest_time_step_is_the_checks_boundary():
     from dlfkit.simulation import largest_time_step
     b = Bridge.paper_example(n_modes=10)
