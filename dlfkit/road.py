@@ -429,11 +429,16 @@ class RoadProfile:
     @property
     def is_uniform(self) -> bool:
         """True if the steps of x agree to 1e-9 relative (plus the rounding of x itself)."""
+        known = self.__dict__.get("_uniform")
+        if known is not None:               # x is a read-only copy: the answer cannot change
+            return known
         steps = np.diff(self.x)
         mean = (self.end - self.start) / steps.size
         # x = start + k*dx carries rounding of order eps*|x|, which is not non-uniformity.
         tol = _UNIFORM_RTOL * mean + 8.0 * np.finfo(float).eps * np.max(np.abs(self.x))
-        return bool(np.max(np.abs(steps - mean)) <= tol)
+        uniform = bool(np.max(np.abs(steps - mean)) <= tol)
+        object.__setattr__(self, "_uniform", uniform)   # every simulate() call asks
+        return uniform
 
     @property
     def spacing(self) -> float:

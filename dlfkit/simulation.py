@@ -152,6 +152,7 @@ def _prepare(vehicle) -> _Prepared:
 
 #: Prepared vehicles by value (see _prepared), oldest first, at most _PREPARED_MAX.
 _PREPARED: dict = {}
+_PREPARED_BY_ID: dict = {}
 _PREPARED_MAX = 64
 _PREPARED_LOCK = threading.Lock()
 
@@ -165,6 +166,9 @@ def _prepared(vehicle) -> _Prepared:
     are remembered, keyed by that value; their arrays are made read-only, so nothing that
     reads them can change a later run.
     """
+    same = _PREPARED_BY_ID.get(id(vehicle))     # this very object again: no walk, no hash
+    if same is not None and same[0] is vehicle:
+        return same[1]
     if not _is_value(vehicle):
         return _prepare(vehicle)
     try:
@@ -176,10 +180,13 @@ def _prepared(vehicle) -> _Prepared:
         for a in list(vars(hit.system).values()) + list(hit.arrays.values()):
             if isinstance(a, np.ndarray):
                 a.flags.writeable = False
-        with _PREPARED_LOCK:
-            while len(_PREPARED) >= _PREPARED_MAX:
-                _PREPARED.pop(next(iter(_PREPARED)))
-            _PREPARED[vehicle] = hit
+    with _PREPARED_LOCK:
+        for table in (_PREPARED, _PREPARED_BY_ID):
+            while len(table) >= _PREPARED_MAX:
+                table.pop(next(iter(table)))
+        _PREPARED[vehicle] = hit
+        # holding the object keeps its id from being reused while it is a key
+        _PREPARED_BY_ID[id(vehicle)] = (vehicle, hit)
     return hit
 
 
@@ -267,13 +274,15 @@ def _lane_profiles(profile, n_lanes, lo, hi):
     ``profile`` is one RoadProfile (every lane drives it) or a sequence of one per lane.
     Returns ``(elev, px0, pdx, first_row, rows_per_lane)``.
     """
-    if isinstance(profile, (list, tuple)):
-        if len(profile) != n_lanes:
-            raise ValueError(f"profile must be one RoadProfile or one per lane: the vehicles use "
-                             f"{n_lanes} lane(s), got {len(profile)} profiles")
-        parts = [_uniform_profile(p, lo, hi, f"profile[{i}]") for i, p in enumerate(profile)]
-    else:
-        parts = [_uniform_profile(profile, lo, hi)]
+    if not isinstance(profile, (list, tuple)):
+        # every lane drives the one profile (or batch): its rows as they are
+        elev, px0, pdx = _uniform_profile(profile, lo, hi)
+        return (elev, px0, pdx, np.zeros(n_lanes, np.int64),
+                np.full(n_lanes, elev.shape[0], np.int64))
+    if len(profile) != n_lanes:
+        raise ValueError(f"profile must be one RoadProfile or one per lane: the vehicles use "
+                         f"{n_lanes} lane(s), got {len(profile)} profiles")
+    parts = [_uniform_profile(p, lo, hi, f"profile[{i}]") for i, p in enumerate(profile)]
     rows = [p[0].shape[0] for p in parts]
     counts = {r for r in rows if r > 1}
     if len(counts) > 1:
@@ -284,9 +293,6 @@ def _lane_profiles(profile, n_lanes, lo, hi):
     elev = np.concatenate([np.pad(p[0], ((0, 0), (0, width - p[0].shape[1])), mode="edge")
                            for p in parts])
     first = np.cumsum([0] + rows[:-1])
-    if len(parts) == 1:
-        first = np.zeros(n_lanes, int)
-        rows = rows * n_lanes
     return (np.ascontiguousarray(elev), np.concatenate([p[1] for p in parts]),
             np.concatenate([p[2] for p in parts]), np.asarray(first, np.int64),
             np.asarray(rows, np.int64))
@@ -396,6 +402,10 @@ def _lane_groups(gidx, lanes):
     row, for padding) and each group's geometry.
     """
     B = gidx.size
+    if lanes == 1:
+        # a group per crossing, by geometry then crossing: what the loop below gives
+        order = np.argsort(gidx, kind="stable").astype(np.int64)
+        return order.reshape(B, 1), order.reshape(B, 1).copy(), gidx[order].astype(np.int64)
     src, dst, geo = [], [], []
     for g in np.unique(gidx):
         members = np.flatnonzero(gidx == g)
@@ -424,12 +434,12 @@ _SCRATCH = threading.local()
 
 
 def _table_arg(a, slot: str):
-    """A bridge table as the loop takes it: ``_f64(a)``, or for a remembered (read-only) table
-    a copy in this thread's buffer ``slot``.
+    """A table as the loop takes it: ``_f64(a)``, or for a read-only one (a remembered bridge
+    table, a RoadProfile's elevations) a copy in this thread's buffer ``slot``.
 
     Fresh memory costs a page fault per 4 KiB written, more than the copy itself; the buffer
     belongs to the calling thread, is rewritten by every call and never reaches a result, so
-    nothing the loop does with it can reach the remembered table or a later run.
+    nothing the loop does with it can reach the original or a later run.
     """
     if a.flags.writeable or a.dtype != np.float64 or a.nbytes > _SCRATCH_MAX_BYTES:
         return _f64(a)
@@ -770,7 +780,12 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     src, dst, ggeo = _lane_groups(gidx, lanes)
     G = src.shape[0]
     vs = vidx[src]                                                   # (G, L) distinct vehicle
-    lanes_of = lambda name: _f64(np.moveaxis(st[name][vs], 1, -1))
+    if lanes == 1:
+        # one lane: (G, ...) -> (G, ..., 1) is a new axis, no reordering (the same values)
+        to_lanes = lambda a: _f64(a[vs[:, 0]][..., None])
+    else:
+        to_lanes = lambda a: _f64(np.moveaxis(a[vs], 1, -1))
+    lanes_of = lambda name: to_lanes(st[name])
     state = (_f64(np.moveaxis(q0[src], 1, -1)), np.zeros((G, n, lanes)),
              np.zeros((G, nm, lanes)), np.zeros((G, nm, lanes)), lanes_of("h0"),
              np.full((G, nr, lanes), -np.inf), np.full((G, nr, lanes), np.inf),
@@ -782,10 +797,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     ibeta = 1.0 / np.where(st["beta"] > 0, st["beta"], np.inf)
     veh = (lanes_of("AK"), lanes_of("AC"), lanes_of("Gc"), lanes_of("Gl"), lanes_of("Cc"),
            lanes_of("kt"), lanes_of("ct"), lanes_of("W"), lanes_of("Lm"), lanes_of("fc"),
-           _f64(np.moveaxis(ibeta[vs], 1, -1)),
+           to_lanes(ibeta),
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
     veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
-    road = (_f64(elev), _f64(px0), _f64(1.0 / pdx))
+    road = (_table_arg(elev, "elev"), _f64(px0), _f64(1.0 / pdx))
     brg = (_table_arg(phi, "phi"), _table_arg(vphi, "vphi"), _table_arg(infl_k, "infl"),
            _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
@@ -801,15 +816,18 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         _run_chunk(G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
     ENGINE_STATS["seconds"] += time.perf_counter() - t_loop
     ENGINE_STATS["crossing_steps"] += B * nt
-    counts = veh[-1][:, :, 0].mean(axis=0)                          # terms per row
-    rows = np.cumsum([0, n, nc, nc, nl, nl])
-    nnz = tuple(float(counts[a:b].sum()) for a, b in zip(rows[:-1], rows[1:]))
+    counts = veh[-1][:, :, 0].sum(axis=0).tolist()                  # terms per row, all groups
+    rows = np.cumsum([0, n, nc, nc, nl, nl]).tolist()
+    nnz = tuple(sum(counts[a:b]) / G for a, b in zip(rows[:-1], rows[1:]))
     ENGINE_STATS["flops"] += float(B * nt) * flops_per_step(n, nm, nc, nl, nr, need_dphi, nnz)
 
     real = dst.ravel() < B
     order = dst.ravel()[real]
+    in_order = lanes == 1 and bool(np.all(order == np.arange(B)))
 
     def back(a):
+        if in_order:                        # group g is crossing g: drop the lane axis
+            return a[..., 0]
         flat = np.moveaxis(a, -1, 1).reshape((G * lanes,) + a.shape[1:-1])[real]
         res = np.empty_like(flat)
         res[order] = flat
