@@ -377,8 +377,9 @@ def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):
     x0, dx = px0[pidx], pdx[pidx]
     # np.interp on the uniform grid of each contact's profile: the interval holding x, then
     # the same formula (slope from the two samples)
-    j = np.clip(np.floor((xk - x0) / dx).astype(np.int64), 0, elev.shape[1] - 2)
-    j = np.clip(j - (xk < x0 + dx * j) + (xk >= x0 + dx * (j + 1)), 0, elev.shape[1] - 2)
+    top = elev.shape[1] - 2                 # (np.clip is slower on these few values)
+    j = np.minimum(np.maximum(np.floor((xk - x0) / dx).astype(np.int64), 0), top)
+    j = np.minimum(np.maximum(j - (xk < x0 + dx * j) + (xk >= x0 + dx * (j + 1)), 0), top)
     xa, xb = x0 + dx * j, x0 + dx * (j + 1)
     ea, eb = elev[pidx, j], elev[pidx, j + 1]
     r = (eb - ea) / (xb - xa) * (xk - xa) + ea
@@ -612,6 +613,11 @@ def _compute_bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_step
     return phi, vphi, np.ascontiguousarray(infl_k), infl, coef, corr
 
 
+#: Where the static extreme is refined, between the grid neighbours of the grid extreme [-].
+_REFINE = np.linspace(0, 1, 201)
+_REFINE.flags.writeable = False
+
+
 def _static_extremes(bridge, responses, offs, W, front, static):
     """Signed extreme of each static response curve, refined off the time grid.
 
@@ -626,9 +632,8 @@ def _static_extremes(bridge, responses, offs, W, front, static):
         i = np.argmax(np.abs(curve), axis=1)
         sign = np.sign(curve[np.arange(V_), i])
         sign[sign == 0] = 1.0
-        i = np.clip(i, 1, front.size - 2)
-        fine = (front[i - 1][:, None]
-                + (front[i + 1] - front[i - 1])[:, None] * np.linspace(0, 1, 201))
+        i = np.minimum(np.maximum(i, 1), front.size - 2)
+        fine = front[i - 1][:, None] + (front[i + 1] - front[i - 1])[:, None] * _REFINE
         pos = fine[:, :, None] - offs[:, None, :]
         refined = np.sum(bridge.influence(resp, pos) * W[:, None, :], axis=-1)
         best = np.maximum((sign[:, None] * refined).max(axis=1), (sign[:, None] * curve).max(axis=1))
