@@ -30,7 +30,10 @@ fixed costs are paid once and Ctrl-C stops a long run between chunks.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
+import dataclasses
+import threading
 import time
 import warnings
 
@@ -105,7 +108,8 @@ def required_profile_range(vehicle_length, bridge_span, speed, approach_length,
 
 
 def _as_systems(vehicle):
-    """Compiled systems of the distinct vehicle objects, and each vehicle's index among them.
+    """The distinct vehicle objects prepared (:class:`_Prepared`), each vehicle's index among
+    them, and where each first appears.
 
     A Monte Carlo batch repeats one truck over many profiles; compiling it once keeps the
     set-up and the static reference curves proportional to the distinct vehicles only.
@@ -113,46 +117,133 @@ def _as_systems(vehicle):
     vehicles = list(vehicle) if isinstance(vehicle, Sequence) else [vehicle]
     if not vehicles:
         raise ValueError("vehicle must be a vehicle or a non-empty sequence of vehicles")
-    first_seen, inverse, systems, where = {}, [], [], []
+    first_seen, inverse, prepared, where = {}, [], [], []
     for i, v in enumerate(vehicles):
         if not hasattr(v, "system"):
             raise TypeError(f"vehicle must be a dlfkit vehicle model, got {type(v).__name__}")
         if id(v) not in first_seen:
-            first_seen[id(v)] = len(systems)
-            systems.append(v.system())
+            first_seen[id(v)] = len(prepared)
+            prepared.append(_prepared(v))
             where.append(i)
         inverse.append(first_seen[id(v)])
+    systems = [p.system for p in prepared]
     first = systems[0].layout()
     for i, s in zip(where[1:], systems[1:]):
         if s.layout() != first:
             raise ValueError(f"vehicle[{i}] is a {s.kind} with another layout than vehicle[0] "
                              f"({systems[0].kind}); a batch holds vehicles of one kind")
-    return systems, np.asarray(inverse, dtype=np.int64), where
+    return prepared, np.asarray(inverse, dtype=np.int64), where
 
 
-def _stack(systems: list[VehicleSystem]) -> dict:
-    """Per-vehicle arrays with a leading batch axis, in the form the kernel uses."""
-    s0 = systems[0]
-    n, nc, nl = s0.n_dof, s0.n_contacts, s0.n_leaf
-    B = len(systems)
-    AK = np.zeros((B, n, n)); AC = np.zeros((B, n, n))
-    Gc = np.zeros((B, n, nc)); Gl = np.zeros((B, n, nl))
-    for i, s in enumerate(systems):
-        if n == 0:
-            continue
+class _Prepared(NamedTuple):
+    """What :func:`simulate` needs of one vehicle: its system, time-step limit and arrays."""
+
+    system: VehicleSystem
+    dt_limit: float          # largest dt [s] (_vehicle_dt_limit)
+    damped: bool             # whether the dampers set it
+    arrays: dict             # _stack of this one system (a batch axis of 1), read-only
+
+
+def _prepare(vehicle) -> _Prepared:
+    """Compile ``vehicle`` and work out what depends on it alone."""
+    s = vehicle.system()
+    limit, damped = _vehicle_dt_limit(s)
+    return _Prepared(s, limit, damped, _stack_one(s))
+
+
+#: Prepared vehicles by value (see _prepared), oldest first, at most _PREPARED_MAX.
+_PREPARED: dict = {}
+_PREPARED_BY_ID: dict = {}
+_PREPARED_MAX = 64
+_PREPARED_LOCK = threading.Lock()
+
+
+def _prepared(vehicle) -> _Prepared:
+    """``_prepare(vehicle)``, remembered for vehicles that are values.
+
+    The workbench and parameter studies run one truck many times, and compiling it, its
+    eigenvalues (the time-step limit) and its kernel arrays cost more than the rest of a
+    crossing's set-up. Only vehicles that compare by value and cannot change (:func:`_is_value`)
+    are remembered, keyed by that value; their arrays are made read-only, so nothing that
+    reads them can change a later run.
+    """
+    same = _PREPARED_BY_ID.get(id(vehicle))     # this very object again: no walk, no hash
+    if same is not None and same[0] is vehicle:
+        return same[1]
+    if not _is_value(vehicle):
+        return _prepare(vehicle)
+    try:
+        hit = _PREPARED.get(vehicle)
+    except TypeError:                       # unhashable after all: nothing to key on
+        return _prepare(vehicle)
+    if hit is None:
+        hit = _prepare(vehicle)
+        for a in list(vars(hit.system).values()) + list(hit.arrays.values()):
+            if isinstance(a, np.ndarray):
+                a.flags.writeable = False
+    with _PREPARED_LOCK:
+        for table in (_PREPARED, _PREPARED_BY_ID):
+            while len(table) >= _PREPARED_MAX:
+                table.pop(next(iter(table)))
+        _PREPARED[vehicle] = hit
+        # holding the object keeps its id from being reused while it is a key
+        _PREPARED_BY_ID[id(vehicle)] = (vehicle, hit)
+    return hit
+
+
+def _is_value(obj) -> bool:
+    """Whether ``obj`` is immutable and compares by value all the way down: numbers, strings,
+    None, tuples of values, and frozen dlfkit dataclasses of values (the vehicle models).
+
+    A user's class may be mutable or compare by identity while its ``system()`` changes, so
+    only dlfkit's own frozen models qualify. Fields left out of the comparison must be derived
+    ones (``init=False``, set from the others in ``__post_init__``, e.g. a bridge's ``_xi``).
+    """
+    if obj is None or isinstance(obj, (bool, int, float, complex, str, np.number)):
+        return True
+    if isinstance(obj, tuple):
+        return all(_is_value(x) for x in obj)
+    cls = type(obj)
+    params = getattr(cls, "__dataclass_params__", None)
+    if params is None or not (params.frozen and params.eq) \
+            or not cls.__module__.startswith("dlfkit."):
+        return False
+    for f in dataclasses.fields(obj):
+        if not f.compare:
+            if f.init:
+                return False
+        elif not _is_value(getattr(obj, f.name)):
+            return False
+    return True
+
+
+def _stack_one(s: VehicleSystem) -> dict:
+    """One system's arrays with a leading batch axis of 1, in the form the kernel uses."""
+    n, nc, nl = s.n_dof, s.n_contacts, s.n_leaf
+    AK = np.zeros((1, n, n)); AC = np.zeros((1, n, n))
+    Gc = np.zeros((1, n, nc)); Gl = np.zeros((1, n, nl))
+    if n:
         Minv = np.linalg.inv(s.mass)
-        AK[i], AC[i] = Minv @ s.stiffness, Minv @ s.damping
-        Gc[i] = Minv @ s.contact_matrix.T          # a tire force on its row's DOFs
-        Gl[i] = -Minv @ s.leaf_matrix.T            # +h on the body, -h on the axle
-    get = lambda name: np.array([getattr(s, name) for s in systems], dtype=float).reshape(B, -1)
+        AK[0], AC[0] = Minv @ s.stiffness, Minv @ s.damping
+        Gc[0] = Minv @ s.contact_matrix.T          # a tire force on its row's DOFs
+        Gl[0] = -Minv @ s.leaf_matrix.T            # +h on the body, -h on the axle
+    get = lambda name: np.array(getattr(s, name), dtype=float).reshape(1, -1)
     return dict(AK=AK, AC=AC, Gc=Gc, Gl=Gl,
-                Cc=np.ascontiguousarray([s.contact_matrix for s in systems]).reshape(B, nc, n),
-                Lm=np.ascontiguousarray([s.leaf_matrix for s in systems]).reshape(B, nl, n),
+                Cc=np.array(s.contact_matrix, dtype=float).reshape(1, nc, n),
+                Lm=np.array(s.leaf_matrix, dtype=float).reshape(1, nl, n),
                 kt=get("tire_stiffness"), ct=get("tire_damping"), W=get("static_loads"),
-                offs=get("axle_offsets"), fc=get("leaf_friction").reshape(B, nl),
-                beta=get("leaf_decay_length").reshape(B, nl),
-                h0=get("leaf_initial").reshape(B, nl),
-                lane=np.array([s.contact_lane for s in systems], dtype=np.int64).reshape(B, nc))
+                offs=get("axle_offsets"), fc=get("leaf_friction").reshape(1, nl),
+                beta=get("leaf_decay_length").reshape(1, nl),
+                h0=get("leaf_initial").reshape(1, nl),
+                lane=np.array(s.contact_lane, dtype=np.int64).reshape(1, nc))
+
+
+def _stack(prepared: list[_Prepared]) -> dict:
+    """Per-vehicle arrays with a leading batch axis, in the form the kernel uses (read only)."""
+    if len(prepared) == 1:
+        return prepared[0].arrays
+    return {name: np.concatenate([p.arrays[name] for p in prepared])
+            for name in prepared[0].arrays}
 
 
 def _uniform_profile(profile, lo, hi, name="profile"):
@@ -184,13 +275,15 @@ def _lane_profiles(profile, n_lanes, lo, hi):
     ``profile`` is one RoadProfile (every lane drives it) or a sequence of one per lane.
     Returns ``(elev, px0, pdx, first_row, rows_per_lane)``.
     """
-    if isinstance(profile, (list, tuple)):
-        if len(profile) != n_lanes:
-            raise ValueError(f"profile must be one RoadProfile or one per lane: the vehicles use "
-                             f"{n_lanes} lane(s), got {len(profile)} profiles")
-        parts = [_uniform_profile(p, lo, hi, f"profile[{i}]") for i, p in enumerate(profile)]
-    else:
-        parts = [_uniform_profile(profile, lo, hi)]
+    if not isinstance(profile, (list, tuple)):
+        # every lane drives the one profile (or batch): its rows as they are
+        elev, px0, pdx = _uniform_profile(profile, lo, hi)
+        return (elev, px0, pdx, np.zeros(n_lanes, np.int64),
+                np.full(n_lanes, elev.shape[0], np.int64))
+    if len(profile) != n_lanes:
+        raise ValueError(f"profile must be one RoadProfile or one per lane: the vehicles use "
+                         f"{n_lanes} lane(s), got {len(profile)} profiles")
+    parts = [_uniform_profile(p, lo, hi, f"profile[{i}]") for i, p in enumerate(profile)]
     rows = [p[0].shape[0] for p in parts]
     counts = {r for r in rows if r > 1}
     if len(counts) > 1:
@@ -201,9 +294,6 @@ def _lane_profiles(profile, n_lanes, lo, hi):
     elev = np.concatenate([np.pad(p[0], ((0, 0), (0, width - p[0].shape[1])), mode="edge")
                            for p in parts])
     first = np.cumsum([0] + rows[:-1])
-    if len(parts) == 1:
-        first = np.zeros(n_lanes, int)
-        rows = rows * n_lanes
     return (np.ascontiguousarray(elev), np.concatenate([p[1] for p in parts]),
             np.concatenate([p[2] for p in parts]), np.asarray(first, np.int64),
             np.asarray(rows, np.int64))
@@ -255,15 +345,15 @@ def largest_time_step(bridge: BeamBridge, vehicle=None) -> float:
     return float(limit)
 
 
-def _check_time_step(dt, bridge: BeamBridge, systems, where):
+def _check_time_step(dt, bridge: BeamBridge, prepared, where):
     limit = _bridge_dt_limit(bridge)
     if dt > limit:
         raise ValueError(
             f"dt={dt:g} s is too coarse for n_modes={bridge.n_modes} (highest mode "
             f"{bridge.natural_frequencies[-1]:.1f} Hz): need dt <= {limit:.3g} s, or fewer "
             "modes")
-    for i, s in zip(where, systems):
-        limit, damped = _vehicle_dt_limit(s)
+    for i, p in zip(where, prepared):
+        s, limit, damped = p.system, p.dt_limit, p.damped
         if dt > limit:
             why = ("its dampers (a heavily damped mode; lower the suspension, shock-absorber or "
                    "tire damping, or the time step)" if damped else
@@ -288,8 +378,9 @@ def _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0):
     x0, dx = px0[pidx], pdx[pidx]
     # np.interp on the uniform grid of each contact's profile: the interval holding x, then
     # the same formula (slope from the two samples)
-    j = np.clip(np.floor((xk - x0) / dx).astype(np.int64), 0, elev.shape[1] - 2)
-    j = np.clip(j - (xk < x0 + dx * j) + (xk >= x0 + dx * (j + 1)), 0, elev.shape[1] - 2)
+    top = elev.shape[1] - 2                 # (np.clip is slower on these few values)
+    j = np.minimum(np.maximum(np.floor((xk - x0) / dx).astype(np.int64), 0), top)
+    j = np.minimum(np.maximum(j - (xk < x0 + dx * j) + (xk >= x0 + dx * (j + 1)), 0), top)
     xa, xb = x0 + dx * j, x0 + dx * (j + 1)
     ea, eb = elev[pidx, j], elev[pidx, j + 1]
     r = (eb - ea) / (xb - xa) * (xk - xa) + ea
@@ -313,6 +404,10 @@ def _lane_groups(gidx, lanes):
     row, for padding) and each group's geometry.
     """
     B = gidx.size
+    if lanes == 1:
+        # a group per crossing, by geometry then crossing: what the loop below gives
+        order = np.argsort(gidx, kind="stable").astype(np.int64)
+        return order.reshape(B, 1), order.reshape(B, 1).copy(), gidx[order].astype(np.int64)
     src, dst, geo = [], [], []
     for g in np.unique(gidx):
         members = np.flatnonzero(gidx == g)
@@ -333,6 +428,29 @@ def _lanes_last(a, src):
 def _f64(a):
     """Float64, C-ordered and writeable: the one array type the compiled loop is built for."""
     return np.require(a, np.float64, ["C", "W"])
+
+
+#: Largest array a thread keeps as a reused buffer for the kernel's copy of a table [bytes].
+_SCRATCH_MAX_BYTES = 16 * 1024**2
+_SCRATCH = threading.local()
+
+
+def _table_arg(a, slot: str):
+    """A table as the loop takes it: ``_f64(a)``, or for a read-only one (a remembered bridge
+    table, a RoadProfile's elevations) a copy in this thread's buffer ``slot``.
+
+    Fresh memory costs a page fault per 4 KiB written, more than the copy itself; the buffer
+    belongs to the calling thread, is rewritten by every call and never reaches a result, so
+    nothing the loop does with it can reach the original or a later run.
+    """
+    if a.flags.writeable or a.dtype != np.float64 or a.nbytes > _SCRATCH_MAX_BYTES:
+        return _f64(a)
+    bufs = _SCRATCH.__dict__.setdefault("bufs", {})
+    buf = bufs.get(slot)
+    if buf is None or buf.shape != a.shape:
+        buf = bufs[slot] = np.empty(a.shape)
+    np.copyto(buf, a)
+    return buf
 
 
 #: What the compiled loop did in this process, for ``dlfkit bench``: wall time in the loop
@@ -440,13 +558,53 @@ def _geometries(offs):
     return np.array(rows), np.asarray(gidx, np.int64)
 
 
+#: Bridge tables of the last few crossings (see _bridge_tables), oldest first.
+_TABLES: dict = {}
+_TABLES_MAX = 4
+#: Largest tables remembered [bytes] (a large batch of geometries is not).
+_TABLES_MAX_BYTES = 16 * 1024**2
+_TABLES_LOCK = threading.Lock()
+
+
 def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
-    """Mode shapes, slopes and influence values at every axle position the grid visits."""
-    half = x_front0 + speed * (0.5 * dt) * np.arange(2 * n_steps + 1)
-    pos = half[None, :, None] - geoms[:, None, :]                   # (G, 2n+1, nc)
-    phi = np.ascontiguousarray(np.moveaxis(bridge.mode_shapes(pos), 0, -1))
-    vphi = np.ascontiguousarray(speed * np.moveaxis(bridge.mode_slopes(pos), 0, -1))
-    full = pos[:, ::2, :]                                           # (G, n+1, nc)
+    """:func:`_compute_bridge_tables`, remembered for the last few crossings (read-only).
+
+    The tables depend on the bridge, the responses, the axle geometry, the start, the speed
+    and the time grid only: a weight slider or a Monte Carlo run over profiles repeats them,
+    and they are the largest part of a crossing's set-up. Remembered when the bridge and the
+    responses are values (:func:`_is_value`), keyed by them; the arrays are read-only (the
+    kernel gets copies, ``_f64``).
+    """
+    key = None
+    if _is_value(bridge) and _is_value(tuple(responses)):
+        key = (bridge, tuple(responses), geoms.shape, geoms.tobytes(), float(x_front0),
+               float(speed), float(dt), int(n_steps), method)
+        try:
+            hit = _TABLES.get(key)
+        except TypeError:                   # unhashable after all: nothing to key on
+            key, hit = None, None
+        if hit is not None:
+            return hit
+    out = _compute_bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps,
+                                 method)
+    if key is not None and sum(a.nbytes for a in out) <= _TABLES_MAX_BYTES:
+        for a in out:
+            a.flags.writeable = False
+        with _TABLES_LOCK:
+            while len(_TABLES) >= _TABLES_MAX:
+                _TABLES.pop(next(iter(_TABLES)))
+            _TABLES[key] = out
+    return out
+
+
+def _compute_bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
+    """Mode shapes, slopes and influence values at every axle position the grid visits, and
+    where an axle is on the deck (:func:`_on_deck`)."""
+    step = speed * (0.5 * dt)                                       # front axle per half-step
+    phi, vphi = bridge._modes_on_grid(x_front0, step, 2 * n_steps + 1, geoms, speed)
+    # the whole steps: the same positions as the even half-steps (the same bits)
+    full = (x_front0 + step * np.arange(0, 2 * n_steps + 1, 2))[None, :, None] \
+        - geoms[:, None, :]                                         # (G, n+1, nc)
     infl = np.stack([bridge.influence(r, full) for r in responses], axis=-1)
     coef = np.array([bridge.modal_coefficients(r) for r in responses], dtype=float)
     corr = coef / bridge.angular_frequencies ** 2
@@ -454,7 +612,7 @@ def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, metho
         infl_k, corr = np.zeros_like(infl), np.zeros_like(corr)
     else:
         infl_k = infl
-    return phi, vphi, np.ascontiguousarray(infl_k), infl, coef, corr
+    return phi, vphi, np.ascontiguousarray(infl_k), infl, coef, corr, _on_deck(phi)
 
 
 def _on_deck(phi):
@@ -462,6 +620,11 @@ def _on_deck(phi):
     deck (some mode shape under it is nonzero), else 0. The loop skips the modal sums of steps
     with no axle on the deck while the bridge is at rest, which changes no number."""
     return np.ascontiguousarray(np.any(phi != 0.0, axis=(2, 3)), dtype=np.int64)
+
+
+#: Where the static extreme is refined, between the grid neighbours of the grid extreme [-].
+_REFINE = np.linspace(0, 1, 201)
+_REFINE.flags.writeable = False
 
 
 def _static_extremes(bridge, responses, offs, W, front, static):
@@ -478,9 +641,8 @@ def _static_extremes(bridge, responses, offs, W, front, static):
         i = np.argmax(np.abs(curve), axis=1)
         sign = np.sign(curve[np.arange(V_), i])
         sign[sign == 0] = 1.0
-        i = np.clip(i, 1, front.size - 2)
-        fine = (front[i - 1][:, None]
-                + (front[i + 1] - front[i - 1])[:, None] * np.linspace(0, 1, 201))
+        i = np.minimum(np.maximum(i, 1), front.size - 2)
+        fine = front[i - 1][:, None] + (front[i + 1] - front[i - 1])[:, None] * _REFINE
         pos = fine[:, :, None] - offs[:, None, :]
         refined = np.sum(bridge.influence(resp, pos) * W[:, None, :], axis=-1)
         best = np.maximum((sign[:, None] * refined).max(axis=1), (sign[:, None] * curve).max(axis=1))
@@ -568,9 +730,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     if modal_method not in MODAL_METHODS:
         raise ValueError(f"modal_method must be one of {MODAL_METHODS}, got {modal_method!r}")
     resp = bridge.check_responses(responses)
-    systems, vehicle_of, where = _as_systems(vehicle)
-    _check_time_step(dt, bridge, systems, where)
-    st = _stack(systems)
+    prepared, vehicle_of, where = _as_systems(vehicle)
+    systems = [p.system for p in prepared]
+    _check_time_step(dt, bridge, prepared, where)
+    st = _stack(prepared)
     if any(s.n_dof for s in systems) and not (ROAD_SPEED_RANGE[0] <= speed <= ROAD_SPEED_RANGE[1]):
         warnings.warn(f"speed={speed:g} m/s ({speed / 0.44704:.3g} mph) is outside the range of "
                       f"road traffic, {ROAD_SPEED_RANGE[0]:g}-{ROAD_SPEED_RANGE[1]:g} m/s",
@@ -608,8 +771,8 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
 
     x_front0 = -approach_length
     geoms, g_of_vehicle = _geometries(st["offs"])
-    phi, vphi, infl_k, infl, coef, corr = _bridge_tables(bridge, resp, geoms, x_front0, speed,
-                                                         dt, n_steps, modal_method)
+    phi, vphi, infl_k, infl, coef, corr, deck = _bridge_tables(
+        bridge, resp, geoms, x_front0, speed, dt, n_steps, modal_method)
     t = np.arange(nt) * dt
     front = x_front0 + speed * t
     # Static responses under the static loads at the same positions, exact; checked before the
@@ -631,7 +794,12 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     src, dst, ggeo = _lane_groups(gidx, lanes)
     G = src.shape[0]
     vs = vidx[src]                                                   # (G, L) distinct vehicle
-    lanes_of = lambda name: _f64(np.moveaxis(st[name][vs], 1, -1))
+    if lanes == 1:
+        # one lane: (G, ...) -> (G, ..., 1) is a new axis, no reordering (the same values)
+        to_lanes = lambda a: _f64(a[vs[:, 0]][..., None])
+    else:
+        to_lanes = lambda a: _f64(np.moveaxis(a[vs], 1, -1))
+    lanes_of = lambda name: to_lanes(st[name])
     state = (_f64(np.moveaxis(q0[src], 1, -1)), np.zeros((G, n, lanes)),
              np.zeros((G, nm, lanes)), np.zeros((G, nm, lanes)), lanes_of("h0"),
              np.full((G, nr, lanes), -np.inf), np.full((G, nr, lanes), np.inf),
@@ -643,12 +811,13 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     ibeta = 1.0 / np.where(st["beta"] > 0, st["beta"], np.inf)
     veh = (lanes_of("AK"), lanes_of("AC"), lanes_of("Gc"), lanes_of("Gl"), lanes_of("Cc"),
            lanes_of("kt"), lanes_of("ct"), lanes_of("W"), lanes_of("Lm"), lanes_of("fc"),
-           _f64(np.moveaxis(ibeta[vs], 1, -1)),
+           to_lanes(ibeta),
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
     veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
-    road = (_f64(elev), _f64(px0), _f64(1.0 / pdx))
-    deck = _on_deck(phi)
-    brg = (_f64(phi), _f64(vphi), deck, _f64(infl_k), _f64(coef), _f64(corr),
+    road = (_table_arg(elev, "elev"), _f64(px0), _f64(1.0 / pdx))
+    brg = (_table_arg(phi, "phi"), _table_arg(vphi, "vphi"), np.array(deck),
+           _table_arg(infl_k, "infl"),
+           _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
     # the scalar loop takes the per-lane arrays without their lane axis of 1 (views)
@@ -666,9 +835,9 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         _run_chunk(kernel, G, threads, (args[0] + tail, args[2]), step0, min(step0 + chunk, nt))
     ENGINE_STATS["seconds"] += time.perf_counter() - t_loop
     ENGINE_STATS["crossing_steps"] += B * nt
-    counts = veh[-1][:, :, 0].mean(axis=0)                          # terms per row
-    rows = np.cumsum([0, n, nc, nc, nl, nl])
-    nnz = tuple(float(counts[a:b].sum()) for a, b in zip(rows[:-1], rows[1:]))
+    counts = veh[-1][:, :, 0].sum(axis=0).tolist()                  # terms per row, all groups
+    rows = np.cumsum([0, n, nc, nc, nl, nl]).tolist()
+    nnz = tuple(sum(counts[a:b]) / G for a, b in zip(rows[:-1], rows[1:]))
     # quiet steps (the approach, no axle on the deck yet) skip the modal sums
     first_on = np.where(deck.any(axis=1), deck.argmax(axis=1), deck.shape[1])[gidx]
     n_quiet = float(np.minimum(first_on // 2, nt).sum())
@@ -678,8 +847,11 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
 
     real = dst.ravel() < B
     order = dst.ravel()[real]
+    in_order = lanes == 1 and bool(np.all(order == np.arange(B)))
 
     def back(a):
+        if in_order:                        # group g is crossing g: drop the lane axis
+            return a[..., 0]
         flat = np.moveaxis(a, -1, 1).reshape((G * lanes,) + a.shape[1:-1])[real]
         res = np.empty_like(flat)
         res[order] = flat
@@ -701,7 +873,7 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         static_loads=st["W"][vidx], dof_names=systems[0].dof_names, kind=systems[0].kind,
         speed=speed, dt=dt, approach_length=approach_length, free_vibration=free_vibration,
         n_modes=bridge.n_modes, span=L, modal_method=modal_method,
-        contact_vehicle=systems[0].contact_vehicle)
+        contact_vehicle=np.array(systems[0].contact_vehicle))
 
 
 def _flag(name, value) -> bool:

@@ -79,10 +79,12 @@ def test_skipping_the_quiet_approach_changes_no_number(n, monkeypatch):
     half-step as 'on the deck' (nothing skipped) gives the same numbers, histories included."""
     trucks, bridge, prof = _batch("T5", n=n)
     real, seen = S._on_deck, []
+    monkeypatch.setattr(S, "_TABLES", {})              # no remembered tables: computed afresh
     monkeypatch.setattr(S, "_on_deck", lambda phi: seen.append(real(phi)) or seen[-1])
     skip = S.simulate(trucks, bridge, 24.6, prof)
     # the 50 m approach is quiet (about half the steps), the crossing is not
     assert 0.3 < (seen[0] == 0).mean() < 0.7
+    monkeypatch.setattr(S, "_TABLES", {})
     monkeypatch.setattr(S, "_on_deck", lambda phi: np.ones(phi.shape[:2], np.int64))
     _same(S.simulate(trucks, bridge, 24.6, prof), skip)
 
