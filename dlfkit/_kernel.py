@@ -119,7 +119,10 @@ if _CACHE_DIR is not None:
     os.environ["NUMBA_CACHE_DIR"] = _CACHE_DIR
 
 from numba import config as _nb_config, njit  # noqa: E402 - after NUMBA_CACHE_DIR is set
+from llvmlite import ir  # noqa: E402
+from numba import types  # noqa: E402
 from numba.core.compiler import Compiler as _Compiler  # noqa: E402
+from numba.extending import intrinsic  # noqa: E402
 
 
 class _NoAliasCompiler(_Compiler):
@@ -150,7 +153,7 @@ def cache_dir() -> str | None:
 
 
 @njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True,
-      pipeline_class=_NoAliasCompiler)
+      pipeline_class=_NoAliasCompiler, no_cfunc_wrapper=True)
 def run_groups(g0, g1, src, dst, ggeo, offs,
                AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx, nzi,
                elev, px0, ipdx, phi_t, vphi_t, deck_t, infl_t, coef, corr, inv_mass, E, Eh,
@@ -190,8 +193,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     re = np.empty((3, nc, L)); rs = np.empty((3, nc, L))
     acc = np.empty(L); acc2 = np.empty(L); v = np.empty(L); vd = np.empty(L)
     tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
-    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L); bits = np.empty(L, np.int64)
-    scale = bits.view(np.float64)
+    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L); scale = np.empty(L)
     for g in range(g0, g1):
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
@@ -380,7 +382,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         i = nz[olm + l, 1 + t]
                         for a in range(L):
                             acc[a] += Lmg[l, i, a] * qs[i, a]
-                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
+                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, scale, L)
                     for t in range(nz[ogl + l, 0]):
                         i = nz[ogl + l, 1 + t]
                         for a in range(L):
@@ -449,9 +451,20 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     i = nz[olm + l, 1 + t]
                     for a in range(L):
                         acc[a] += Lmg[l, i, a] * q[i, a]
-                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, bits, scale, L)
+                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, scale, L)
                 for a in range(L):
                     h[l, a] = hl[a]
+
+
+@intrinsic
+def _pow2(typingctx, k):
+    """``2.0 ** k`` for an integer ``-1022 <= k <= 1023``, exact: ``k + 1023`` put in the exponent
+    bits of a float64 (a shift and a bit cast, which vectorise; a libm call would not)."""
+    def codegen(context, builder, signature, args):
+        biased = builder.add(args[0], ir.Constant(ir.IntType(64), 1023))
+        return builder.bitcast(builder.shl(biased, ir.Constant(ir.IntType(64), 52)),
+                               ir.DoubleType())
+    return types.float64(types.int64), codegen
 
 
 # exp(x) for x <= 0 in the lane loop: x = k ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor
@@ -470,7 +483,7 @@ _C = (1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040, 1.
 
 
 @njit(cache=_CACHE, nogil=True, inline="always")
-def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale, L):
+def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, scale, L):
     """Fancher's exponential map of every lane: friction force after a monotone stroke ``dd``.
 
     ``fc + (h0 - fc) exp(-dd / beta)`` for ``dd > 0``, ``-fc + (h0 + fc) exp(dd / beta)`` for
@@ -502,15 +515,15 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, bits, scale, L):
         p = _C1 + r * p
         p = _C0 + r * p
         arg[a] = p
-        bits[a] = (np.int64(kf) + 1023) << 52
+        scale[a] = _pow2(np.int64(kf))
     for a in range(L):
         sf = sg[a] * fc[l, a]
         out[a] = sf + (h[l, a] - sf) * (arg[a] * scale[a])
 
 
 
-@njit(cache=_CACHE, nogil=True, inline="always")
-def _leaf_one(h0, d, fc, ibeta, bits, scale):
+@njit(cache=_CACHE, nogil=True, no_cfunc_wrapper=True)
+def _leaf_one(h0, d, fc, ibeta):
     """:func:`_leaf_lanes` of one lane, the same operations: the friction force after ``d``."""
     sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
     x = -abs(d) * ibeta
@@ -532,13 +545,12 @@ def _leaf_one(h0, d, fc, ibeta, bits, scale):
     p = _C2 + r * p
     p = _C1 + r * p
     p = _C0 + r * p
-    bits[0] = (np.int64(kf) + 1023) << 52
     sf = sg * fc
-    return sf + (h0 - sf) * (p * scale[0])
+    return sf + (h0 - sf) * (p * _pow2(np.int64(kf)))
 
 
 @njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True,
-      pipeline_class=_NoAliasCompiler)
+      pipeline_class=_NoAliasCompiler, no_cfunc_wrapper=True)
 def run_single(g0, g1, src, dst, ggeo, offs,
                AK, AC, Gc, Gl, Cc, kt, ct, W, Lm, fc, ibeta, pidx, nzi,
                elev, px0, ipdx, phi_t, vphi_t, deck_t, infl_t, coef, corr, inv_mass, E, Eh,
@@ -571,8 +583,6 @@ def run_single(g0, g1, src, dst, ggeo, offs,
     kq = np.empty((4, n)); kv = np.empty((4, n)); kz = np.empty((4, nm))
     d0 = np.empty(nl); p = np.empty(nc); ex = np.empty(nc)
     re = np.empty((3, nc)); rs = np.empty((3, nc))
-    bits = np.empty(1, np.int64)
-    scale = bits.view(np.float64)
     for g in range(g0, g1):
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
@@ -713,7 +723,7 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                     for t in range(nz[olm + l, 0]):
                         i = nz[olm + l, 1 + t]
                         acc += Lmg[l, i] * qs[i]
-                    hl = _leaf_one(h[l], acc, fcg[l], ibg[l], bits, scale)
+                    hl = _leaf_one(h[l], acc, fcg[l], ibg[l])
                     for t in range(nz[ogl + l, 0]):
                         i = nz[ogl + l, 1 + t]
                         kq[s, i] += Glg[i, l] * hl
@@ -759,7 +769,7 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                 for t in range(nz[olm + l, 0]):
                     i = nz[olm + l, 1 + t]
                     acc += Lmg[l, i] * q[i]
-                h[l] = _leaf_one(h[l], acc, fcg[l], ibg[l], bits, scale)
+                h[l] = _leaf_one(h[l], acc, fcg[l], ibg[l])
         for i in range(n):
             Sq[g, i] = q[i]
             Sqd[g, i] = qd[i]
