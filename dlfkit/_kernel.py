@@ -193,7 +193,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     re = np.empty((3, nc, L)); rs = np.empty((3, nc, L))
     acc = np.empty(L); acc2 = np.empty(L); v = np.empty(L); vd = np.empty(L)
     tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
-    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L); scale = np.empty(L)
+    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L)
     for g in range(g0, g1):
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
@@ -382,7 +382,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         i = nz[olm + l, 1 + t]
                         for a in range(L):
                             acc[a] += Lmg[l, i, a] * qs[i, a]
-                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, scale, L)
+                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
                     for t in range(nz[ogl + l, 0]):
                         i = nz[ogl + l, 1 + t]
                         for a in range(L):
@@ -451,7 +451,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     i = nz[olm + l, 1 + t]
                     for a in range(L):
                         acc[a] += Lmg[l, i, a] * q[i, a]
-                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, scale, L)
+                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
                 for a in range(L):
                     h[l, a] = hl[a]
 
@@ -467,23 +467,39 @@ def _pow2(typingctx, k):
     return types.float64(types.int64), codegen
 
 
-# exp(x) for x <= 0 in the lane loop: x = k ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor
+# exp(x) for x <= 0 in the loops: x = k ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor
 # polynomial of degree 13 (truncation < 5e-18 relative) and 2^k built in the exponent bits. A
-# libm call per lane does not vectorise and was most of the loop's time; this does, and gives
-# the same bits in every lane (plain IEEE operations, no fastmath).
+# libm call per lane does not vectorise and was most of the lanes loop's time; this does, and
+# gives the same bits in every lane and in the scalar loop (plain IEEE operations, no fastmath).
+# The polynomial is evaluated by Estrin's scheme: a dependency chain of 8 operations instead of
+# Horner's 26, which is what a lone crossing waits for (five leaf maps per step, in sequence).
 _LN2_HI = 6.93147180369123816490e-01      # fdlibm's split of ln 2: k * _LN2_HI is exact
 _LN2_LO = 1.90821492927058770002e-10
 _INV_LN2 = 1.44269504088896338700e+00
 _EXP_MIN = -708.0                          # exp(-708) ~ 3e-308, the last normal range
 _C = (1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040, 1.0 / 40320,
       1.0 / 362880, 1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600, 1.0 / 6227020800)
-# the coefficients as plain globals, which numba freezes into the code as constants: indexing
-# the tuple inside the lane loop kept it from vectorising and was most of the loop's time
+# the coefficients as plain globals, which numba freezes into the code as constants
 (_C0, _C1, _C2, _C3, _C4, _C5, _C6, _C7, _C8, _C9, _C10, _C11, _C12, _C13) = _C
 
 
+@njit(cache=_CACHE, nogil=True, no_cfunc_wrapper=True)
+def _exp_nonpositive(x):
+    """``exp(max(x, -708))`` for ``x <= 0``, within 2 ulp of libm's (``tests/test_engine_lanes``),
+    vectorisable (no libm call)."""
+    x = max(x, _EXP_MIN)
+    kf = np.floor(x * _INV_LN2 + 0.5)
+    r = (x - kf * _LN2_HI) - kf * _LN2_LO
+    r2 = r * r
+    r4 = r2 * r2
+    r8 = r4 * r4
+    lo = (_C0 + _C1 * r) + (_C2 + _C3 * r) * r2 + ((_C4 + _C5 * r) + (_C6 + _C7 * r) * r2) * r4
+    hi = (_C8 + _C9 * r) + (_C10 + _C11 * r) * r2 + (_C12 + _C13 * r) * r4
+    return (lo + hi * r8) * _pow2(np.int64(kf))
+
+
 @njit(cache=_CACHE, nogil=True, inline="always")
-def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, scale, L):
+def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, L):
     """Fancher's exponential map of every lane: friction force after a monotone stroke ``dd``.
 
     ``fc + (h0 - fc) exp(-dd / beta)`` for ``dd > 0``, ``-fc + (h0 + fc) exp(dd / beta)`` for
@@ -496,30 +512,10 @@ def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, scale, L):
         d = dd[a]
         sg[a] = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
         x = -abs(d) * ibeta[l, a]
-        x = x if d != 0.0 else 0.0
-        x = max(x, _EXP_MIN)
-        kf = np.floor(x * _INV_LN2 + 0.5)
-        r = (x - kf * _LN2_HI) - kf * _LN2_LO
-        p = _C13
-        p = _C12 + r * p
-        p = _C11 + r * p
-        p = _C10 + r * p
-        p = _C9 + r * p
-        p = _C8 + r * p
-        p = _C7 + r * p
-        p = _C6 + r * p
-        p = _C5 + r * p
-        p = _C4 + r * p
-        p = _C3 + r * p
-        p = _C2 + r * p
-        p = _C1 + r * p
-        p = _C0 + r * p
-        arg[a] = p
-        scale[a] = _pow2(np.int64(kf))
+        arg[a] = _exp_nonpositive(x if d != 0.0 else 0.0)
     for a in range(L):
         sf = sg[a] * fc[l, a]
-        out[a] = sf + (h[l, a] - sf) * (arg[a] * scale[a])
-
+        out[a] = sf + (h[l, a] - sf) * arg[a]
 
 
 @njit(cache=_CACHE, nogil=True, no_cfunc_wrapper=True)
@@ -527,26 +523,8 @@ def _leaf_one(h0, d, fc, ibeta):
     """:func:`_leaf_lanes` of one lane, the same operations: the friction force after ``d``."""
     sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
     x = -abs(d) * ibeta
-    x = x if d != 0.0 else 0.0
-    x = max(x, _EXP_MIN)
-    kf = np.floor(x * _INV_LN2 + 0.5)
-    r = (x - kf * _LN2_HI) - kf * _LN2_LO
-    p = _C13
-    p = _C12 + r * p
-    p = _C11 + r * p
-    p = _C10 + r * p
-    p = _C9 + r * p
-    p = _C8 + r * p
-    p = _C7 + r * p
-    p = _C6 + r * p
-    p = _C5 + r * p
-    p = _C4 + r * p
-    p = _C3 + r * p
-    p = _C2 + r * p
-    p = _C1 + r * p
-    p = _C0 + r * p
     sf = sg * fc
-    return sf + (h0 - sf) * (p * _pow2(np.int64(kf)))
+    return sf + (h0 - sf) * _exp_nonpositive(x if d != 0.0 else 0.0)
 
 
 @njit(cache=_CACHE, nogil=True, error_model="numpy", no_rewrites=True,

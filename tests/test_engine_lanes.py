@@ -89,6 +89,16 @@ def test_skipping_the_quiet_approach_changes_no_number(n, monkeypatch):
     _same(S.simulate(trucks, bridge, 24.6, prof), skip)
 
 
+def test_the_loops_exp_is_within_two_ulp_of_libm():
+    from dlfkit._kernel import _exp_nonpositive
+    rng = np.random.default_rng(0)
+    x = np.concatenate([-np.logspace(-300, np.log10(708), 20000), -rng.uniform(0, 50, 20000),
+                        [0.0, -0.0, -708.0]])
+    y = np.array([_exp_nonpositive(v) for v in x])
+    assert np.all(np.abs(y - np.exp(x)) <= 2 * np.spacing(np.exp(x)))
+    assert _exp_nonpositive(-1e4) == _exp_nonpositive(-708.0) > 2.2e-308  # clamped, normal
+
+
 def test_mixed_geometries_group_apart():
     bridge = dlfkit.Bridge.paper_example()
     a, b = dlfkit.paper_truck("T5", 200e3), dlfkit.paper_truck("T5", 260e3)
