@@ -42,7 +42,8 @@ constant speed, so stage ``s`` of step ``i`` sits at half-step ``j = 2 i + (0, 1
 The loop runs steps ``[step0, step1)`` of groups ``[g0, g1)`` and keeps its state in arrays, so
 :func:`dlfkit.simulate` advances a batch in chunks (Ctrl-C is seen between them) and spreads the
 groups over threads (the function releases the GIL). Nothing here allocates per step. Every
-integer array is int64, every float array float64, C-ordered and writeable, for smooth and
+integer array is int64, every float array float64 and C-ordered (the tables read-only, the
+state and outputs writeable), for smooth and
 rough roads, with or without histories, so each loop compiles once. There are two loops:
 :func:`run_groups` (lanes, for batches) and :func:`run_single` (one lane per group: a single
 crossing or a few, written with scalar accumulators, so it runs about twice as fast as one lane
@@ -59,7 +60,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["run_groups", "run_single", "prepare", "LANES", "nonzeros", "flops_per_step", "engine_is_compiled", "cache_dir"]
+__all__ = ["run_groups", "run_single", "prepare", "LANES", "nonzeros", "flops_per_step",
+           "engine_is_compiled", "cache_dir"]
 
 #: Most crossings per lock-step group [-]: the set-up of each lane loop is paid once per this
 #: many crossings (64 ran 10-20 % faster than 32 here; the arrays of a group, ~120 kB for a
@@ -252,9 +254,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 for a in range(L):
                     acc[a] = 0.0
                 for t in range(nz[olm + l, 0]):
-                    i = nz[olm + l, 1 + t]
+                    ix = np.uint64(nz[olm + l, 1 + t])
                     for a in range(L):
-                        acc[a] += Lmg[l, i, a] * q[i, a]
+                        acc[a] += Lmg[l, ix, a] * q[ix, a]
                 for a in range(L):
                     d0[l, a] = acc[a]
             for s in range(4):
@@ -313,16 +315,17 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         kv[s, i, a] = qds[i, a]
                         kq[s, i, a] = 0.0
                     for t in range(0, cnt - 1, 2):
-                        j = nz[i, 1 + t]
-                        j2 = nz[i, 2 + t]
+                        ix = np.uint64(nz[i, 1 + t])
+                        ix2 = np.uint64(nz[i, 2 + t])
                         for a in range(L):
-                            kq[s, i, a] = ((kq[s, i, a] - (AKg[i, j, a] * qs[j, a]
-                                                           + ACg[i, j, a] * qds[j, a]))
-                                           - (AKg[i, j2, a] * qs[j2, a] + ACg[i, j2, a] * qds[j2, a]))
+                            kq[s, i, a] = ((kq[s, i, a] - (AKg[i, ix, a] * qs[ix, a]
+                                                           + ACg[i, ix, a] * qds[ix, a]))
+                                           - (AKg[i, ix2, a] * qs[ix2, a]
+                                              + ACg[i, ix2, a] * qds[ix2, a]))
                     if cnt % 2:
-                        j = nz[i, cnt]
+                        ix = np.uint64(nz[i, cnt])
                         for a in range(L):
-                            kq[s, i, a] -= AKg[i, j, a] * qs[j, a] + ACg[i, j, a] * qds[j, a]
+                            kq[s, i, a] -= AKg[i, ix, a] * qs[ix, a] + ACg[i, ix, a] * qds[ix, a]
                 for m in range(nm):
                     for a in range(L):
                         kz[s, m, a] = 0.0
@@ -348,10 +351,10 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         acc[a] = 0.0
                         acc2[a] = 0.0
                     for t in range(nz[oc + k, 0]):
-                        i = nz[oc + k, 1 + t]
+                        ix = np.uint64(nz[oc + k, 1 + t])
                         for a in range(L):
-                            acc[a] += Ccg[k, i, a] * qs[i, a]
-                            acc2[a] += Ccg[k, i, a] * qds[i, a]
+                            acc[a] += Ccg[k, ix, a] * qs[ix, a]
+                            acc2[a] += Ccg[k, ix, a] * qds[ix, a]
                     for a in range(L):
                         u = re[slot, k, a] - v[a]
                         ud = rs[slot, k, a] - vd[a]
@@ -367,9 +370,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                             p[k, a] = pk[a]
                             ex[k, a] = ek[a]
                     for t in range(nz[og + k, 0]):
-                        i = nz[og + k, 1 + t]
+                        ix = np.uint64(nz[og + k, 1 + t])
                         for a in range(L):
-                            kq[s, i, a] += Gcg[i, k, a] * fk[a]
+                            kq[s, ix, a] += Gcg[ix, k, a] * fk[a]
                     for m in range(0 if quiet else nm):
                         ph = phg[jj, k, m]
                         im = inv_mass[m]
@@ -379,14 +382,14 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for a in range(L):
                         acc[a] = -d0[l, a]
                     for t in range(nz[olm + l, 0]):
-                        i = nz[olm + l, 1 + t]
+                        ix = np.uint64(nz[olm + l, 1 + t])
                         for a in range(L):
-                            acc[a] += Lmg[l, i, a] * qs[i, a]
+                            acc[a] += Lmg[l, ix, a] * qs[ix, a]
                     _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
                     for t in range(nz[ogl + l, 0]):
-                        i = nz[ogl + l, 1 + t]
+                        ix = np.uint64(nz[ogl + l, 1 + t])
                         for a in range(L):
-                            kq[s, i, a] += Glg[i, l, a] * hl[a]
+                            kq[s, ix, a] += Glg[ix, l, a] * hl[a]
                 if s == 0:
                     # ---- bookkeeping at the full step: responses by mode acceleration
                     for r in range(nr):
@@ -448,9 +451,9 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 for a in range(L):
                     acc[a] = -d0[l, a]
                 for t in range(nz[olm + l, 0]):
-                    i = nz[olm + l, 1 + t]
+                    ix = np.uint64(nz[olm + l, 1 + t])
                     for a in range(L):
-                        acc[a] += Lmg[l, i, a] * q[i, a]
+                        acc[a] += Lmg[l, ix, a] * q[ix, a]
                 _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
                 for a in range(L):
                     h[l, a] = hl[a]
@@ -612,8 +615,8 @@ def run_single(g0, g1, src, dst, ggeo, offs,
             for l in range(nl):
                 acc = 0.0
                 for t in range(nz[olm + l, 0]):
-                    i = nz[olm + l, 1 + t]
-                    acc += Lmg[l, i] * q[i]
+                    ix = np.uint64(nz[olm + l, 1 + t])
+                    acc += Lmg[l, ix] * q[ix]
                 d0[l] = acc
             for s in range(4):
                 # the stage state in fixed arrays (stage 0: a copy of the step's): rebinding an
@@ -657,8 +660,8 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                     kv[s, i] = qds[i]
                     acc = 0.0
                     for t in range(nz[i, 0]):
-                        j = nz[i, 1 + t]
-                        acc -= AKg[i, j] * qs[j] + ACg[i, j] * qds[j]
+                        ix = np.uint64(nz[i, 1 + t])
+                        acc -= AKg[i, ix] * qs[ix] + ACg[i, ix] * qds[ix]
                     kq[s, i] = acc
                 for m in range(nm):
                     kz[s, m] = 0.0
@@ -678,9 +681,9 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                     acc = 0.0
                     acc2 = 0.0
                     for t in range(nz[oc + k, 0]):
-                        i = nz[oc + k, 1 + t]
-                        acc += Ccg[k, i] * qs[i]
-                        acc2 += Ccg[k, i] * qds[i]
+                        ix = np.uint64(nz[oc + k, 1 + t])
+                        acc += Ccg[k, ix] * qs[ix]
+                        acc2 += Ccg[k, ix] * qds[ix]
                     u = re[slot, k] - v
                     ud = rs[slot, k] - vd
                     tfa = ktg[k] * (acc - u) + ctg[k] * (acc2 - ud)
@@ -692,19 +695,19 @@ def run_single(g0, g1, src, dst, ggeo, offs,
                         p[k] = pk
                         ex[k] = e
                     for t in range(nz[og + k, 0]):
-                        i = nz[og + k, 1 + t]
-                        kq[s, i] += Gcg[i, k] * fk
+                        ix = np.uint64(nz[og + k, 1 + t])
+                        kq[s, ix] += Gcg[ix, k] * fk
                     for m in range(0 if quiet else nm):
                         kz[s, m] += pk * phg[jj, k, m] * inv_mass[m]
                 for l in range(nl):
                     acc = -d0[l]
                     for t in range(nz[olm + l, 0]):
-                        i = nz[olm + l, 1 + t]
-                        acc += Lmg[l, i] * qs[i]
+                        ix = np.uint64(nz[olm + l, 1 + t])
+                        acc += Lmg[l, ix] * qs[ix]
                     hl = _leaf_one(h[l], acc, fcg[l], ibg[l])
                     for t in range(nz[ogl + l, 0]):
-                        i = nz[ogl + l, 1 + t]
-                        kq[s, i] += Glg[i, l] * hl
+                        ix = np.uint64(nz[ogl + l, 1 + t])
+                        kq[s, ix] += Glg[ix, l] * hl
                 if s == 0:
                     for r in range(nr):
                         acc = 0.0
@@ -745,8 +748,8 @@ def run_single(g0, g1, src, dst, ggeo, offs,
             for l in range(nl):
                 acc = -d0[l]
                 for t in range(nz[olm + l, 0]):
-                    i = nz[olm + l, 1 + t]
-                    acc += Lmg[l, i] * q[i]
+                    ix = np.uint64(nz[olm + l, 1 + t])
+                    acc += Lmg[l, ix] * q[ix]
                 h[l] = _leaf_one(h[l], acc, fcg[l], ibg[l])
         for i in range(n):
             Sq[g, i] = q[i]
@@ -842,7 +845,10 @@ def prepare(kernel, args) -> None:
     args : tuple
         The full argument tuple of a call.
     """
+    if kernel in _PREPARED:             # (kernel.signatures costs ~0.1 ms a call)
+        return
     if kernel.signatures:
+        _PREPARED.add(kernel)
         return
     from numba import typeof
     from numba.core import config
@@ -856,6 +862,10 @@ def prepare(kernel, args) -> None:
             kernel.compile(sig)
         finally:
             config.LOOP_VECTORIZE, config.SLP_VECTORIZE = saved
+    _PREPARED.add(kernel)
+
+
+_PREPARED: set = set()
 
 
 def engine_is_compiled(batch: bool = False) -> bool:

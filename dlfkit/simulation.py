@@ -430,27 +430,14 @@ def _f64(a):
     return np.require(a, np.float64, ["C", "W"])
 
 
-#: Largest array a thread keeps as a reused buffer for the kernel's copy of a table [bytes].
-_SCRATCH_MAX_BYTES = 16 * 1024**2
-_SCRATCH = threading.local()
-
-
-def _table_arg(a, slot: str):
-    """A table as the loop takes it: ``_f64(a)``, or for a read-only one (a remembered bridge
-    table, a RoadProfile's elevations) a copy in this thread's buffer ``slot``.
-
-    Fresh memory costs a page fault per 4 KiB written, more than the copy itself; the buffer
-    belongs to the calling thread, is rewritten by every call and never reaches a result, so
-    nothing the loop does with it can reach the original or a later run.
-    """
-    if a.flags.writeable or a.dtype != np.float64 or a.nbytes > _SCRATCH_MAX_BYTES:
-        return _f64(a)
-    bufs = _SCRATCH.__dict__.setdefault("bufs", {})
-    buf = bufs.get(slot)
-    if buf is None or buf.shape != a.shape:
-        buf = bufs[slot] = np.empty(a.shape)
-    np.copyto(buf, a)
-    return buf
+def _table_arg(a):
+    """A table as the loop takes it: float64, C-ordered and read-only - a view of ``a`` when it
+    is that already (a remembered bridge table, a RoadProfile's elevations), so nothing is
+    copied. The loop only reads its tables, and numba refuses to compile a write to a read-only
+    array; taking every table read-only keeps one compiled signature."""
+    v = np.require(a, np.float64, ["C"]).view()
+    v.flags.writeable = False
+    return v
 
 
 #: What the compiled loop did in this process, for ``dlfkit bench``: wall time in the loop
@@ -814,9 +801,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
            to_lanes(ibeta),
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
     veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
-    road = (_table_arg(elev, "elev"), _f64(px0), _f64(1.0 / pdx))
-    brg = (_table_arg(phi, "phi"), _table_arg(vphi, "vphi"), np.array(deck),
-           _table_arg(infl_k, "infl"),
+    road = (_table_arg(elev), _f64(px0), _f64(1.0 / pdx))
+    deck_arg = deck.view()
+    deck_arg.flags.writeable = False
+    brg = (_table_arg(phi), _table_arg(vphi), deck_arg, _table_arg(infl_k),
            _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
