@@ -140,15 +140,15 @@ class _Prepared(NamedTuple):
 
     system: VehicleSystem
     dt_limit: float          # largest dt [s] (_vehicle_dt_limit)
-    damped: bool             # whether the dampers set it
+    worst: complex           # the eigenvalue that sets it [1/s]
     arrays: dict             # _stack of this one system (a batch axis of 1), read-only
 
 
 def _prepare(vehicle) -> _Prepared:
     """Compile ``vehicle`` and work out what depends on it alone."""
     s = vehicle.system()
-    limit, damped = _vehicle_dt_limit(s)
-    return _Prepared(s, limit, damped, _stack_one(s))
+    limit, worst = _vehicle_dt_limit(s)
+    return _Prepared(s, limit, worst, _stack_one(s))
 
 
 #: Prepared vehicles by value (see _prepared), oldest first, at most _PREPARED_MAX.
@@ -316,16 +316,20 @@ def _vehicle_eigenvalues(system: VehicleSystem) -> np.ndarray:
     return np.linalg.eigvals(A)
 
 
-def _vehicle_dt_limit(system: VehicleSystem) -> tuple[float, bool]:
-    """Largest dt for the vehicle, and whether damping (not stiffness) sets it."""
+def _vehicle_dt_limit(system: VehicleSystem) -> tuple[float, complex]:
+    """Largest dt for the vehicle [s], and the eigenvalue that sets it [1/s]."""
     lam = _vehicle_eigenvalues(system)
     if lam.size == 0:
-        return np.inf, False
+        return np.inf, 0j
     worst = lam[np.argmax(np.abs(lam))]
-    # a (nearly) real eigenvalue far beyond the undamped frequencies comes from the dampers
+    return MAX_VEHICLE_OMEGA_DT / float(np.abs(worst)), complex(worst)
+
+
+def _set_by_dampers(system: VehicleSystem, worst: complex) -> bool:
+    """Whether the limiting eigenvalue comes from the dampers: (nearly) real and far beyond
+    the undamped frequencies. Only the error message needs it (another eigenproblem)."""
     w_undamped = 2 * np.pi * system.natural_frequencies("lockup")[-1]
-    damped = abs(worst.imag) < 0.5 * abs(worst) and abs(worst) > 1.05 * w_undamped
-    return MAX_VEHICLE_OMEGA_DT / float(np.abs(worst)), bool(damped)
+    return bool(abs(worst.imag) < 0.5 * abs(worst) and abs(worst) > 1.05 * w_undamped)
 
 
 def largest_time_step(bridge: BeamBridge, vehicle=None) -> float:
@@ -353,10 +357,10 @@ def _check_time_step(dt, bridge: BeamBridge, prepared, where):
             f"{bridge.natural_frequencies[-1]:.1f} Hz): need dt <= {limit:.3g} s, or fewer "
             "modes")
     for i, p in zip(where, prepared):
-        s, limit, damped = p.system, p.dt_limit, p.damped
+        s, limit = p.system, p.dt_limit
         if dt > limit:
             why = ("its dampers (a heavily damped mode; lower the suspension, shock-absorber or "
-                   "tire damping, or the time step)" if damped else
+                   "tire damping, or the time step)" if _set_by_dampers(s, p.worst) else
                    f"its highest mode ({s.natural_frequencies('lockup')[-1]:.1f} Hz with leaf "
                    "springs locked)")
             raise ValueError(f"dt={dt:g} s is too coarse for vehicle[{i}], set by {why}: need "

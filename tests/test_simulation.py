@@ -211,6 +211,12 @@ def test_time_step_too_coarse_for_vehicle(paper_bridge):
     stiff = SprungMass(100.0, 1e9)          # 503 Hz: RK4 needs dt <= 0.16 ms
     with pytest.raises(ValueError, match=r"too coarse for vehicle\[1\]"):
         simulate([SprungMass(5750.0, 1.6e6), stiff], paper_bridge, speed=20.0)
+    with pytest.raises(ValueError, match=r"vehicle\[0\], set by its highest mode \(503\.3 Hz"):
+        simulate(stiff, paper_bridge, speed=20.0)
+    # a damper of c/m = 17,000 1/s: a real eigenvalue far beyond the undamped 2.7 Hz
+    damped = SprungMass(5750.0, 1.6e6, 1e8)
+    with pytest.raises(ValueError, match=r"set by its dampers \(a heavily damped mode"):
+        simulate(damped, paper_bridge, speed=20.0)
 
 
 def test_prepared_vehicles_are_remembered_by_value_only(paper_bridge):
