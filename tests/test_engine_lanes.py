@@ -5,6 +5,7 @@ No timings are asserted here: speed is measured with ``dlfkit bench``.
 """
 
 import os
+import re
 import shutil
 import stat
 import subprocess
@@ -181,7 +182,7 @@ def test_cache_fallback_order(tmp_path, monkeypatch):
 def test_bench_reports_rates_flops_and_reference_ratio():
     pytest.importorskip("pandas")
     out = subprocess.run([sys.executable, "-m", "dlfkit", "bench", "--weights", "2",
-                          "--profiles", "2", "--reference", "1"], capture_output=True,
+                          "--profiles", "2", "--reference", "1", "--cold"], capture_output=True,
                          text=True, timeout=900, cwd=ROOT,
                          env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert out.returncode == 0, out.stderr
@@ -189,6 +190,9 @@ def test_bench_reports_rates_flops_and_reference_ratio():
     assert "crossings/s" in text
     assert "GFLOP/s" in text
     assert "reference ratio" in text and "x faster" in text
+    assert re.search(r"one T5 crossing with histories .*: min [0-9.]+ / median [0-9.]+ ms", text)
+    cold = re.search(r"first crossing ([0-9.]+) s, first batch of 8 ([0-9.]+) s", text)
+    assert cold and float(cold.group(1)) > 0.3      # it did compile: an empty cache
 
 
 def test_one_specialization_per_kind():

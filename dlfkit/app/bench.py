@@ -1,7 +1,10 @@
 """``dlfkit bench``: time the full Table 5 Monte Carlo and compare with the solve_ivp reference.
 
-Measured in one run: wall time of 4 trucks x ``n_weights`` x ``n_profiles`` crossings, crossings
-per second, peak resident memory, where the time goes (sampling, profile synthesis, the compiled
+Measured in one run: the time of one crossing with histories (a T5 on a rough deck: the same
+truck again, a new truck object per call as a weight slider makes, and a new truck and speed per
+call, nothing reused), optionally the first calls of a fresh install (``cold=True``: a new
+process with an empty compiled-kernel cache), the wall time of 4 trucks x ``n_weights`` x
+``n_profiles`` crossings, crossings per second, peak resident memory, where the time goes (sampling, profile synthesis, the compiled
 crossing loop), the estimated GFLOP/s of the compiled loop (operations counted from its body,
 :func:`dlfkit._kernel.flops_per_step`), and - on a few of the same samples - the time per
 crossing of the independent ``solve_ivp`` reference of the test suite (``tests/reference.py``,
@@ -21,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["run_bench", "load_reference"]
+__all__ = ["run_bench", "load_reference", "single_crossing_times", "cold_start_times"]
 
 
 def load_reference():
@@ -84,8 +87,93 @@ def _reference_comparison(spectrum, n_samples: int, bridge, out: list):
 _EQUAL_ACCURACY_RTOLS = (1e-4, 1e-6, 1e-8)
 
 
+def _stats(ms) -> str:
+    ms = np.asarray(ms)
+    return f"min {ms.min():.2f} / median {np.median(ms):.2f} ms"
+
+
+def single_crossing_times(repeats: int = 30) -> dict:
+    """Wall time of one T5 crossing with histories [ms], three ways, ``repeats`` calls each.
+
+    A T5 of 350 kN at 24.6 m/s over the paper's bridge and a rough profile
+    (``RoadProfile.from_psd(5e-6, 2.0, ..., method="fft", seed=1)``), after one call to warm
+    up: ``same`` calls with the same truck, ``new_truck`` builds ``paper_truck("T5", 350e3 +
+    i)`` for call ``i`` (a weight slider), ``nothing_reused`` also moves the speed by ``1e-6 i``
+    (no remembered tables). ``loop`` is the compiled loop's share of ``same``.
+
+    Parameters
+    ----------
+    repeats : int
+        Calls per case [-].
+
+    Returns
+    -------
+    dict
+        Arrays of milliseconds per call, by case.
+    """
+    from .. import Bridge, RoadProfile, simulate
+    from ..simulation import ENGINE_STATS, required_profile_range
+    from ..vehicles.paper_trucks import paper_truck
+
+    bridge, speed = Bridge.paper_example(), 24.6
+    truck = paper_truck("T5", 350e3)
+    lo, hi = required_profile_range(truck.length, bridge.span, speed, 50.0)
+    profile = RoadProfile.from_psd(5e-6, 2.0, start=lo - 1, end=hi + 1, method="fft", seed=1)
+    simulate(truck, bridge, speed, profile)
+    out = {"same": [], "loop": [], "new_truck": [], "nothing_reused": []}
+    for i in range(repeats):
+        for case in ("same", "new_truck", "nothing_reused"):
+            t = truck if case == "same" else paper_truck("T5", 350e3 + i + 1)
+            v = speed * (1 + 1e-6 * (i + 1)) if case == "nothing_reused" else speed
+            loop0 = ENGINE_STATS["seconds"]
+            t0 = time.perf_counter()
+            simulate(t, bridge, v, profile)
+            out[case].append((time.perf_counter() - t0) * 1e3)
+            if case == "same":
+                out["loop"].append((ENGINE_STATS["seconds"] - loop0) * 1e3)
+    return {k: np.array(v) for k, v in out.items()}
+
+
+_COLD_CODE = """
+import json, time
+t0 = time.perf_counter()
+import dlfkit
+from dlfkit.vehicles import paper_truck
+t1 = time.perf_counter()
+bridge = dlfkit.Bridge.paper_example()
+dlfkit.simulate(paper_truck("S2", 150e3), bridge, 24.6)
+t2 = time.perf_counter()
+dlfkit.simulate([paper_truck("S2", 150e3 + i) for i in range(8)], bridge, 24.6, history=False)
+t3 = time.perf_counter()
+print(json.dumps({"import": t1 - t0, "first_crossing": t2 - t1, "first_batch": t3 - t2}))
+"""
+
+
+def cold_start_times() -> dict:
+    """The first calls of a fresh install [s], in a new process with an empty kernel cache.
+
+    ``import``: ``import dlfkit``; ``first_crossing``: one S2 crossing, compiling the scalar
+    loop; ``first_batch``: then a batch of 8, compiling the lanes loop.
+
+    Returns
+    -------
+    dict
+        Seconds by step.
+    """
+    import json
+    import os
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="dlfkit-cold-") as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        done = subprocess.run([sys.executable, "-c", _COLD_CODE], env=env, capture_output=True,
+                              text=True, timeout=900, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
 def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
-              reference_samples: int = 2, print_fn=print) -> dict:
+              reference_samples: int = 2, print_fn=print, cold: bool = False) -> dict:
     """Run the benchmark and print its report.
 
     Parameters
@@ -98,6 +186,8 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
         Crossings per truck re-run with the solve_ivp reference [-] (0 skips it).
     print_fn : callable
         Where the report lines go.
+    cold : bool
+        Also time the first calls of a fresh install (:func:`cold_start_times`, ~10 s).
 
     Returns
     -------
@@ -111,10 +201,23 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     from ..simulation import ENGINE_STATS
 
     bridge = Bridge.paper_example()
+    result = {}
+    if cold:
+        c = cold_start_times()
+        print_fn(f"fresh install (new process, empty kernel cache): import {c['import']:.2f} s, "
+                 f"first crossing {c['first_crossing']:.2f} s, first batch of 8 "
+                 f"{c['first_batch']:.2f} s (each loop compiles once)")
+        result.update(cold_import_s=c["import"], cold_first_crossing_s=c["first_crossing"],
+                      cold_first_batch_s=c["first_batch"])
     from ..simulation import warm_up
     warm_up()                                                   # both loops compiled (or
     warm_up(batch=True)                                         # loaded) outside the timing
     dlf_spectrum("S2", 1, 2, seed=seed, progress=False)
+    one = single_crossing_times()
+    print_fn(f"one T5 crossing with histories (3,857 steps): {_stats(one['same'])} (compiled "
+             f"loop {_stats(one['loop'])}); a new truck each call {_stats(one['new_truck'])}; "
+             f"nothing reused {_stats(one['nothing_reused'])}")
+    result.update({f"one_crossing_{k}_ms": float(np.median(v)) for k, v in one.items()})
     ENGINE_STATS.update(seconds=0.0, crossing_steps=0, flops=0.0)
     timings = {}
     spectra = {}
@@ -142,9 +245,9 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
              f"{ENGINE_STATS['crossing_steps'] / loop_s / 1e6:.2f} M crossing-steps/s, "
              f"estimated {gflops:.2f} GFLOP/s ({gflops / numba.get_num_threads():.2f} per thread)")
     print_fn(table5(spectra).round(3).to_string(index=False))
-    result = {"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
-              "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb(),
-              "loop_s": loop_s, "gflops": gflops}
+    result.update({"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
+                   "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb(),
+                   "loop_s": loop_s, "gflops": gflops})
     rows = []
     per = [_reference_comparison(spectra[t], reference_samples, bridge, rows) for t in spectra]
     per = [p for p in per if p is not None]

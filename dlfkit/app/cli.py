@@ -152,7 +152,8 @@ def _spectrum(args) -> int:
 
 def _bench(args) -> int:
     from dlfkit.app.bench import run_bench
-    run_bench(args.weights, args.profiles, seed=args.seed, reference_samples=args.reference)
+    run_bench(args.weights, args.profiles, seed=args.seed, reference_samples=args.reference,
+              cold=args.cold)
     return 0
 
 
@@ -307,15 +308,19 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=_spectrum)
 
     b = sub.add_parser("bench", help="time the full Table 5 Monte Carlo against solve_ivp",
-                       description="Run 4 trucks x weights x profiles crossings, print wall "
-                                   "time, crossings per second, peak memory and where the time "
-                                   "goes, and compare a few crossings with the solve_ivp "
-                                   "reference of the test suite.")
+                       description="Time one crossing with histories, run 4 trucks x weights "
+                                   "x profiles crossings, print wall time, crossings per "
+                                   "second, peak memory and where the time goes, and compare a "
+                                   "few crossings with the solve_ivp reference of the test "
+                                   "suite; --cold adds a fresh install's first calls.")
     b.add_argument("--weights", type=_positive_int, default=50, help="weights per truck (50)")
     b.add_argument("--profiles", type=_positive_int, default=20, help="profiles per weight (20)")
     b.add_argument("--seed", type=_whole, default=1, help="root random seed (default 1)")
     b.add_argument("--reference", type=_whole, default=2,
                    help="crossings per truck re-run with solve_ivp (default 2; 0 skips)")
+    b.add_argument("--cold", action="store_true",
+                   help="also time a fresh install's first calls (a new process with an empty "
+                        "compiled-kernel cache: about 10 s more)")
     b.set_defaults(func=_bench)
 
     from dlfkit.app.report import add_report_parser   # standard library only at import
