@@ -252,25 +252,7 @@ class SimplySupported(BeamBridge):
         those from direct ``sin(q _BLOCK theta)``, ``cos(q _BLOCK theta)``. The tables agree
         with :meth:`mode_shapes` and :meth:`mode_slopes` (over ``n pi / L``) to a few 1e-15 at
         5 modes and within the direct evaluation's own rounding error (``~ n eps``) at 60.
-
-        Parameters
-        ----------
-        x0 : float
-            Front axle position at ``j = 0`` [m].
-        step : float
-            Front axle advance per point [m], > 0.
-        n_points : int
-            Number of points along the path.
-        offsets : numpy.ndarray
-            ``(G, K)`` axle distances behind the front axle [m].
-        slope_scale : float
-            Factor on the slopes (the speed [m/s]).
-
-        Returns
-        -------
-        tuple of numpy.ndarray
-            ``phi`` [-] and ``slope_scale * dphi/dx`` [1/m times its unit], each C-ordered
-            ``(G, n_points, K, n_modes)``, zero off the span.
+        Parameters and returns as there.
         """
         offsets = np.asarray(offsets, dtype=float)
         if not (step > 0 and np.isfinite(x0) and np.isfinite(step) and offsets.ndim == 2
