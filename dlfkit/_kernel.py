@@ -43,17 +43,17 @@ The loop runs steps ``[step0, step1)`` of groups ``[g0, g1)`` and keeps its stat
 :func:`dlfkit.simulate` advances a batch in chunks (Ctrl-C is seen between them) and spreads the
 groups over threads (the function releases the GIL). Nothing here allocates per step. Every
 integer array is int64, every float array float64 and C-ordered (the tables read-only, the
-state and outputs writeable), for smooth and
-rough roads, with or without histories, so each loop compiles once. There are two loops:
-:func:`run_groups` (lanes, for batches) and :func:`run_single` (one lane per group: a single
-crossing or a few, written with scalar accumulators, so it runs about twice as fast as one lane
-of the lanes loop and compiles in less time). Both do the same operations per crossing in the
-same order: results are the same bits in either.
+state and outputs writeable), for smooth and rough roads, with or without histories, so each
+loop compiles once. There are two loops: :func:`run_groups` (lanes, for batches) and
+:func:`run_single` (one lane per group: a single crossing or a few, written with scalar
+accumulators, so it runs several times faster than one lane of the lanes loop and compiles in
+about half the time). Both do the same operations per crossing in the same order: results are
+the same bits in either. The arguments never overlap in memory (``simulation.py`` allocates
+each), which the loops are compiled to assume (:class:`_NoAliasCompiler`).
 """
 
 from __future__ import annotations
 
-import math
 import os
 import tempfile
 from pathlib import Path
