@@ -27,7 +27,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from . import _validate as V
 from .bridges import BeamBridge, Bridge
@@ -137,6 +136,7 @@ def probability_paper(values) -> pd.DataFrame:
     v = np.sort(V.finite_array("values", values, ndim=(1,)))
     if v.size == 0:
         raise ValueError("values must not be empty")
+    from scipy import stats         # here, not at import: scipy.stats costs ~0.2 s to import
     p = (np.arange(1, v.size + 1) - 0.5) / v.size
     return pd.DataFrame({"dlf": v, "probability": p, "z": stats.norm.ppf(p)})
 
@@ -1130,6 +1130,7 @@ def traffic_mix(spectra: dict, frequencies: dict | None = None) -> pd.DataFrame:
         F += pt * np.interp(values, d, (np.arange(1, d.size + 1) - 0.5) / d.size,
                             left=0.0, right=1.0)
     F = np.clip(F, 0.5 / values.size, 1 - 0.5 / values.size)
+    from scipy import stats         # here, not at import: scipy.stats costs ~0.2 s to import
     return pd.DataFrame({"dlf": values, "probability": F, "z": stats.norm.ppf(F)})
 
 

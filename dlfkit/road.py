@@ -59,7 +59,6 @@ import numpy as np
 import pandas as pd
 import scipy.fft
 import scipy.linalg
-import scipy.signal
 
 from dlfkit._validate import as_float, finite_array, in_range, nonnegative, positive
 
@@ -897,6 +896,7 @@ def psd_estimate(profile, *, nperseg=None, convention="one-sided"):
     nperseg = _count("nperseg", nperseg, minimum=2)
     if nperseg > n:
         raise ValueError(f"nperseg must be <= the number of samples {n}, got {nperseg}")
+    import scipy.signal             # here, not at import: ~0.07 s
     gamma, s = scipy.signal.welch(profile.as_batch(), fs=1.0 / dx, window="hann",
                                   nperseg=nperseg, detrend="constant", scaling="density", axis=-1)
     return gamma, factor * s.mean(axis=0)
@@ -976,6 +976,7 @@ def iri(profile, *, speed=80.0 / 3.6) -> np.ndarray:
     numpy.ndarray, shape (n_profiles,)
         IRI [m/km] (= mm/m).
     """
+    import scipy.signal             # here, not at import: ~0.07 s
     profile = _check_profile(profile)
     speed = positive("speed", speed, "m/s")
     dx = profile.spacing

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-from scipy import stats
 
 from . import _validate as V
 from .data import load_table
@@ -192,6 +191,7 @@ class TwoTruckTraffic:
         p = np.array([self.mix[k] for k in types], float)
         cum = np.cumsum(p / p.sum())
         t2 = load_table("gross_weight")
+        from scipy import stats     # here, not at import: scipy.stats costs ~0.2 s to import
         lo, hi = self.gap_range
         e_lo, e_hi = np.exp(-lo / self.gap_mean), np.exp(-hi / self.gap_mean)
         out = {"follower_truck": [], "follower_weight_n": [], "gap_m": []}

@@ -47,7 +47,6 @@ import csv
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from .. import _validate as V
 from ..responses import Deflection, Response
@@ -173,6 +172,7 @@ class ModalBridge(BeamBridge):
              else tuple(float(v) for v in xi))
         set_(self, "mass_per_length", m)
         set_(self, "supports", _ro(sup))
+        from scipy.interpolate import CubicSpline   # not at import: ~0.15 s
         spl = CubicSpline(x, phi, axis=1)
         set_(self, "_spline", spl)
         set_(self, "_dspline", spl.derivative())
