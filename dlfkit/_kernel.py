@@ -845,10 +845,10 @@ def prepare(kernel, args) -> None:
     args : tuple
         The full argument tuple of a call.
     """
-    if kernel in _PREPARED:             # (kernel.signatures costs ~0.1 ms a call)
+    if kernel in _READY:             # (kernel.signatures costs ~0.1 ms a call)
         return
     if kernel.signatures:
-        _PREPARED.add(kernel)
+        _READY.add(kernel)
         return
     from numba import typeof
     from numba.core import config
@@ -862,10 +862,10 @@ def prepare(kernel, args) -> None:
             kernel.compile(sig)
         finally:
             config.LOOP_VECTORIZE, config.SLP_VECTORIZE = saved
-    _PREPARED.add(kernel)
+    _READY.add(kernel)
 
 
-_PREPARED: set = set()
+_READY: set = set()
 
 
 def engine_is_compiled(batch: bool = False) -> bool:

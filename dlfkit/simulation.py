@@ -434,12 +434,12 @@ def _f64(a):
     return np.require(a, np.float64, ["C", "W"])
 
 
-def _table_arg(a):
-    """A table as the loop takes it: float64, C-ordered and read-only - a view of ``a`` when it
+def _table_arg(a, dtype=np.float64):
+    """A table as the loop takes it: ``dtype``, C-ordered and read-only - a view of ``a`` when it
     is that already (a remembered bridge table, a RoadProfile's elevations), so nothing is
     copied. The loop only reads its tables, and numba refuses to compile a write to a read-only
     array; taking every table read-only keeps one compiled signature."""
-    v = np.require(a, np.float64, ["C"]).view()
+    v = np.require(a, dtype, ["C"]).view()
     v.flags.writeable = False
     return v
 
@@ -564,7 +564,7 @@ def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, metho
     and the time grid only: a weight slider or a Monte Carlo run over profiles repeats them,
     and they are the largest part of a crossing's set-up. Remembered when the bridge and the
     responses are values (:func:`_is_value`), keyed by them; the arrays are read-only (the
-    kernel gets copies, ``_f64``).
+    loop takes read-only views of them, :func:`_table_arg`).
     """
     key = None
     if _is_value(bridge) and _is_value(tuple(responses)):
@@ -806,9 +806,7 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
            np.ascontiguousarray(np.moveaxis(pidx[src], 1, -1), dtype=np.int64))
     veh = veh + (nonzeros(veh[0], veh[1], veh[4], veh[2], veh[8], veh[3]),)
     road = (_table_arg(elev), _f64(px0), _f64(1.0 / pdx))
-    deck_arg = deck.view()
-    deck_arg.flags.writeable = False
-    brg = (_table_arg(phi), _table_arg(vphi), deck_arg, _table_arg(infl_k),
+    brg = (_table_arg(phi), _table_arg(vphi), _table_arg(deck, np.int64), _table_arg(infl_k),
            _f64(coef), _f64(corr),
            _f64(1.0 / bridge.modal_masses), _propagators(bridge, dt), _propagators(bridge, dt / 2))
     need_dphi = bool(np.any(st["ct"] > 0))
