@@ -20,6 +20,12 @@ Sign conventions (deflection downward positive, as everywhere in dlfkit):
   load, at a support);
 * :class:`Reaction` - upward force on the beam at support ``support`` (0 = left end) [N].
 
+On a bridge with girders (:class:`dlfkit.bridges.Grillage`) every response takes ``girder=i``:
+girder ``i``'s own deflection, moment, shear or bearing reaction; ``girder=None`` (the default,
+and the only choice on a beam) is the whole cross-section - the sum of the girders' moments,
+shears and reactions, and the mean of their deflections - which is what the paper's one beam
+stands for.
+
 The DLF of a response is the extreme of the dynamic history with the sign of the static
 extreme over the static extreme (so a hogging moment's DLF compares the most negative values).
 """
@@ -42,10 +48,16 @@ class Response:
     #: Short kind name used in column names.
     kind = ""
 
+    #: Girder index on a bridge with girders (None: the whole cross-section).
+    girder = None
+
     @property
     def name(self) -> str:
-        """A label such as ``"moment@15.24m"`` (used as the column name in tables)."""
-        return f"{self.kind}@{self.x:.4g}m"
+        """A label such as ``"moment@15.24m"`` or ``"moment@15.24m:G3"`` (girder 3)."""
+        return f"{self.kind}@{self.x:.4g}m{self._girder_tag()}"
+
+    def _girder_tag(self) -> str:
+        return "" if self.girder is None else f":G{self.girder}"
 
     def check(self, bridge) -> None:
         """Raise ValueError if this response is not on ``bridge``.
@@ -58,6 +70,30 @@ class Response:
         if not np.isfinite(self.x) or not (0.0 <= self.x <= bridge.length):
             raise ValueError(f"{type(self).__name__}(x={self.x!r}) is off the deck: x must be in "
                              f"[0, {bridge.length:.6g}] m")
+        self._check_girder(bridge)
+
+    def _check_girder(self, bridge) -> None:
+        if self.girder is None:
+            return
+        n = getattr(bridge, "n_girders", None)
+        if n is None:
+            raise ValueError(f"{type(self).__name__}(girder={self.girder}): this "
+                             f"{type(bridge).__name__} is one beam with no girders; give "
+                             "girder=None, or use a dlfkit.bridges.Grillage")
+        if not 0 <= self.girder < n:
+            raise ValueError(f"{type(self).__name__}(girder={self.girder}) does not exist: the "
+                             f"bridge has {n} girders, indices 0..{n - 1}")
+
+
+def _girder(value):
+    """``girder=``: None or a whole number >= 0 (its upper bound is the bridge's)."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"girder must be None or a girder index (an integer >= 0), got {value!r}")
+    if value < 0:
+        raise ValueError(f"girder must be an index >= 0 (girder 0 first), got {value}")
+    return int(value)
 
 
 def _position(x) -> float:
@@ -77,14 +113,19 @@ class Deflection(Response):
     ----------
     x : float
         Position from the left end of the deck [m].
+    girder : int, optional
+        On a :class:`~dlfkit.bridges.Grillage`, girder ``i``'s own (girder 0 first); None (the
+        default, and the only choice on a beam) for the whole cross-section.
     """
 
     x: float
+    girder: int | None = None
     unit = "m"
     kind = "deflection"
 
     def __post_init__(self):
         object.__setattr__(self, "x", _position(self.x))
+        object.__setattr__(self, "girder", _girder(self.girder))
 
 
 @dataclass(frozen=True)
@@ -95,14 +136,19 @@ class Moment(Response):
     ----------
     x : float
         Position from the left end of the deck [m].
+    girder : int, optional
+        On a :class:`~dlfkit.bridges.Grillage`, girder ``i``'s own (girder 0 first); None (the
+        default, and the only choice on a beam) for the whole cross-section.
     """
 
     x: float
+    girder: int | None = None
     unit = "N m"
     kind = "moment"
 
     def __post_init__(self):
         object.__setattr__(self, "x", _position(self.x))
+        object.__setattr__(self, "girder", _girder(self.girder))
 
 
 @dataclass(frozen=True)
@@ -117,22 +163,27 @@ class Shear(Response):
         Which limit where the shear jumps (under a load or at a support): ``"right"`` is
         ``V(x+)``, ``"left"`` is ``V(x-)``. Default "right". At the left end only "right"
         and at the right end only "left" lie on the deck.
+    girder : int, optional
+        On a :class:`~dlfkit.bridges.Grillage`, girder ``i``'s own shear; None (default) for
+        the whole cross-section.
     """
 
     x: float
     side: str = "right"
+    girder: int | None = None
     unit = "N"
     kind = "shear"
 
     def __post_init__(self):
         object.__setattr__(self, "x", _position(self.x))
+        object.__setattr__(self, "girder", _girder(self.girder))
         if self.side not in ("left", "right"):
             raise ValueError(f"side must be 'left' or 'right', got {self.side!r}")
 
     @property
     def name(self) -> str:
-        """A label such as ``"shear@0m+"``."""
-        return f"shear@{self.x:.4g}m{'+' if self.side == 'right' else '-'}"
+        """A label such as ``"shear@0m+"`` (``"shear@0m+:G1"`` for girder 1)."""
+        return f"shear@{self.x:.4g}m{'+' if self.side == 'right' else '-'}{self._girder_tag()}"
 
     def check(self, bridge) -> None:
         """Raise ValueError if this response is not on ``bridge`` (see :class:`Response`).
@@ -157,9 +208,13 @@ class Reaction(Response):
     ----------
     support : int
         Support index, 0 = the left end, counting piers; ``bridge.supports`` lists positions.
+    girder : int, optional
+        On a :class:`~dlfkit.bridges.Grillage`, the bearing of girder ``i`` at that support;
+        None (default) for all the support's bearings together.
     """
 
     support: int
+    girder: int | None = None
     unit = "N"
     kind = "reaction"
 
@@ -167,6 +222,7 @@ class Reaction(Response):
         if isinstance(self.support, bool) or not isinstance(self.support, (int, np.integer)):
             raise TypeError(f"support must be an integer index, got {self.support!r}")
         object.__setattr__(self, "support", int(self.support))
+        object.__setattr__(self, "girder", _girder(self.girder))
 
     @property
     def x(self) -> float:
@@ -185,8 +241,8 @@ class Reaction(Response):
 
     @property
     def name(self) -> str:
-        """A label such as ``"reaction@1"``."""
-        return f"reaction@{self.support}"
+        """A label such as ``"reaction@1"`` (``"reaction@1:G0"`` for girder 0's bearing)."""
+        return f"reaction@{self.support}{self._girder_tag()}"
 
     def check(self, bridge) -> None:
         """Raise ValueError if the support index does not exist on ``bridge``.
@@ -200,6 +256,7 @@ class Reaction(Response):
         if not 0 <= self.support < n:
             raise ValueError(f"Reaction(support={self.support}) does not exist: this bridge has "
                              f"{n} supports, indices 0..{n - 1}")
+        self._check_girder(bridge)
 
 
 def default_response(bridge) -> Deflection:

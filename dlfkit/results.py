@@ -127,6 +127,11 @@ class SimulationResult:
         "acceleration" or "displacement" (see :func:`dlfkit.simulate`).
     contact_vehicle : numpy.ndarray of int
         The vehicle (of a convoy) each contact belongs to, ``(n_axles,)``.
+    lateral_position : tuple of float or None
+        Centre line of each vehicle across the deck [m from the bridge axis] on a bridge with
+        girders; None on a beam.
+    n_girders : int or None
+        Number of girders of the bridge (None for a beam).
     """
 
     t: np.ndarray
@@ -154,6 +159,8 @@ class SimulationResult:
     span: float
     modal_method: str = "acceleration"
     contact_vehicle: np.ndarray | None = None
+    lateral_position: tuple | None = None
+    n_girders: int | None = None
 
     # ------------------------------------------------------------ responses
     def _response(self, r: int) -> ResponseResult:
@@ -293,6 +300,65 @@ class SimulationResult:
             Crossing index in the batch.
         """
         return self.static_loads[i]
+
+    # ------------------------------------------------------------ girders
+    def distribution(self, small_share: float = 0.05) -> pd.DataFrame:
+        """Every girder's static and dynamic share of the cross-section's total, per crossing.
+
+        For every response asked of all the girders of a :class:`~dlfkit.bridges.Grillage`
+        (e.g. ``bridge.girder_responses(Moment(x))``), girder ``i``'s static share is its static
+        extreme over the sum of all girders' static extremes, and its dynamic share the same of
+        the dynamic extremes. The paper's assumption - static and dynamic distribution the same
+        - holds exactly when every girder has the same DLF (``dlf = dynamic_share /
+        static_share * dlf_total``).
+
+        Parameters
+        ----------
+        small_share : float
+            Static shares below this in size are flagged ``small_static`` [-]: the DLF of a
+            far girder is a ratio of two small numbers. Default 0.05 [A].
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per crossing, response and girder: ``crossing``, ``response`` (the
+            section's name, e.g. ``moment@15.24m``), ``kind``, ``x_m``, ``girder``, ``unit``,
+            ``static``, ``dynamic`` (extremes [response unit]), ``static_share``,
+            ``dynamic_share``, ``dlf``, ``dlf_total`` (the sum's, one per section) and
+            ``small_static``.
+        """
+        import dataclasses
+        if self.n_girders is None:
+            raise ValueError("distribution() needs a bridge with girders (dlfkit.bridges."
+                             "Grillage); this result is of a beam")
+        groups = {}
+        for r, spec in enumerate(self.response_specs):
+            if spec.girder is not None:
+                key = dataclasses.replace(spec, girder=None)
+                groups.setdefault(key, {})[spec.girder] = r
+        rows = []
+        for key, members in groups.items():
+            if sorted(members) != list(range(self.n_girders)):
+                continue
+            idx = [members[g] for g in range(self.n_girders)]
+            stat = self.response_static_extreme[:, idx]                 # (B, ng)
+            dyn = np.stack([self._response(r).dynamic_extreme for r in idx], axis=1)
+            st_tot, dy_tot = stat.sum(axis=1, keepdims=True), dyn.sum(axis=1, keepdims=True)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s_share, d_share = stat / st_tot, dyn / dy_tot
+            for b in range(stat.shape[0]):
+                for g in range(self.n_girders):
+                    rows.append((b, key.name, key.kind, key.x, g, key.unit, stat[b, g],
+                                 dyn[b, g], s_share[b, g], d_share[b, g],
+                                 dyn[b, g] / stat[b, g], dy_tot[b, 0] / st_tot[b, 0],
+                                 bool(abs(s_share[b, g]) < small_share)))
+        if not rows:
+            raise ValueError("distribution() needs some response asked of every girder, e.g. "
+                             "responses=bridge.girder_responses(Moment(x)); this result has "
+                             f"{[s.name for s in self.response_specs]}")
+        return pd.DataFrame(rows, columns=["crossing", "response", "kind", "x_m", "girder",
+                                           "unit", "static", "dynamic", "static_share",
+                                           "dynamic_share", "dlf", "dlf_total", "small_static"])
 
     # ------------------------------------------------------------ tables
     def to_frame(self) -> pd.DataFrame:

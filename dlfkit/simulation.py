@@ -596,7 +596,9 @@ def _compute_bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_step
     # the whole steps: the same positions as the even half-steps (the same bits)
     full = (x_front0 + step * np.arange(0, 2 * n_steps + 1, 2))[None, :, None] \
         - geoms[:, None, :]                                         # (G, n+1, nc)
-    infl = np.stack([bridge.influence(r, full) for r in responses], axis=-1)
+    many = getattr(bridge, "influence_many", None)
+    infl = many(responses, full) if many is not None else \
+        np.stack([bridge.influence(r, full) for r in responses], axis=-1)
     coef = np.array([bridge.modal_coefficients(r) for r in responses], dtype=float)
     corr = coef / bridge.angular_frequencies ** 2
     if method == "displacement":
@@ -627,15 +629,26 @@ def _static_extremes(bridge, responses, offs, W, front, static):
     """
     V_, nt, nr = static.shape
     out = np.empty((V_, nr))
-    for r, resp in enumerate(responses):
+    signs, positions = [], []
+    for r in range(nr):
         curve = static[:, :, r]
         i = np.argmax(np.abs(curve), axis=1)
         sign = np.sign(curve[np.arange(V_), i])
         sign[sign == 0] = 1.0
         i = np.minimum(np.maximum(i, 1), front.size - 2)
         fine = front[i - 1][:, None] + (front[i + 1] - front[i - 1])[:, None] * _REFINE
-        pos = fine[:, :, None] - offs[:, None, :]
-        refined = np.sum(bridge.influence(resp, pos) * W[:, None, :], axis=-1)
+        signs.append(sign)
+        positions.append(fine[:, :, None] - offs[:, None, :])
+    many = getattr(bridge, "influence_many", None)
+    if many is not None:
+        # a bridge in plan locates the points once for all responses (each at its own points)
+        allv = many(responses, np.stack(positions, axis=1))           # (V, R, 201, K, R)
+        values = [allv[:, r, :, :, r] for r in range(nr)]
+    else:
+        values = [bridge.influence(resp, pos) for resp, pos in zip(responses, positions)]
+    for r in range(nr):
+        curve, sign = static[:, :, r], signs[r]
+        refined = np.sum(values[r] * W[:, None, :], axis=-1)
         best = np.maximum((sign[:, None] * refined).max(axis=1), (sign[:, None] * curve).max(axis=1))
         out[:, r] = sign * best
     return out
@@ -658,7 +671,7 @@ def _check_finite(res_max, res_min, minp, static_ext, vehicle_q):
 def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = None, *,
              responses=None, approach_length=DEFAULT_APPROACH_LENGTH, dt=DEFAULT_DT,
              free_vibration=0.0, lift_off: bool = True, history: bool = True,
-             modal_method: str = "acceleration") -> SimulationResult:
+             modal_method: str = "acceleration", lateral_position=None) -> SimulationResult:
     """Simulate vehicles crossing a bridge over a road profile; return the DLFs and histories.
 
     Parameters
@@ -697,6 +710,13 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         Responses by the mode-acceleration method (default: exact static part plus the modal
         dynamic correction, converges fast for moments and shears) or by plain modal
         superposition ``sum_n r_n z_n`` (the textbook series, for comparisons).
+    lateral_position : float or sequence of float, optional
+        On a bridge with girders (:class:`~dlfkit.bridges.Grillage`): the vehicle's centre
+        line across the deck [m from the bridge axis, girder 0 on the negative side]; for a
+        :class:`~dlfkit.vehicles.Convoy`, one per vehicle. Each axle's load is shared equally
+        by its two wheels ``track_width`` apart (one wheel line for a track width of 0),
+        every wheel on the roadway. Default 0: centred (the paper's assumption). A beam has
+        no width: give None.
 
     Returns
     -------
@@ -723,6 +743,8 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     resp = bridge.check_responses(responses)
     prepared, vehicle_of, where = _as_systems(vehicle)
     systems = [p.system for p in prepared]
+    plan = bridge
+    bridge, lateral = _wheel_path(bridge, lateral_position, systems, where)
     _check_time_step(dt, bridge, prepared, where)
     st = _stack(prepared)
     if any(s.n_dof for s in systems) and not (ROAD_SPEED_RANGE[0] <= speed <= ROAD_SPEED_RANGE[1]):
@@ -863,7 +885,39 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         static_loads=st["W"][vidx], dof_names=systems[0].dof_names, kind=systems[0].kind,
         speed=speed, dt=dt, approach_length=approach_length, free_vibration=free_vibration,
         n_modes=bridge.n_modes, span=L, modal_method=modal_method,
-        contact_vehicle=np.array(systems[0].contact_vehicle))
+        contact_vehicle=np.array(systems[0].contact_vehicle), lateral_position=lateral,
+        n_girders=getattr(plan, "n_girders", None))
+
+
+def _wheel_path(bridge, lateral_position, systems, where):
+    """The bridge as the engine sees it: a Grillage along the vehicle's wheel paths
+    (:class:`~dlfkit.bridges.grillage.WheelPath`), a beam as it is. Returns it and the
+    vehicles' lateral positions (None on a beam)."""
+    if not hasattr(bridge, "wheel_path"):
+        if lateral_position is not None:
+            raise ValueError(f"lateral_position={lateral_position!r}: this "
+                             f"{type(bridge).__name__} is one beam with no width; a lateral "
+                             "position needs a bridge with girders (dlfkit.bridges.Grillage)")
+        return bridge, None
+    s0 = systems[0]
+    for i, s in zip(where[1:], systems[1:]):
+        if not np.array_equal(s.contact_track, s0.contact_track):
+            raise ValueError(f"vehicle[{i}] has other track widths than vehicle[0]; a batch on "
+                             "a bridge with girders holds vehicles of one track")
+    n_veh = int(s0.contact_vehicle.max()) + 1
+    y = 0.0 if lateral_position is None else lateral_position
+    y = V.finite_array("lateral_position", y, ndim=(0, 1)).ravel()
+    if y.size == 1:
+        y = np.repeat(y, n_veh)
+    if y.size != n_veh:
+        raise ValueError(f"lateral_position must be one number or one per vehicle of the convoy "
+                         f"({n_veh}) [m], got {y.size}")
+    wheels = []
+    for v, t in zip(s0.contact_vehicle, s0.contact_track):
+        c = float(y[v])
+        wheels.append((c - t / 2, c + t / 2) if t > 0 else (c,))
+    bridge.check_wheels([w for pair in wheels for w in pair], "lateral_position")
+    return bridge.wheel_path(wheels), tuple(float(v) for v in y)
 
 
 def _flag(name, value) -> bool:

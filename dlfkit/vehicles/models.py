@@ -21,17 +21,25 @@ deck is ``P_k = W_k - TF_k`` with ``W_k`` the static axle-group load, never nega
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from .. import _validate as V
-from ..units import G
+from ..units import FT, G
 from .axles import AxleGroup, assemble, check_suspension, lumped_groups
 from .system import VehicleSystem
 
-__all__ = ["MovingForce", "SprungMass", "RigidTruck", "TractorTrailer", "Convoy"]
+__all__ = ["MovingForce", "SprungMass", "RigidTruck", "TractorTrailer", "Convoy",
+           "DEFAULT_TRACK_WIDTH", "MAX_TRACK_WIDTH"]
+
+#: Default track width of a truck, 6 ft [m] [A: the AASHTO design truck's transverse wheel
+#: spacing; docs/model.md §5.5].
+DEFAULT_TRACK_WIDTH = 6.0 * FT
+#: Widest track accepted [m]: road vehicles are at most 2.6 m wide.
+MAX_TRACK_WIDTH = 3.0
 
 
 def _tuple_of(name, values, n, check):
@@ -106,10 +114,15 @@ class MovingForce(_Vehicle):
         Axle loads, front first [N], each > 0.
     axle_spacings : sequence of float
         Distances between consecutive axles [m], ``len(loads) - 1`` values > 0.
+    track_width : float
+        Distance across between the two wheels of each axle [m], in [0, 3]; each wheel carries
+        half the axle load. Default 0: one wheel line (only a
+        :class:`~dlfkit.bridges.Grillage` reads it).
     """
 
     loads: tuple
     axle_spacings: tuple = ()
+    track_width: float = 0.0
 
     def __post_init__(self):
         loads = V.finite_array("loads", self.loads, ndim=(0, 1)).ravel()
@@ -120,6 +133,7 @@ class MovingForce(_Vehicle):
             raise ValueError(f"axle_spacings must be {loads.size - 1} values > 0 m")
         object.__setattr__(self, "loads", tuple(loads.tolist()))
         object.__setattr__(self, "axle_spacings", tuple(sp.tolist()))
+        _check_track(self)
 
     def system(self) -> VehicleSystem:
         """Compile to a :class:`VehicleSystem` without degrees of freedom."""
@@ -130,7 +144,7 @@ class MovingForce(_Vehicle):
             contact_dof=np.full(n, -1), axle_offsets=np.concatenate([[0.0],
                                                                      np.cumsum(self.axle_spacings)]),
             static_loads=np.array(self.loads), tire_stiffness=np.zeros(n),
-            tire_damping=np.zeros(n))
+            tire_damping=np.zeros(n), contact_track=self.track_width)
 
 
 @dataclass(frozen=True)
@@ -145,16 +159,20 @@ class SprungMass(_Vehicle):
         Suspension spring [N/m], > 0.
     damping : float
         Suspension damper [N s/m], >= 0. Default 0.
+    track_width : float
+        Distance across between its two wheels [m], in [0, 3]. Default 0 (one wheel line).
     """
 
     mass: float
     stiffness: float
     damping: float = 0.0
+    track_width: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "mass", V.positive("mass", self.mass, "kg"))
         object.__setattr__(self, "stiffness", V.positive("stiffness", self.stiffness, "N/m"))
         object.__setattr__(self, "damping", V.nonnegative("damping", self.damping, "N s/m"))
+        _check_track(self)
 
     def system(self) -> VehicleSystem:
         """Compile: one DOF whose spring and damper are the contact element."""
@@ -163,7 +181,7 @@ class SprungMass(_Vehicle):
             stiffness=np.array([[self.stiffness]]), damping=np.array([[self.damping]]),
             contact_dof=np.array([0]), axle_offsets=np.array([0.0]),
             static_loads=np.array([self.mass * G]), tire_stiffness=np.array([self.stiffness]),
-            tire_damping=np.array([self.damping]))
+            tire_damping=np.array([self.damping]), contact_track=self.track_width)
 
 
 @dataclass(frozen=True)
@@ -196,6 +214,10 @@ class RigidTruck(_Vehicle):
         The front and rear groups with their own axles (walking beams, independent axles;
         :class:`~dlfkit.vehicles.AxleGroup`); ``axle_spacing`` then runs to the rear group's
         centre. Instead of ``axle_masses``, ``tire_stiffness`` and ``tire_damping``.
+    track_width : float
+        Distance across between the left and right wheels (tire centres) of every axle [m], in
+        [0, 3]; each wheel carries half the axle load. Default 6 ft (1.829 m) [A: the AASHTO
+        design truck's wheel spacing]. Only a :class:`~dlfkit.bridges.Grillage` reads it.
     """
 
     body_mass: float
@@ -207,6 +229,7 @@ class RigidTruck(_Vehicle):
     tire_stiffness: tuple | None = None
     tire_damping: tuple = (0.0, 0.0)
     axle_groups: tuple | None = None
+    track_width: float = DEFAULT_TRACK_WIDTH
 
     def __post_init__(self):
         object.__setattr__(self, "body_mass", V.positive("body_mass", self.body_mass, "kg"))
@@ -217,6 +240,7 @@ class RigidTruck(_Vehicle):
         object.__setattr__(self, "cg_fraction", V.in_range("cg_fraction", self.cg_fraction,
                                                            0.0, 1.0, lo_open=True, hi_open=True))
         _check_groups(self, 2)
+        _check_track(self)
 
     def body_mass_matrix(self) -> np.ndarray:
         """Body mass matrix in ``(y1, y2)`` (docs/model.md §2.2, symmetric form of Eq 4) [kg]."""
@@ -231,9 +255,10 @@ class RigidTruck(_Vehicle):
         """Compile to a :class:`VehicleSystem`: DOFs ``(y1, y2)`` then each group's own."""
         a1, s = self.cg_fraction, self.axle_spacing
         sprung = self.body_mass * G * np.array([1.0 - a1, a1])
-        return assemble("RigidTruck", ("body_front", "body_rear"), self.body_mass_matrix(),
-                        lambda g, x: np.array([1.0 - x / s, x / s]), (0.0, s), sprung,
-                        self.axle_groups, self.suspensions, ("front", "rear"))
+        return dataclasses.replace(assemble(
+            "RigidTruck", ("body_front", "body_rear"), self.body_mass_matrix(),
+            lambda g, x: np.array([1.0 - x / s, x / s]), (0.0, s), sprung, self.axle_groups,
+            self.suspensions, ("front", "rear")), contact_track=self.track_width)
 
 
 @dataclass(frozen=True)
@@ -273,6 +298,9 @@ class TractorTrailer(_Vehicle):
         The front, drive and trailer groups with their own axles
         (:class:`~dlfkit.vehicles.AxleGroup`); the wheelbases then run to the group centres.
         Instead of ``axle_masses``, ``tire_stiffness`` and ``tire_damping``.
+    track_width : float
+        Distance across between the left and right wheels of every axle [m], in [0, 3]. Default
+        6 ft (1.829 m) [A: the AASHTO design truck's wheel spacing].
     """
 
     tractor_mass: float
@@ -289,6 +317,7 @@ class TractorTrailer(_Vehicle):
     tire_stiffness: tuple | None = None
     tire_damping: tuple = (0.0, 0.0, 0.0)
     axle_groups: tuple | None = None
+    track_width: float = DEFAULT_TRACK_WIDTH
 
     def __post_init__(self):
         for name, unit in (("tractor_mass", "kg"), ("trailer_mass", "kg"),
@@ -304,6 +333,7 @@ class TractorTrailer(_Vehicle):
             raise ValueError("fifth_wheel_fraction must differ from tractor_cg_fraction")
         object.__setattr__(self, "fifth_wheel_fraction", a3)
         _check_groups(self, 3)
+        _check_track(self)
 
     def body_mass_matrix(self) -> np.ndarray:
         """Body mass matrix in ``(y1, y2, y3)`` (Eq 7's c1..c6) [kg]."""
@@ -346,9 +376,17 @@ class TractorTrailer(_Vehicle):
             f = (x - xk) / s2
             return (1.0 - f) * kingpin + f * np.array([0.0, 0.0, 1.0])
 
-        return assemble("TractorTrailer", ("tractor_front", "tractor_rear", "trailer"),
-                        self.body_mass_matrix(), body_row, (0.0, s1, xk + s2), sprung,
-                        self.axle_groups, self.suspensions, ("front", "drive", "trailer"))
+        return dataclasses.replace(assemble(
+            "TractorTrailer", ("tractor_front", "tractor_rear", "trailer"),
+            self.body_mass_matrix(), body_row, (0.0, s1, xk + s2), sprung, self.axle_groups,
+            self.suspensions, ("front", "drive", "trailer")), contact_track=self.track_width)
+
+
+def _check_track(vehicle) -> None:
+    """Validate ``track_width`` [m]: 0 (one wheel line) up to 3 m (wider than any road
+    vehicle's axle)."""
+    object.__setattr__(vehicle, "track_width", V.in_range(
+        "track_width", vehicle.track_width, 0.0, MAX_TRACK_WIDTH, unit="m"))
 
 
 def _check_groups(vehicle, n: int) -> None:
@@ -462,4 +500,5 @@ class Convoy(_Vehicle):
             contact_vehicle=np.concatenate([np.full(s.n_contacts, i)
                                             for i, s in enumerate(systems)]),
             contact_lane=np.concatenate([np.full(s.n_contacts, lane)
-                                         for s, lane in zip(systems, self.lanes)]))
+                                         for s, lane in zip(systems, self.lanes)]),
+            contact_track=cat("contact_track"))

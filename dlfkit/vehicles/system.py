@@ -52,6 +52,11 @@ class VehicleSystem:
         Which vehicle of a convoy each contact belongs to (all 0 for one vehicle).
     contact_lane : numpy.ndarray of int
         Which lane (road profile) each contact runs on (all 0 for one vehicle).
+    contact_track : numpy.ndarray
+        Track width of each contact [m]: its axle load is shared equally by two wheels this far
+        apart across the deck, centred on the vehicle's centre line (0: one wheel line, all
+        zero by default). Only a bridge with a width (:class:`~dlfkit.bridges.Grillage`)
+        reads it.
     contact_dof, leaf_body_dof, leaf_axle_dof : numpy.ndarray of int, optional
         The single-DOF form, where it applies: the DOF carrying each tire (-1: none; -2: a
         combination, see ``contact_matrix``), and the two DOFs each leaf spring joins.
@@ -73,6 +78,7 @@ class VehicleSystem:
     leaf_initial: np.ndarray = field(default_factory=lambda: np.zeros(0))
     contact_vehicle: np.ndarray | None = None
     contact_lane: np.ndarray | None = None
+    contact_track: np.ndarray | None = None
     contact_dof: np.ndarray | None = None
     leaf_body_dof: np.ndarray | None = None
     leaf_axle_dof: np.ndarray | None = None
@@ -104,6 +110,9 @@ class VehicleSystem:
         for name in ("contact_vehicle", "contact_lane"):
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros(nc, int))
+        track = np.zeros(nc) if self.contact_track is None else \
+            np.broadcast_to(np.asarray(self.contact_track, float), (nc,)).copy()
+        object.__setattr__(self, "contact_track", track)
 
     @property
     def n_dof(self) -> int:
