@@ -48,10 +48,11 @@ from .simple import PAPER_FLEXURAL_RIGIDITY, PAPER_SPAN
 __all__ = ["Grillage", "Diaphragm", "WheelPath", "DEFAULT_N_ELEMENTS", "DEFAULT_GRILLAGE_MODES",
            "LANE_WIDTH", "MAX_DOFS"]
 
-#: Elements per span along the girders [-] [A]: the first 20 modes' frequencies and the static
-#: girder shares of the paper's bridge are within 0.1 % of a mesh 8 times finer
-#: (docs/model.md §5.5, ``tests/test_grillage.py``). A multiple of 4, so the middle and the
-#: quarter points of every span are stations.
+#: Elements per span along the girders [-] [A]: on the paper's bridge the 20 modes' frequencies
+#: are within 0.031 % (the first within 2e-7) and the static girder shares of the midspan
+#: moment within 0.00045 of a mesh 8 times finer; the error falls as h^2, since the deck strips
+#: are lumped at the stations (docs/scripts/grillage_convergence.py, docs/model.md §5.5).
+#: A multiple of 4, so the middle and the quarter points of every span are stations.
 DEFAULT_N_ELEMENTS = 24
 #: Default number of modes kept [-] [A]: bending, torsion and transverse modes up to about
 #: four times the first frequency on the paper's bridge (docs/model.md §5.5).
