@@ -273,3 +273,157 @@ def test_non_numeric_input_type_error():
         aashto_standard_impact("thirty")
     with pytest.raises(TypeError, match="frequency"):
         ohbdc_1983_dla(["a", "b"])
+
+
+# --------------------------------------------------------------------------- LRFD distribution
+# The published worked example (AASHTO LRFD steel girder design example: S = 8 ft, de = 2 ft,
+# L = 151 ft, ts = 7.5 in, Kg = n (I + A eg^2) with n = 1.54). Its printed factors carry 4-5
+# significant digits; each is checked to half a unit of its last printed digit (abs 5e-5 or 5e-4).
+
+from dlfkit.codes import (  # noqa: E402
+    LRFD_DF_RANGE,
+    LRFDDistributionFactors,
+    LRFDRangeWarning,
+    lrfd_distribution_factors,
+)
+from dlfkit.units import INCH  # noqa: E402
+
+KG_EXAMPLE_IN4 = 1.54 * (960951.2 + 977.359 * 46.587**2)
+EXAMPLE = dict(girder_spacing=8 * FT, span=151 * FT, slab_thickness=7.5 * INCH,
+               longitudinal_stiffness=KG_EXAMPLE_IN4 * INCH**4, overhang=2 * FT, n_girders=6)
+
+
+def test_lrfd_df_published_example():
+    df = lrfd_distribution_factors(**EXAMPLE)
+    assert isinstance(df, LRFDDistributionFactors)
+    # printed value, absolute tolerance = half a unit of its last printed digit
+    assert df.interior_moment_one_lane == pytest.approx(0.4575, abs=5e-5)
+    assert df.interior_moment_multi_lane == pytest.approx(0.67665, abs=5e-6)
+    assert df.interior_shear_one_lane == pytest.approx(0.680, abs=5e-4)
+    assert df.interior_shear_multi_lane == pytest.approx(0.8144, abs=5e-5)
+    assert df.exterior_moment_multi_lane == pytest.approx(0.6697, abs=5e-5)
+    assert df.exterior_shear_multi_lane == pytest.approx(0.6515, abs=5e-5)
+
+
+def test_lrfd_df_formulas_exact():
+    # the closed forms evaluated by hand in US units, tolerance 1e-12 (same arithmetic)
+    df = lrfd_distribution_factors(**EXAMPLE)
+    S, L, ts, Kg, de = 8.0, 151.0, 7.5, KG_EXAMPLE_IN4, 2.0
+    stiff = (Kg / (12 * L * ts**3)) ** 0.1
+    m2 = 0.075 + (S / 9.5) ** 0.6 * (S / L) ** 0.2 * stiff
+    v2 = 0.2 + S / 12 - (S / 35) ** 2
+    assert df.interior_moment_one_lane == pytest.approx(
+        0.06 + (S / 14) ** 0.4 * (S / L) ** 0.3 * stiff, rel=EXACT)
+    assert df.interior_moment_multi_lane == pytest.approx(m2, rel=EXACT)
+    assert df.interior_shear_one_lane == pytest.approx(0.36 + S / 25, rel=EXACT)
+    assert df.interior_shear_multi_lane == pytest.approx(v2, rel=EXACT)
+    assert df.exterior_moment_multi_lane == pytest.approx((0.77 + de / 9.1) * m2, rel=EXACT)
+    assert df.exterior_shear_multi_lane == pytest.approx((0.6 + de / 10) * v2, rel=EXACT)
+
+
+def test_lrfd_df_lever_rule_by_hand():
+    # de = 2 ft and the outer wheel 2 ft from the curb: the outer wheel stands on the exterior
+    # girder (reaction 1 x 1/2 lane), the inner wheel 6 ft inboard, i.e. 2 ft from the first
+    # interior girder (reaction 2/8 x 1/2 lane): R = 0.5 + 0.125 = 0.625 lanes, x 1.2 = 0.75.
+    # Tolerance 1e-12.
+    df = lrfd_distribution_factors(**EXAMPLE)
+    assert df.exterior_moment_one_lane == pytest.approx(0.75, abs=EXACT)
+    assert df.exterior_shear_one_lane == pytest.approx(0.75, abs=EXACT)
+    # without the multiple presence factor the bare lever-rule reaction
+    bare = lrfd_distribution_factors(**EXAMPLE, multiple_presence_one_lane=1.0)
+    assert bare.exterior_moment_one_lane == pytest.approx(0.625, abs=EXACT)
+    # overhang 4 ft: outer wheel 2 ft out on the cantilever (10/8 x 1/2), inner wheel 4 ft
+    # inboard (4/8 x 1/2): R = 0.875, x 1.2 = 1.05
+    wide = lrfd_distribution_factors(**{**EXAMPLE, "overhang": 4 * FT})
+    assert wide.exterior_moment_one_lane == pytest.approx(1.2 * 0.875, abs=EXACT)
+    # S = 4 ft, de = 0: inner wheel 8 ft inboard, beyond the hinge at the first interior girder,
+    # carried by the next panel: only the outer wheel, 2 ft inboard, 2/4 x 1/2 = 0.25
+    narrow = lrfd_distribution_factors(**{**EXAMPLE, "girder_spacing": 4 * FT,
+                                          "overhang": 0.0})
+    assert narrow.exterior_moment_one_lane == pytest.approx(1.2 * 0.25, abs=EXACT)
+
+
+def test_lrfd_df_frame_and_governing():
+    df = lrfd_distribution_factors(**EXAMPLE)
+    frame = df.to_frame()
+    assert list(frame.columns) == ["girder", "action", "lanes", "distribution factor [lanes]"]
+    assert len(frame) == 8
+    row = frame[(frame.girder == "interior") & (frame.action == "shear") & (frame.lanes == "multi")]
+    assert row["distribution factor [lanes]"].item() == df.interior_shear_multi_lane
+    assert df.governing("interior", "moment") == df.interior_moment_multi_lane
+    assert df.governing("Exterior", "moment") == 0.75     # lever rule governs here
+    assert df.governing("exterior", "shear") == 0.75
+    with pytest.raises(ValueError, match="girder"):
+        df.governing("middle", "moment")
+    with pytest.raises(ValueError, match="action"):
+        df.governing("interior", "torsion")
+    with pytest.raises(Exception):                        # frozen
+        df.interior_moment_one_lane = 1.0
+
+
+# (parameter, value just outside the range in SI)
+OUTSIDE = [
+    ("girder_spacing", 3.4 * FT), ("girder_spacing", 16.1 * FT),
+    ("slab_thickness", 4.4 * INCH), ("slab_thickness", 12.1 * INCH),
+    ("span", 19.9 * FT), ("span", 240.5 * FT),
+    ("n_girders", 3),
+    ("longitudinal_stiffness", 9_999.0 * INCH**4), ("longitudinal_stiffness", 7.1e6 * INCH**4),
+    ("overhang", -1.1 * FT), ("overhang", 5.6 * FT),
+]
+
+
+@pytest.mark.parametrize("name, value", OUTSIDE)
+def test_lrfd_df_range_error_names_parameter(name, value):
+    with pytest.raises(ValueError, match=name) as info:
+        lrfd_distribution_factors(**{**EXAMPLE, name: value})
+    msg = str(info.value)
+    assert "range of applicability" in msg
+    lo, hi, _, to_si, unit_si = LRFD_DF_RANGE[name]
+    if unit_si != "-":
+        assert f"{lo * to_si:.6g}" in msg and unit_si in msg        # the range in SI
+        assert f"{value:.6g}" in msg                                # the value in SI
+
+
+@pytest.mark.parametrize("name, value", OUTSIDE)
+def test_lrfd_df_range_warning_when_unchecked(name, value):
+    with pytest.warns(LRFDRangeWarning, match=name):
+        df = lrfd_distribution_factors(**{**EXAMPLE, name: value}, check_range=False)
+    assert np.isfinite(df.interior_moment_multi_lane)
+
+
+def test_lrfd_df_range_edges_accepted():
+    # the range ends themselves, converted to SI, are inside (closed intervals)
+    for name, (lo, hi, _, to_si, _) in LRFD_DF_RANGE.items():
+        for end in (lo, hi):
+            if end is not None:
+                v = int(end) if name == "n_girders" else end * to_si
+                lrfd_distribution_factors(**{**EXAMPLE, name: v})
+
+
+@pytest.mark.parametrize("name", ["girder_spacing", "span", "slab_thickness",
+                                  "longitudinal_stiffness", "overhang", "wheel_from_curb",
+                                  "track_width", "multiple_presence_one_lane"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_lrfd_df_non_finite(name, bad):
+    with pytest.raises(ValueError, match=name):
+        lrfd_distribution_factors(**{**EXAMPLE, name: bad})
+    with pytest.raises(ValueError, match=name):
+        lrfd_distribution_factors(**{**EXAMPLE, name: bad}, check_range=False)
+
+
+@pytest.mark.parametrize("name, bad", [("girder_spacing", 0.0), ("span", -1.0),
+                                       ("slab_thickness", 0.0), ("longitudinal_stiffness", -1.0),
+                                       ("n_girders", 1), ("wheel_from_curb", -0.1),
+                                       ("track_width", 0.0)])
+def test_lrfd_df_impossible_inputs_always_error(name, bad):
+    with pytest.raises(ValueError, match=name):
+        lrfd_distribution_factors(**{**EXAMPLE, name: bad}, check_range=False)
+
+
+def test_lrfd_df_type_errors():
+    with pytest.raises(TypeError, match="n_girders"):
+        lrfd_distribution_factors(**{**EXAMPLE, "n_girders": 4.5})
+    with pytest.raises(TypeError, match="span"):
+        lrfd_distribution_factors(**{**EXAMPLE, "span": "46"})
+    with pytest.raises(TypeError, match="check_range"):
+        lrfd_distribution_factors(**EXAMPLE, check_range="no")
