@@ -172,7 +172,7 @@ def test_cli_calibrate_exit_codes_and_resume(tmp_path, capsys):
 
 
 def test_interrupt_keeps_evaluations_and_says_how_to_resume(tmp_path, monkeypatch):
-    import dlfkit.calibration as cal
+    import dlfkit.calibration.evaluation as cal   # where _Evaluator calls it
     calls = {"n": 0}
     real = cal.dlf_spectrum
 

@@ -180,7 +180,7 @@ CALL_JUNK = [
 
 @pytest.mark.parametrize("kwargs, name", CALL_JUNK, ids=[str(k) for k, _ in CALL_JUNK])
 def test_dlf_spectrum_refuses_before_running(kwargs, name, monkeypatch):
-    monkeypatch.setattr(mc, "_run_batch", _no_engine)
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
     args = dict(truck="S2", n_weights=1, n_profiles=1, progress=False)
     args.update(kwargs)
     t0 = time.perf_counter()
@@ -191,7 +191,7 @@ def test_dlf_spectrum_refuses_before_running(kwargs, name, monkeypatch):
 
 
 def test_out_folder_is_refused(tmp_path, monkeypatch):
-    monkeypatch.setattr(mc, "_run_batch", _no_engine)
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
     (tmp_path / "d.csv").mkdir()
     with pytest.raises(ValueError, match="out: .* is a folder"):
         dlf_spectrum("S2", 1, 1, out=tmp_path / "d.csv", progress=False)
@@ -307,14 +307,14 @@ def test_save_into_missing_folder_names_path(tiny, tmp_path):
 
 # -------------------------------------------------------------------------- interrupt/resume
 def _interrupt_on(monkeypatch, call):
-    real, calls = mc._run_batch, []
+    real, calls = mc.spectrum._run_batch, []
 
     def flaky(task):
         calls.append(task["rows"])
         if len(calls) == call:
             raise KeyboardInterrupt
         return real(task)
-    monkeypatch.setattr(mc, "_run_batch", flaky)
+    monkeypatch.setattr(mc.spectrum, "_run_batch", flaky)
     return calls
 
 
@@ -449,7 +449,7 @@ CLI_BAD = [
 
 @pytest.mark.parametrize("argv, message", CLI_BAD, ids=[" ".join(a) for a, _ in CLI_BAD])
 def test_cli_bad_options_exit_2_naming_the_option(argv, message, capsys, monkeypatch):
-    monkeypatch.setattr(mc, "_run_batch", _no_engine)
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
@@ -458,7 +458,7 @@ def test_cli_bad_options_exit_2_naming_the_option(argv, message, capsys, monkeyp
 
 
 def test_cli_out_folder_refused(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(mc, "_run_batch", _no_engine)
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
     (tmp_path / "d.csv").mkdir()
     assert main(["spectrum", "--truck", "S2", "--out", str(tmp_path / "d.csv")]) == 2
     assert "--out: " in capsys.readouterr().err

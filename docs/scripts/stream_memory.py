@@ -26,7 +26,7 @@ def _stub(task):
 def main(mode, nw, npf):
     rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     if mode == "stub":
-        mc._run_batch = _stub
+        mc.spectrum._run_batch = _stub   # the module whose _execute calls it
     t0 = time.perf_counter()
     r = dlfkit.dlf_spectrum("T5", nw, npf, seed=1, progress=False, roughness_per="profile")
     wall = time.perf_counter() - t0

@@ -1,0 +1,158 @@
+"""The result of a Monte Carlo run (:class:`SpectrumResult`) and normal probability paper.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .. import _validate as V
+from .options import SpectrumOptions
+from .store import _CSV_MARK, _checked_frame, _read_csv, _read_parquet, _suffix_checked, check_output_path
+
+__all__ = ['SpectrumResult', 'probability_paper']
+
+def probability_paper(values) -> pd.DataFrame:
+    """Normal-probability-paper coordinates of a sample (Figs 8-9).
+
+    Plotting positions ``p_i = (i - 0.5) / N`` (Hazen) for the sorted values and
+    ``z_i = Phi^-1(p_i)``, the standard normal quantile: a normal sample plots on a straight line.
+
+    Parameters
+    ----------
+    values : array_like
+        The sample (e.g. DLFs) [-].
+    """
+    v = np.sort(V.finite_array("values", values, ndim=(1,)))
+    if v.size == 0:
+        raise ValueError("values must not be empty")
+    from scipy import stats         # here, not at import: scipy.stats costs ~0.2 s to import
+    p = (np.arange(1, v.size + 1) - 0.5) / v.size
+    return pd.DataFrame({"dlf": v, "probability": p, "z": stats.norm.ppf(p)})
+
+
+@dataclass(frozen=True, eq=False)
+class SpectrumResult:
+    """A DLF spectrum: one row per crossing plus everything needed to reproduce it.
+
+    Attributes
+    ----------
+    frame : pandas.DataFrame
+        Columns ``truck, weight_index, profile_index, gross_weight_n, a_m3, n, profile_seed,
+        max_dynamic_m, max_static_m, dlf, lift_off``.
+    params : dict
+        Truck, counts, seed, options, bridge and the dlfkit version (JSON-serializable).
+    """
+
+    frame: pd.DataFrame
+    params: dict
+    timing: dict = field(default_factory=dict, repr=False)
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per crossing, inputs and outputs (a copy)."""
+        return self.frame.copy()
+
+    @property
+    def dlf(self) -> np.ndarray:
+        """The DLF of every crossing [-]."""
+        return self.frame["dlf"].to_numpy()
+
+    def summary(self) -> pd.Series:
+        """Count, mean, sd, min, 5/50/95 % percentiles, max of the DLF, and the lift-off fraction."""
+        d = self.dlf
+        return pd.Series({
+            "count": d.size, "mean": d.mean(), "sd": d.std(ddof=1) if d.size > 1 else 0.0,
+            "min": d.min(), "p05": np.percentile(d, 5), "p50": np.percentile(d, 50),
+            "p95": np.percentile(d, 95), "max": d.max(),
+            "lift_off_fraction": float(self.frame["lift_off"].mean()),
+            **self._two_truck_summary()}, name=self.params["truck"])
+
+    def _two_truck_summary(self) -> dict:
+        if "dlf_two_truck" not in self.frame:
+            return {}
+        d = self.frame["dlf_two_truck"].to_numpy()
+        return {"two_truck_mean": d.mean(), "two_truck_sd": d.std(ddof=1) if d.size > 1 else 0.0,
+                "two_truck_p95": np.percentile(d, 95), "two_truck_max": d.max()}
+
+    def probability_paper(self) -> pd.DataFrame:
+        """Sorted DLFs with plotting positions and standard normal quantiles (Figs 8-9)."""
+        return probability_paper(self.dlf)
+
+    def save(self, path) -> Path:
+        """Write to Parquet (``.parquet``) or CSV (``.csv``), parameters and row count included.
+
+        The suffix is read case-insensitively (``.PARQUET`` is Parquet); any other is refused.
+        The file is written under a temporary name and renamed, so a failed write never leaves
+        a half-written file under ``path``.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            Destination file, ``.parquet`` or ``.csv``.
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``.
+        """
+        path = check_output_path(path, "path")
+        params = {**self.params, "rows": int(len(self.frame))}
+        meta = json.dumps(params)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            if path.suffix.lower() == ".parquet":
+                import pyarrow as pa
+                import pyarrow.parquet as pq
+                table = pa.Table.from_pandas(self.frame, preserve_index=False)
+                table = table.replace_schema_metadata({**(table.schema.metadata or {}),
+                                                       b"dlfkit": meta.encode()})
+                pq.write_table(table, tmp)
+            else:
+                with open(tmp, "w", newline="") as fh:
+                    fh.write(f"{_CSV_MARK}{meta}\n")
+                    self.frame.to_csv(fh, index=False, lineterminator="\n")
+            os.replace(tmp, path)
+        except OSError as exc:
+            raise OSError(f"cannot write {path}: {exc.strerror or exc}") from None
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+        return path
+
+    @classmethod
+    def load(cls, path) -> "SpectrumResult":
+        """Read a result written by :meth:`save`, checking it is whole.
+
+        A file dlfkit did not write, a truncated file, a missing column, a non-numeric or
+        missing value or a row count other than the one stored with the parameters raise a
+        ``ValueError`` naming the file and what is wrong.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            A ``.parquet`` or ``.csv`` file written by :meth:`save` (suffix in any case).
+
+        Returns
+        -------
+        SpectrumResult
+        """
+        path = _suffix_checked(path, "path")
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: no such file")
+        if path.is_dir():
+            raise ValueError(f"{path} is a folder, not a spectrum file")
+        if path.suffix.lower() == ".parquet":
+            frame, params = _read_parquet(path)
+        else:
+            frame, params = _read_csv(path)
+        return cls(_checked_frame(frame, params, path), params)
+
+    @property
+    def options(self) -> SpectrumOptions:
+        """The options the run used."""
+        return SpectrumOptions.from_dict(self.params["options"])

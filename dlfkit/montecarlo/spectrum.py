@@ -1,0 +1,442 @@
+""":func:`dlf_spectrum`: a DLF spectrum by Monte Carlo, its draws and crossings streamed batch by
+batch.
+
+Crossings are run in batches (:func:`_run_batch`, a top-level function of plain data, so it
+pickles) through :func:`dlfkit.simulate` (compiled and threaded); ``executor=`` takes any
+:class:`concurrent.futures.Executor` (a process pool, or a Dask cluster through
+``client.get_executor()``) to spread the batches (:func:`_execute`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from concurrent.futures import Executor
+
+import numpy as np
+import pandas as pd
+
+from .. import _validate as V
+from ..bridges import BeamBridge, Bridge
+from ..road import RoadProfile
+from ..simulation import largest_time_step, required_profile_range, simulate
+from ..traffic import TwoTruckTraffic, VehicleFamily, paper_family
+from ..vehicles.paper_trucks import PAPER_TRUCKS
+from .options import SpectrumOptions
+from .results import SpectrumResult
+from .sampling import _Draws
+from .store import _Partial, _read_batch, check_output_path
+
+__all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH_SAMPLES']
+
+#: Most crossings one spectrum may hold [-]. Draws and crossings stream batch by batch, so only
+#: the returned frame grows with the run: about 81 bytes a crossing, 1.6 GB at this limit.
+MAX_CROSSINGS = 20_000_000
+#: Most time steps one crossing may take [-] (distance driven / speed / dt).
+MAX_STEPS_PER_CROSSING = 2_000_000
+#: Most road-profile samples one batch may hold [-] (batch_size x profile points, 8 bytes each).
+MAX_BATCH_SAMPLES = 50_000_000
+
+
+def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
+                     vehicle_length: float) -> RoadProfile:
+    """The road profiles of some crossings, each from its own seed, faded in at the start."""
+    lo, hi = required_profile_range(vehicle_length, bridge.length, opt.speed, opt.approach_length)
+    # Each profile from its own seed: the draws do not depend on how crossings are batched.
+    prof = RoadProfile.from_psd(part["a_m3"].to_numpy(), part["n"].to_numpy(), start=lo - 1.0,
+                                end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
+                                convention=opt.convention, method="fft", n_profiles=len(part),
+                                seed=[int(s) for s in part["profile_seed"]],
+                                fade_in_length=opt.fade_in_length)
+    if prof.n_profiles == 1:
+        prof = RoadProfile(prof.x, prof.as_batch())
+    return prof
+
+
+def _run_batch(task: dict) -> dict:
+    """Run one batch of crossings; a top-level function of plain data, so it pickles."""
+    import time
+    opt: SpectrumOptions = task["options"]
+    bridge: Bridge = task["bridge"]
+    part: pd.DataFrame = task["part"]
+    t0 = time.perf_counter()
+    family = task["family"]
+    built = {}   # one truck per distinct weight: the profiles of a weight share it
+    for w in part["gross_weight_n"].unique():
+        built[w] = family.build(w)
+    trucks = [built[w] for w in part["gross_weight_n"]]
+    t1 = time.perf_counter()
+    profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
+    t2 = time.perf_counter()
+    res = simulate(trucks, bridge, opt.speed, profiles, approach_length=opt.approach_length,
+                   dt=opt.dt, lift_off=opt.lift_off, history=False,
+                   responses=task.get("responses"))
+    t3 = time.perf_counter()
+    events = _two_truck_events(task, trucks, profiles) if task.get("traffic") else {}
+    t4 = time.perf_counter()
+    return {"max_dynamic": res.max_dynamic, "max_static": res.max_static, "events": events,
+            "dlf_by_response": ({f"dlf_{r.name}": r.dlf_all for r in res.responses}
+                                if task.get("responses") else {}),
+            "lift_off": np.isfinite(res.lift_off_time).any(axis=1),
+            "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2,
+                       **({"two_truck_events": t4 - t3} if events else {})}}
+
+
+#: Two-truck events per engine call: each has its own geometry (its own lane group), so calls
+#: of at most simulation._SCALAR_BATCH crossings run the scalar loop without padding lanes.
+_EVENTS_PER_CALL = 4
+
+
+def _two_truck_events(task, trucks, profiles) -> dict:
+    """Each crossing again with its following truck (same deck); convoys of one follower type
+    run as one batch."""
+    opt, bridge, part = task["options"], task["bridge"], task["part"]
+    tr = task["traffic"]
+    ev = tr.draw(task["seed"], part["weight_index"], part["profile_index"])
+    n = len(part)
+    dlf = np.empty(n)
+    batch = profiles.as_batch()
+    for kind in sorted(set(ev["follower_truck"])):
+        same = [r for r in range(n) if ev["follower_truck"][r] == kind]
+        # every pair has its own gap, hence its own axle geometry and bridge tables: a few
+        # pairs per call keep the tables' memory small (results do not depend on it)
+        for k in range(0, len(same), _EVENTS_PER_CALL):
+            rows = same[k:k + _EVENTS_PER_CALL]
+            convoys = [tr.convoy(trucks[r], kind, ev["follower_weight_n"][r], ev["gap_m"][r],
+                                 opt.assumptions) for r in rows]
+            prof = RoadProfile(profiles.x, batch[rows] if len(rows) > 1 else batch[rows[0]])
+            res = simulate(convoys if len(rows) > 1 else convoys[0], bridge, opt.speed, prof,
+                           approach_length=opt.approach_length, dt=opt.dt,
+                           lift_off=opt.lift_off, history=False,
+                           responses=task.get("responses"))
+            dlf[rows] = res.dlf_all
+    return {"follower_truck": np.array(ev["follower_truck"], dtype=object),
+            "follower_weight_n": np.array(ev["follower_weight_n"]),
+            "gap_m": np.array(ev["gap_m"]), "dlf_two_truck": dlf}
+
+
+def _progress(total, enabled):
+    if enabled is None:
+        enabled = "PYTEST_CURRENT_TEST" not in os.environ and total > 1
+    if not enabled:
+        return None
+    from tqdm.auto import tqdm     # notebook-aware; comes with papermill
+    return tqdm(total=total, unit="crossing", desc="DLF spectrum")
+
+
+_OUTPUT_COLUMNS = ("max_dynamic_m", "max_static_m", "dlf", "lift_off")
+
+
+def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
+                 bridge: Bridge | None = None, seed: int = 0, executor: Executor | None = None,
+                 batch_size: int = 250, progress: bool | None = None,
+                 options: SpectrumOptions | None = None, out=None, resume: bool = False,
+                 responses=None, traffic: TwoTruckTraffic | None = None,
+                 **option_overrides) -> SpectrumResult:
+    """DLF spectrum of one truck type by Monte Carlo over weights and road profiles.
+
+    Draws and crossings stream batch by batch: the working memory is that of one batch (per
+    worker), whatever the number of crossings; only the returned frame (about 81 bytes a
+    crossing) grows with the run, up to :data:`MAX_CROSSINGS`.
+
+    Parameters
+    ----------
+    truck : {"S2", "S3", "T4", "T5"} or VehicleFamily
+        A paper truck type (gross weights from Table 2, built with the options' assumptions)
+        or any vehicle factory with its weight distribution
+        (:class:`dlfkit.traffic.VehicleFamily`).
+    n_weights : int
+        Gross weights drawn from the weight distribution [-], >= 1. Default 50 [P].
+    n_profiles : int
+        Road profiles per weight [-], >= 1. Default 20 [P]. ``n_weights * n_profiles`` must
+        not exceed :data:`MAX_CROSSINGS`.
+    bridge : BeamBridge, optional
+        Any :mod:`dlfkit.bridges` model. Default :meth:`Bridge.paper_example`.
+    seed : int
+        Root seed [-], >= 0. Same seed and options, same result, on any executor.
+    executor : concurrent.futures.Executor, optional
+        Where batches run. None runs them in this process, where each batch is already spread
+        over all cores by the compiled kernel (on one machine this beats a process pool, which
+        would pay the start-up of every worker). Give a ``ProcessPoolExecutor`` with a
+        ``spawn`` or ``forkserver`` context, or a Dask ``client.get_executor()``, to spread
+        batches over processes or machines; a ``fork`` pool is refused (README, "Which executors are safe").
+    batch_size : int
+        Crossings per batch [-], in [1, 1000000]. Memory grows with it, results do not change.
+    progress : bool, optional
+        Show a progress bar; None shows one outside pytest for more than one crossing.
+    options : SpectrumOptions, optional
+        Speed, roughness reading, approach, truck assumptions, ...
+    out : str or pathlib.Path, optional
+        Write the result to this ``.parquet`` or ``.csv`` file. It is checked before any
+        crossing runs; finished batches are kept as they come in the folder
+        ``<out>.partial`` (see :class:`_Partial`), so an interrupted run loses nothing, and
+        ``out`` is written and the folder removed at the end.
+    resume : bool
+        Finish the unfinished run of ``out`` (same arguments): only the missing batches run
+        and the result equals an uninterrupted run bit for bit. If ``out`` is already
+        complete it is loaded and returned. Default False.
+    responses : Response or sequence of Response, optional
+        Bridge responses (:mod:`dlfkit.responses`); the frame gets a column ``dlf_<name>`` for
+        each, and ``max_dynamic_m``, ``max_static_m``, ``dlf`` are the first one's (in its
+        unit). Default the paper's midspan deflection, without extra columns.
+    traffic : TwoTruckTraffic, optional
+        Also run each crossing as a two-truck event, a following truck (type from Table 1's
+        mix, weight from Table 2, a random gap) on the same deck; the frame gets
+        ``follower_truck``, ``follower_weight_n``, ``gap_m`` and ``dlf_two_truck`` (against the
+        pair's own static curve), and ``summary()`` the events' statistics. The decks then
+        cover the longest pair, so the single-truck DLFs differ from a run without traffic.
+    **option_overrides
+        Fields of :class:`SpectrumOptions` to replace, e.g. ``speed=20.0``.
+
+    Returns
+    -------
+    SpectrumResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C, after the finished batches are on disk (with ``out``); the message says how
+        to resume.
+    """
+    if isinstance(truck, VehicleFamily):
+        family = truck
+    elif not isinstance(truck, str) or truck not in PAPER_TRUCKS:
+        raise ValueError(f"truck must be one of {PAPER_TRUCKS} or a dlfkit.traffic."
+                         f"VehicleFamily, got {truck!r}")
+    else:
+        family = None
+    if traffic is not None and not isinstance(traffic, TwoTruckTraffic):
+        raise TypeError(f"traffic must be a dlfkit.traffic.TwoTruckTraffic, got "
+                        f"{type(traffic).__name__}")
+    n_weights = V.integer("n_weights", n_weights, 1)
+    n_profiles = V.integer("n_profiles", n_profiles, 1)
+    batch_size = V.integer("batch_size", batch_size, 1, 1_000_000)
+    seed = V.integer("seed", seed, 0)
+    if n_weights * n_profiles > MAX_CROSSINGS:
+        raise ValueError(f"n_weights x n_profiles = {n_weights * n_profiles:,} crossings; the "
+                         f"limit is {MAX_CROSSINGS:,} (MAX_CROSSINGS: the result frame takes "
+                         f"~81 bytes a crossing): split the run over seeds")
+    if progress is not None:
+        V.flag("progress", progress)
+    resume = V.flag("resume", resume)
+    _check_executor(executor)
+    if options is not None and not isinstance(options, SpectrumOptions):
+        raise TypeError(f"options must be a SpectrumOptions, got {type(options).__name__}")
+    V.check_keywords("dlf_spectrum", option_overrides,
+                     [f.name for f in dataclasses.fields(SpectrumOptions)])
+    opt = dataclasses.replace(options or SpectrumOptions(), **option_overrides)
+    if bridge is None:
+        bridge = Bridge.paper_example()
+    elif not isinstance(bridge, BeamBridge):
+        raise TypeError(f"bridge must be a dlfkit bridge (dlfkit.Bridge or a dlfkit.bridges "
+                        f"model), got {type(bridge).__name__}")
+    resp = None if responses is None else bridge.check_responses(responses)
+    extra = [] if resp is None else [f"dlf_{r.name}" for r in resp]
+    if resume and out is None:
+        raise ValueError("resume=True needs out= (the file of the run to finish)")
+    out = None if out is None else check_output_path(out, "out")
+    family = family or paper_family(truck, opt.assumptions)
+    truck = family.name
+    # Axle spacings do not depend on the weight: one truck gives the profile extent.
+    draws = _Draws(truck, n_weights, n_profiles, seed, opt, family)
+    length = family.build(draws.rows(0, 1)["gross_weight_n"].iloc[0]).length
+    if traffic is not None:    # the deck under the longest pair
+        length += traffic.longest_gap + max(
+            paper_family(k, opt.assumptions).build(paper_family(k).weight_mean).length
+            for k in traffic.mix)
+    _check_sizes(opt, bridge, family, length, batch_size)
+    n = n_weights * n_profiles
+    from .. import __version__
+    params = {"truck": truck, "n_weights": n_weights, "n_profiles": n_profiles,
+              "seed": seed, "options": opt.to_dict(), "dlfkit_version": __version__,
+              "bridge": _bridge_params(bridge), "rows": n}
+    if resp is not None:
+        params["responses"] = [r.name for r in resp]
+    if family.seed_key >= len(PAPER_TRUCKS):
+        params["vehicle_family"] = family.to_dict()
+    if traffic is not None:
+        params["traffic"] = traffic.to_dict()
+    params = json.loads(json.dumps(params))
+    partial = None
+    done = []
+    if out is not None:
+        if resume and out.exists() and not _Partial(out).dir.exists():
+            old = SpectrumResult.load(out)
+            if old.params != params:
+                raise ValueError(f"out: {out} holds a different run; resume with the same "
+                                 f"arguments")
+            return old
+        partial = _Partial(out)
+        done = partial.start(params, resume)
+
+    # Every column filled batch by batch (no copy of the whole run at the end).
+    cols = {"weight_index": np.empty(n, np.int64), "profile_index": np.empty(n, np.int64),
+            "gross_weight_n": np.empty(n), "a_m3": np.empty(n), "n": np.empty(n),
+            "profile_seed": np.empty(n, np.int64), "max_dynamic_m": np.empty(n),
+            "max_static_m": np.empty(n), "dlf": np.empty(n), "lift_off": np.empty(n, bool),
+            **{c: np.empty(n) for c in extra},
+            **({"follower_truck": np.empty(n, dtype=object), "follower_weight_n": np.empty(n),
+                "gap_m": np.empty(n), "dlf_two_truck": np.empty(n)} if traffic else {})}
+    filled = np.zeros(n, bool)
+    for r0, r1, f in done:
+        rows = _read_batch(f, r0, r1)
+        for c in cols:
+            cols[c][r0:r1] = rows[c].to_numpy()
+        filled[r0:r1] = True
+
+    def tasks():
+        for r0, r1 in _missing_batches(filled, batch_size):
+            yield {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
+                   "part": draws.rows(r0, r1), "rows": (r0, r1), "responses": resp,
+                   "family": family, "traffic": traffic, "seed": seed}
+
+    timing = {}
+    bar = _progress(n, progress)
+    if bar is not None and filled.any():
+        bar.update(int(filled.sum()))
+
+    def finished(task, result):
+        r0, r1 = task["rows"]
+        part = task["part"]
+        for c in ("weight_index", "profile_index", "gross_weight_n", "a_m3", "n",
+                  "profile_seed"):
+            cols[c][r0:r1] = part[c].to_numpy()
+        mx, ms = result["max_dynamic"], result["max_static"]
+        cols["max_dynamic_m"][r0:r1], cols["max_static_m"][r0:r1] = mx, ms
+        cols["dlf"][r0:r1] = mx / ms
+        cols["lift_off"][r0:r1] = result["lift_off"]
+        for c, v in {**result["dlf_by_response"], **result["events"]}.items():
+            cols[c][r0:r1] = v
+        filled[r0:r1] = True
+        if partial is not None:
+            partial.add(r0, r1, _frame(truck, {c: v[r0:r1] for c, v in cols.items()}))
+        for k, v in result["timing"].items():
+            timing[k] = timing.get(k, 0.0) + float(v)
+        if bar is not None:
+            bar.update(r1 - r0)
+
+    try:
+        _execute(tasks(), executor, finished)
+    except KeyboardInterrupt:
+        kept = int(filled.sum())
+        if partial is not None:
+            msg = (f"interrupted: {kept:,} of {n:,} crossings are kept in {partial.dir}; "
+                   f"finish with the same call and resume=True (dlfkit spectrum ... --out "
+                   f"{out} --resume)")
+        else:
+            msg = (f"interrupted after {kept:,} of {n:,} crossings; nothing was kept (give "
+                   f"out=PATH, or --out, to keep finished batches and resume)")
+        raise KeyboardInterrupt(msg) from None
+    finally:
+        if bar is not None:
+            bar.close()
+    result = SpectrumResult(_frame(truck, cols), params, timing)
+    if partial is not None:
+        partial.finish(result)
+    return result
+
+
+def _frame(truck, cols) -> pd.DataFrame:
+    """The frame of some rows: the input columns, then the outputs."""
+    order = ("weight_index", "profile_index", "gross_weight_n", "a_m3", "n", "profile_seed",
+             "max_dynamic_m", "max_static_m", "dlf", "lift_off")
+    extra = [c for c in cols if c not in order]   # a DLF per response, two-truck events
+    return pd.DataFrame({"truck": truck, **{c: cols[c] for c in (*order, *extra)}}, copy=False)
+
+
+def _bridge_params(bridge) -> dict:
+    """What identifies the bridge of a run (stored with the result, compared on resume)."""
+    if isinstance(bridge, Bridge):
+        return {"span": bridge.span, "flexural_rigidity": bridge.flexural_rigidity,
+                "mass_per_length": bridge.mass_per_length,
+                "damping_ratio": bridge.damping_ratio, "n_modes": bridge.n_modes}
+    return {"type": type(bridge).__name__, "length": float(bridge.length),
+            "supports": [float(x) for x in bridge.supports], "n_modes": int(bridge.n_modes),
+            "frequencies_hz": [float(f) for f in bridge.natural_frequencies],
+            "damping_ratios": [float(x) for x in bridge.damping_ratios]}
+
+
+def _missing_batches(filled: np.ndarray, batch_size: int):
+    """Row ranges not yet done, in order, cut in batches of at most ``batch_size``."""
+    todo = np.flatnonzero(~filled)
+    if todo.size == 0:
+        return
+    breaks = np.flatnonzero(np.diff(todo) > 1)
+    starts = np.r_[todo[0], todo[breaks + 1]]
+    ends = np.r_[todo[breaks] + 1, todo[-1] + 1]
+    for s, e in zip(starts, ends):
+        for r0 in range(int(s), int(e), batch_size):
+            yield r0, min(r0 + batch_size, int(e))
+
+
+def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, length: float,
+                 batch_size: int):
+    """Refuse runs whose crossings would take unbounded time or memory."""
+    lo, hi = required_profile_range(length, bridge.length, opt.speed, opt.approach_length)
+    steps = (hi - lo) / opt.speed / opt.dt
+    if steps > MAX_STEPS_PER_CROSSING:
+        raise ValueError(f"speed {opt.speed:g} m/s with dt {opt.dt:g} s takes {steps:,.0f} time "
+                         f"steps per crossing; the limit is {MAX_STEPS_PER_CROSSING:,} (raise "
+                         f"speed or dt, or shorten approach_length)")
+    # The engine's time-step limit, for the lightest and heaviest truck of the distribution.
+    limit = min(largest_time_step(bridge, family.build(w))
+                for w in (family.weight_min, family.weight_max))
+    if opt.dt > limit:
+        raise ValueError(f"dt {opt.dt:g} s is too coarse for this bridge ({bridge.n_modes} "
+                         f"modes) and truck: need dt <= {limit:.3g} s")
+    samples = batch_size * ((hi - lo + 2.0) / opt.dx + 1)
+    if samples > MAX_BATCH_SAMPLES:
+        raise ValueError(f"batch_size {batch_size} x {(hi - lo + 2.0) / opt.dx:,.0f} profile "
+                         f"points (dx {opt.dx:g} m) exceeds {MAX_BATCH_SAMPLES:,} samples per "
+                         f"batch: lower batch_size or raise dx")
+
+
+def _check_executor(executor):
+    """Refuse what is not an Executor, and process pools that fork (README, "Which executors are safe")."""
+    if executor is None:
+        return
+    if not isinstance(executor, Executor):
+        raise TypeError("executor must be a concurrent.futures.Executor (for Dask: "
+                        "client.get_executor())")
+    from concurrent.futures import ProcessPoolExecutor
+    if isinstance(executor, ProcessPoolExecutor):
+        ctx = getattr(executor, "_mp_context", None)
+        method = ctx.get_start_method() if ctx is not None else None
+        if method == "fork":
+            raise ValueError(
+                "executor: a ProcessPoolExecutor that forks dies (BrokenProcessPool) once the "
+                "compiled kernel's threads have started in this process; use "
+                "ProcessPoolExecutor(mp_context=multiprocessing.get_context('spawn')) "
+                "(or 'forkserver'), a Dask client.get_executor(), or executor=None")
+
+
+def _execute(tasks, executor, finished, window: int | None = None):
+    """Run tasks here or on an executor, calling ``finished(task, result)`` as each ends.
+
+    Tasks are taken from the iterator lazily: at most ``window`` are in flight, so the draws of
+    a long run are never all in memory. On any exception (Ctrl-C included) the tasks not yet
+    started are cancelled and the exception propagates.
+    """
+    if executor is None:
+        for t in tasks:
+            finished(t, _run_batch(t))
+        return
+    from concurrent.futures import FIRST_COMPLETED, wait
+    if window is None:
+        window = 2 * max(1, int(getattr(executor, "_max_workers", 0) or os.cpu_count() or 1))
+    pending = {}
+    try:
+        for t in tasks:
+            pending[executor.submit(_run_batch, t)] = t
+            while len(pending) >= window:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for f in done:
+                    finished(pending.pop(f), f.result())
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for f in done:
+                finished(pending.pop(f), f.result())
+    finally:
+        for f in pending:
+            f.cancel()
