@@ -4,7 +4,9 @@
 defaults and builds the bridge, truck, profiles and time step from them; :func:`sweep` runs a
 parameter study on common random numbers (notebook 05); :func:`truck_properties` tabulates a
 paper truck's model (notebook 01); :func:`time_step` is the paper's 0.001 s shortened when the
-bridge or truck needs it.
+bridge or truck needs it. The workbench panels' physics checks live here too, testable without
+widgets: :func:`bump_test` (free vibration after a bump, :func:`dominant_frequency`) and
+:func:`moving_force_crossing` / :func:`moving_force_amplification` (against Frýba).
 """
 
 from __future__ import annotations
@@ -32,7 +34,8 @@ BRIDGE_TYPES = ("simple", "continuous")
 RESPONSES = ("deflection", "moment", "shear", "pier_moment")
 
 __all__ = ["BRIDGE_TYPES", "RESPONSES", "CrossingSettings", "sweep", "response_study", "truck_properties", "time_step",
-           "PAPER_MASS_PER_LENGTH"]
+           "PAPER_MASS_PER_LENGTH", "bump_profile", "bump_test", "dominant_frequency",
+           "moving_force_crossing", "moving_force_amplification"]
 
 #: Mass per length of the paper's bridge [kg/m] (implied by its EI and f1, docs/model.md §4.2 [C]);
 #: the panels keep it when the span changes and take f1 from Cantieni's Eq 22.
@@ -590,3 +593,143 @@ def response_study(settings: CrossingSettings, bridges: dict, responses: dict,
                          "min": d.min(), "max": d.max(),
                          "static_extreme": float(np.mean(rr.static_extreme)), "n": d.size})
     return pd.DataFrame(rows)
+
+
+# ----------------------------------------------------------------- the panels' physics checks
+def bump_profile(height: float, length: float, x_bump: float, start: float, end: float,
+                 dx: float = 0.02) -> RoadProfile:
+    """A smooth road with one half-cosine bump (the truck panel's free-vibration test).
+
+    Parameters
+    ----------
+    height : float
+        Bump height [m].
+    length : float
+        Bump length [m].
+    x_bump : float
+        Position where the bump starts [m].
+    start, end : float
+        Extent of the profile [m].
+    dx : float
+        Sample spacing [m].
+    """
+    x = np.arange(start, end + 0.5 * dx, dx)
+    u = (x - x_bump) / length
+    z = np.where((u >= 0) & (u <= 1), 0.5 * height * (1 - np.cos(2 * np.pi * u)), 0.0)
+    return RoadProfile(x, z)
+
+
+def dominant_frequency(signal, dt: float, band: tuple = (0.3, 30.0)) -> float:
+    """Frequency of the largest peak of a signal's Hann-windowed spectrum within a band [Hz].
+
+    Parameters
+    ----------
+    signal : array_like
+        Samples at a constant step; NaN is returned for fewer than 65.
+    dt : float
+        Time step [s].
+    band : (float, float)
+        Frequencies searched, exclusive [Hz].
+    """
+    body = np.asarray(signal, float)
+    if body.size <= 64:
+        return float("nan")
+    n_fft = 1 << (int(body.size * 8) - 1).bit_length()
+    spec = np.abs(np.fft.rfft((body - body.mean()) * np.hanning(body.size), n_fft))
+    freq = np.fft.rfftfreq(n_fft, dt)
+    keep = (freq > band[0]) & (freq < band[1])
+    return float(freq[keep][np.argmax(spec[keep])])
+
+
+def bump_test(settings: CrossingSettings, vehicle=None, height: float = 20e-3,
+              length: float = 1.0, window: float = 4.0) -> dict:
+    """The truck's free vibration after a half-cosine bump on the approach (truck panel).
+
+    The truck crosses the bump 2 m after it starts and is followed until its front axle
+    reaches the bridge.
+
+    Parameters
+    ----------
+    settings : CrossingSettings
+        Truck, speed and bridge.
+    vehicle : vehicle model, optional
+        The truck (default ``settings.vehicle()``).
+    height : float
+        Bump height [m].
+    length : float
+        Bump length [m].
+    window : float
+        Time followed after the bump, at least [s].
+
+    Returns
+    -------
+    dict
+        ``t`` [s], ``q`` (every vehicle DOF, [m] or [rad]), ``names`` (the DOFs),
+        ``lifted_off`` (a wheel left the road) and ``frequency`` (the body's dominant
+        frequency after the last axle passed the bump, [Hz]).
+    """
+    vehicle = settings.vehicle() if vehicle is None else vehicle
+    axles = vehicle.length
+    v = settings.speed
+    approach = 2.0 + axles + v * float(window) + length
+    lo, hi = required_profile_range(axles, settings.span, v, approach)
+    prof = bump_profile(float(height), length, -approach + 2.0, lo - 1.0, hi + 1.0)
+    b = settings.bridge()
+    res = simulate(vehicle, b, v, prof, approach_length=approach,
+                   dt=settings.time_step(b, vehicle))
+    keep = res.front_axle_position <= 0.0
+    out = {"t": res.t[keep], "q": res.vehicle_displacement[keep], "names": res.dof_names,
+           "lifted_off": bool(np.any(np.isfinite(res.lift_off_time)))}
+    t_last = (2.0 + length + axles) / v
+    out["frequency"] = dominant_frequency(out["q"][out["t"] >= t_last, 0], res.dt)
+    return out
+
+
+def moving_force_crossing(bridge: Bridge, force: float, speed: float):
+    """A constant force crossing a bridge, and Frýba's closed form (docs/model.md §11.1).
+
+    Parameters
+    ----------
+    bridge : Bridge
+        Simple span.
+    force : float
+        The force [N].
+    speed : float
+        Its speed [m/s].
+
+    Returns
+    -------
+    (SimulationResult, numpy.ndarray)
+        The engine's crossing (followed for two periods of f1 after it leaves) and Frýba's
+        midspan deflection at the same times [m].
+    """
+    from .bridges.simple import fryba_midspan_deflection
+    from .vehicles.models import MovingForce
+    f1 = bridge.natural_frequencies[0]
+    load = MovingForce([force])
+    res = simulate(load, bridge, speed, approach_length=0.0, free_vibration=2.0 / f1,
+                   dt=time_step(bridge, load))
+    return res, fryba_midspan_deflection(res.t, force, speed, bridge)
+
+
+def moving_force_amplification(bridge: Bridge, speeds) -> tuple:
+    """Dynamic amplification of the midspan deflection under a moving force, per speed.
+
+    Parameters
+    ----------
+    bridge : Bridge
+        Simple span.
+    speeds : array_like
+        Speeds [m/s].
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        The engine's and Frýba's max dynamic / max static deflection.
+    """
+    eng, ref = [], []
+    for v in np.asarray(speeds, float):
+        r, y = moving_force_crossing(bridge, 1.0, v)
+        eng.append(r.dlf)
+        ref.append(y.max() / r.max_static[0])
+    return np.array(eng), np.array(ref)

@@ -50,3 +50,15 @@ def test_response_study_shares_the_decks():
     assert list(out["response"]) == ["d", "m"] and (out["n"] == 3).all()
     again = scenario.response_study(base, {"simple": b}, {"d": lambda br: Deflection(15.24)}, 3)
     assert again["mean"].iloc[0] == out["mean"].iloc[0]
+
+
+def test_panel_physics_runs_without_widgets():
+    t = np.arange(0.0, 4.0, 1e-3)
+    assert scenario.dominant_frequency(np.sin(2 * np.pi * 2.5 * t), 1e-3) == \
+        pytest.approx(2.5, abs=0.05)
+    assert np.isnan(scenario.dominant_frequency(np.zeros(10), 1e-3))
+    b = scenario.CrossingSettings().bridge()
+    res, fryba = scenario.moving_force_crossing(b, 1e5, 20.0)
+    assert np.max(np.abs(res.midspan_deflection - fryba)) < 0.01 * fryba.max()
+    eng, ref = scenario.moving_force_amplification(b, [10.0, 30.0])
+    assert eng == pytest.approx(ref, rel=0.01)

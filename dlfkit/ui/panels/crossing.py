@@ -1,0 +1,139 @@
+"""The crossing panel: a truck crossing the bridge (Figs 6-7), the workbench's main panel."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...simulation import simulate
+from .. import plotting as P
+from .base import Panel, _decimate, _TruckWeight
+
+__all__ = ["crossing_panel"]
+
+
+class _CrossingPanel(_TruckWeight):
+    _TITLE = "Truck crossing (Figs 6-7)"
+    _TABS = {
+        "vehicle": ["truck", "gross_weight", "speed", "tandems", "second_truck",
+                    "second_gross_weight", "gap"],
+        "bridge": ["bridge_type", "n_spans", "span", "damping_ratio", "n_modes", "response"],
+        "road": ["roughness", "a", "n", "iso_class", "convention", "psd_frequency", "seed"],
+        "suspension": ["suspension", "friction_ratio", "decay_length",
+                       "suspension_damping_ratio", "spring_rate_front", "spring_rate_drive",
+                       "spring_rate_trailer"],
+    }
+
+    _FALLBACK = {"response": "moment"}
+
+    def _choice_allowed(self, key, value):
+        # a simple span has no pier
+        return not (key == "response" and value == "pier_moment"
+                    and self._state.get("bridge_type") != "continuous")
+
+    def _on_change(self, key) -> None:
+        super()._on_change(key)
+        if key == "bridge_type" and self._state.get("bridge_type") != "continuous" \
+                and self._state.get("response") == "pier_moment":
+            self._state["response"] = self._FALLBACK["response"]
+        if key == "bridge_type":
+            self._sync_controls()
+
+    def _build_figures(self):
+        self.figures["deflection"] = P.deflection_figure([], [], [])
+        self.figures["contact"] = P.multi_line_figure(
+            [], [], [], title="Axle-group loads on road and deck", x_label="time", x_unit="s",
+            y_label="contact force", name="contact")
+        self.figures["profile"] = P.line_figure(
+            [], {"elevation": []}, title="Road profile under the truck", x_label="position",
+            y_label="elevation", name="profile")
+        self.sources = {"deflection": P.source_of(self.figures["deflection"]),
+                        "contact": P.source_of(self.figures["contact"]),
+                        "profile": P.source_of(self.figures["profile"])}
+
+    def _compute(self):
+        s = self.settings
+        self.bridge = s.bridge()
+        self.vehicle = s.vehicle()
+        self.profile = s.profiles()
+        self.result = simulate(self.vehicle, self.bridge, s.speed, self.profile,
+                               approach_length=s.approach_length,
+                               dt=s.time_step(self.bridge, self.vehicle),
+                               responses=s.response_spec(self.bridge))
+        r = self.result
+        f1 = float(self.bridge.natural_frequencies[0])
+        self.summary = {"dlf": r.dlf, "max_dynamic": float(r.max_dynamic[0]),
+                        "max_static": float(r.max_static[0]), "lifted_off": r.lifted_off,
+                        "response": r.responses[0].name,
+                        "f1": f1, "alpha": s.speed / (2 * f1 * s.span),
+                        "vehicle_frequencies": self.vehicle.natural_frequencies()}
+
+    #: response -> (quantity, y-axis label, sign shown): moments and shears as computed,
+    #: deflection downward positive.
+    _RESPONSE_AXIS = {"deflection": ("deflection", "midspan deflection (down)",
+                                     "Midspan deflection (Fig 7)"),
+                      "moment": ("moment", "bending moment (sagging +)",
+                                 "Bending moment at mid span 1"),
+                      "shear": ("force", "shear", "Shear at the left end"),
+                      "pier_moment": ("moment", "bending moment (sagging +)",
+                                      "Moment over the first pier")}
+
+    def _draw(self):
+        r = self.result
+        q, label, title = self._RESPONSE_AXIS[self.settings.response]
+        rr = r.responses[0]
+        self.sources["deflection"].data = {
+            "x": self._d(r.front_axle_position, "length"),
+            "dynamic": self._d(rr.dynamic, q), "static": self._d(rr.static, q)}
+        P.set_units(self.figures["deflection"], x_unit=self._u("length"), y_unit=self._u(q),
+                    y_label=label, title=title)
+        n = r.contact_force.shape[1]
+        names = ["front", "drive", "trailer"] if n == 3 else \
+            ["front", "rear"] if n == 2 else [f"axle {k + 1}" for k in range(n)]
+        P.set_multi_line(self.figures["contact"], P.multi_line_data(
+            [r.t] * len(names),
+            [self._d(r.contact_force[:, k], "force") for k in range(len(names))],
+            names))
+        P.set_units(self.figures["contact"], y_unit=self._u("force"))
+        if self.profile is None:
+            x = np.array([r.front_axle_position[0], self.settings.span])
+            z = np.zeros(2)
+        else:
+            x, z = self.profile.x, self.profile.elevation
+        k = _decimate(x.size)
+        self.sources["profile"].data = {"x": self._d(x[k], "length"),
+                                        "elevation": self._d(z[k], "elevation")}
+        P.set_units(self.figures["profile"], x_unit=self._u("length"),
+                    y_unit=self._u("elevation"))
+
+    def _summary_lines(self):
+        s, m = self.summary, self._state
+        q = self._RESPONSE_AXIS[self.settings.response][0]
+        fv = ", ".join(f"{f:.2f}" for f in s["vehicle_frequencies"][:3])
+        return [f"{m['truck']}, {self._d(m['gross_weight'], 'force'):.1f} {self._u('force')} at "
+                f"{self._d(m['speed'], 'speed'):.1f} {self._u('speed')} on a "
+                f"{self._d(m['span'], 'length'):.1f} {self._u('length')} span "
+                f"(f1 = {s['f1']:.3f} Hz, α = v/(2 f1 L) = {s['alpha']:.3f})",
+                f"<b>DLF = {s['dlf']:.3f}</b> ({s['response']}) &nbsp; extreme dynamic "
+                f"{self._d(s['max_dynamic'], q):.3f} {self._u(q)}, "
+                f"static {self._d(s['max_static'], q):.3f} "
+                f"{self._u(q)}; wheel lift-off: {'yes' if s['lifted_off'] else 'no'}",
+                f"truck body frequencies (leaf envelope): {fv} Hz"]
+
+
+def crossing_panel(units: str = "US", **settings) -> Panel:
+    """A truck crossing the bridge: midspan deflection vs front-axle position (Fig 7).
+
+    Controls: truck type, gross weight, speed, span, bridge damping and modes, roughness
+    (a and n, ISO class or smooth; amplitude convention; seed), suspension type and constants.
+    Sources: ``"deflection"`` (x, dynamic, static), ``"contact"`` (axle-group loads against
+    time, multi-line), ``"profile"`` (x, elevation).
+
+    Parameters
+    ----------
+    units : {"US", "SI"}
+        Display units.
+    **settings
+        Initial :class:`CrossingSettings` fields (SI).
+    """
+    return _CrossingPanel(units, **settings)
+
