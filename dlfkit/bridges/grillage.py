@@ -430,7 +430,16 @@ class Grillage(BeamBridge):
             A :mod:`dlfkit.responses` response on this bridge.
         """
         (response,) = self.check_responses(response)
-        return self._functional(response, self._fe.modes_full)
+        fe = self._fe
+        hit = fe.coef_cache.get(response)
+        if hit is None:
+            # r_n = w_n^2 int m phi_n I_r: the response of the mode's own inertia load (the
+            # influence exact, so the element's clamped-clamped part of that load counts too)
+            hit = self._functional(response, fe.modes_full, inertia=True) \
+                + fe.w ** 2 * self._local_inertia(response)
+            hit.flags.writeable = False
+            fe.coef_cache[response] = hit
+        return hit
 
     def default_response(self) -> Deflection:
         """The paper's response on a grillage: the mean girder deflection at mid first span."""
@@ -575,6 +584,7 @@ class Grillage(BeamBridge):
         Kff = K[free][:, free].tocsc()
         Mff = M[free][:, free].tocsc()
         fe.Kcf = K[fixed][:, free].tocsr()
+        fe.Mcf = M[fixed][:, free].tocsr()
         fe.fixed_index = {int(d): j for j, d in enumerate(fixed)}
         try:
             fe.lu = spla.splu(Kff)
@@ -588,12 +598,17 @@ class Grillage(BeamBridge):
             raise ValueError(f"n_modes={self.n_modes} exceeds what this mesh resolves ({limit} "
                              f"for n_elements={self.n_elements} per span and {ng} girders): "
                              "raise n_elements or keep fewer modes")
-        v0 = np.ones(free.size) / np.sqrt(free.size)
+        # a start in the range of K^-1 M (no part on the massless slopes, which ARPACK's
+        # M-inner product cannot see)
+        v0 = fe.lu.solve(Mff @ np.ones(free.size))
+        v0 /= np.linalg.norm(v0)
         # shift-invert about 0: the lowest modes, with K's factorisation; the massless slopes
         # across (no rotary inertia) only make M semi-definite, which shift-invert allows
         op = spla.LinearOperator(Kff.shape, matvec=fe.lu.solve, dtype=float)
+        # the Krylov space lives in the range of K^-1 M, of dimension n_mass at most
+        ncv = min(n_mass, max(2 * self.n_modes + 1, 20))
         lam, vec = spla.eigsh(Kff, k=self.n_modes, M=Mff, sigma=0.0, which="LM", v0=v0,
-                              OPinv=op, tol=0.0)
+                              OPinv=op, tol=0.0, ncv=ncv)
         order = np.argsort(lam)
         lam, vec = lam[order], vec[:, order]
         if np.any(lam <= 0) or not np.all(np.isfinite(lam)):
@@ -612,7 +627,7 @@ class Grillage(BeamBridge):
         fe.across, fe.along = _mode_kinds(fe.modes[:, :, 0, :])
         for a in (fe.w, fe.Mn, fe.modes_full):
             a.flags.writeable = False
-        fe.cache = {}
+        fe.cache, fe.coef_cache = {}, {}
         return fe
 
     # ------------------------------------------------------------------ interpolation
@@ -681,6 +696,40 @@ class Grillage(BeamBridge):
         out = np.where(p.on[:, None], out, 0.0)
         return out.reshape(p.shape + (fld.shape[-1],))
 
+    def _combine(self, fld, wheels):
+        """Per contact, the girder lines' fields combined across at its wheels (equal shares):
+        ``(K, ns, C)`` arrays of the ``w``, ``wx`` and ``wy`` parts (see :mod:`._plan_kernel`)."""
+        K = len(wheels)
+        ns, C = fld.shape[0], fld.shape[-1]
+        A, B, T = (np.zeros((K, ns, C)) for _ in range(3))
+        for k, ys in enumerate(wheels):
+            i0, i1, Hy = self._across(np.asarray(ys, float))
+            for j in range(len(ys)):
+                wt = 1.0 / len(ys)
+                for line, cw, cy in ((i0[j], 0, 1), (i1[j], 2, 3)):
+                    A[k] += wt * Hy[j, cw] * fld[:, line, 0]
+                    B[k] += wt * Hy[j, cw] * fld[:, line, 1]
+                    T[k] += wt * Hy[j, cy] * fld[:, line, 2]
+        return A, B, T
+
+    def _along_contacts(self, fld, x, wheels, slope=False):
+        """A nodal field along the contacts' wheel paths: ``x`` has the contacts on its last
+        axis; returns ``x.shape + (C,)`` values (and x-slopes)."""
+        from ._plan_kernel import eval_lines
+        x = np.asarray(x, float)
+        shape = x.shape
+        xf = np.ascontiguousarray(x.ravel())
+        e, xi, h, on = self._locate_x(xf)
+        contact = np.ascontiguousarray(np.broadcast_to(np.arange(shape[-1]), shape).ravel())
+        A, B, T = self._combine(fld, wheels)
+        C = fld.shape[-1]
+        val = np.empty((xf.size, C))
+        slo = np.empty((xf.size, C)) if slope else np.empty((1, C))
+        eval_lines(e.astype(np.int64), xi, h, on, contact.astype(np.int64), A, B, T, slope,
+                   val, slo)
+        val = val.reshape(shape + (C,))
+        return (val, slo.reshape(shape + (C,))) if slope else val
+
     def _field(self, fld, x, y, order):
         """:meth:`_field_at` at deck points ``(x, y)``."""
         return self._field_at(fld, self._points(x, y), order)
@@ -707,8 +756,52 @@ class Grillage(BeamBridge):
         e, xi = self._element_at(x, "right")
         return ((e, xi, 1.0),)
 
-    def _functional(self, response, vec):
-        """``response`` of nodal fields ``vec`` ``(nd, C)`` (no local load term): ``(C,)``."""
+    def _local_inertia(self, response):
+        """``int m phi_n(a) local_r(a) da`` over the response's element(s), per mode (the
+        clamped-clamped part of the mode's inertia load; Gauss-Legendre either side of the
+        response point, exact for these polynomials)."""
+        fe = self._fe
+        out = np.zeros(self.n_modes)
+        if isinstance(response, Reaction):
+            return out
+        EI = np.asarray(self.girder_flexural_rigidity, float) * np.ones(fe.ng)
+        m = np.asarray(self.girder_mass_per_length, float) * np.ones(fe.ng)
+        side = "right"
+        if isinstance(response, Moment):
+            parts = self._moment_elements(response.x)
+            order = 2
+        else:
+            if isinstance(response, Shear):
+                side = "left" if response.x >= self.length else response.side
+            e, xi = self._element_at(response.x, side)
+            parts = ((e, xi, 1.0),)
+            order = 0 if isinstance(response, Deflection) else 3
+        gx, gw = np.polynomial.legendre.leggauss(10)
+        for g in self._girders_of(response):
+            for e, xi, wgt in parts:
+                he = fe.h[e]
+                s = xi * he
+                for lo, hi in ((0.0, s), (s, he)):
+                    if hi - lo <= 0:
+                        continue
+                    a = lo + (hi - lo) * (gx + 1) / 2
+                    w = gw * (hi - lo) / 2
+                    H = _hermite(a / he, he, 0)                           # (q, 4)
+                    phi = (H[:, 0, None] * fe.modes[e, g, 0] + H[:, 1, None] * fe.modes[e, g, 1]
+                           + H[:, 2, None] * fe.modes[e + 1, g, 0]
+                           + H[:, 3, None] * fe.modes[e + 1, g, 1])        # (q, n_modes)
+                    loc = _clamped(a, s, he, order)
+                    if order == 0:
+                        loc = loc / EI[g]
+                    out += wgt * m[g] * np.sum((w * loc)[:, None] * phi, axis=0)
+        if isinstance(response, Deflection) and response.girder is None:
+            out /= fe.ng
+        return out
+
+    def _functional(self, response, vec, inertia=False):
+        """``response`` of nodal fields ``vec`` ``(nd, C)`` (no local load term): ``(C,)``.
+        With ``inertia``, ``vec`` are modes and a reaction includes their inertia load on the
+        bearing (``w^2 (M phi)`` at the support DOF)."""
         fe = self._fe
         f = vec.reshape(fe.ns, fe.ng, 3, -1)
         EI = np.asarray(self.girder_flexural_rigidity, float) * np.ones(fe.ng)
@@ -718,6 +811,8 @@ class Grillage(BeamBridge):
                 st = fe.sup_st[response.support]
                 j = fe.fixed_index[fe.dof(st, g, 0)]
                 val = vec[fe.dof(st, g, 0)] - fe.Kcf[j] @ vec[fe.free]
+                if inertia:
+                    val = val + fe.w ** 2 * (fe.Mcf[j] @ vec[fe.free])
             elif isinstance(response, Deflection):
                 e, xi = self._element_at(response.x, "right")
                 H = _hermite(np.array(xi), fe.h[e], 0)
@@ -868,6 +963,7 @@ class Grillage(BeamBridge):
         """
         from .simple import SimplySupported
         beam = SimplySupported.paper_example()
+        n_girders = V.integer("n_girders", n_girders, 1, 20)
         EI = PAPER_FLEXURAL_RIGIDITY / n_girders
         m = beam.mass_per_length / n_girders
         t, E, nu = 7.5 * 0.0254, 25e9, 0.2
@@ -999,8 +1095,15 @@ class WheelPath(BeamBridge):
         return out
 
     def _mean_field(self, fld, x, order):
-        return sum(self.deck._field_at(fld, p, order) * wt[:, None]
-                   for p, wt in self._wheel_points(x))
+        self._check_contacts(x)
+        val = self.deck._along_contacts(fld, x, self.wheels, slope=order == 1)
+        return val[1] if order == 1 else val
+
+    def _check_contacts(self, x):
+        K = len(self.wheels)
+        if np.shape(x)[-1:] != (K,):
+            raise ValueError(f"positions must have the contacts ({K}) on their last axis, got "
+                             f"shape {np.shape(x)}")
 
     def mode_shapes(self, x) -> np.ndarray:
         """Mean mode shape under each contact's wheels, ``(n_modes,) + x.shape``.
@@ -1045,14 +1148,24 @@ class WheelPath(BeamBridge):
         positions : array_like
             Positions along the bridge [m], contacts on the last axis.
         """
-        return sum(self.deck._influence_at(tuple(responses), p) * wt[:, None]
-                   for p, wt in self._wheel_points(positions))
+        responses = tuple(responses)
+        self._check_contacts(positions)
+        deck = self.deck
+        fields = np.concatenate([deck._adjoint(r) for r in responses], axis=-1)
+        val = deck._along_contacts(fields, positions, self.wheels)
+        # the clamped-clamped term of loads inside a response's element, per wheel
+        for p, wt in self._wheel_points(positions):
+            on = p.on
+            for k, r in enumerate(responses):
+                if isinstance(r, Reaction):
+                    continue
+                loc = np.where(on, deck._local_at(r, p), 0.0).reshape(p.shape)
+                val[..., k] += loc * wt
+        return val
 
     def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
         pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        fe = self.deck._fe
-        phi, dphi = 0.0, 0.0
-        for p, wt in self._wheel_points(pos):
-            phi = phi + self.deck._field_at(fe.modes, p, 0) * wt[:, None]
-            dphi = dphi + self.deck._field_at(fe.modes, p, 1) * wt[:, None]
-        return np.ascontiguousarray(phi), np.ascontiguousarray(slope_scale * dphi)
+        phi, dphi = self.deck._along_contacts(self.deck._fe.modes, pos, self.wheels, slope=True)
+        if slope_scale != 1.0:
+            dphi *= slope_scale
+        return phi, dphi

@@ -20,9 +20,12 @@ The package's modules: :mod:`~dlfkit.montecarlo.options` (:class:`SpectrumOption
 :mod:`~dlfkit.montecarlo.spectrum` (:func:`dlf_spectrum`, its batches and executors),
 :mod:`~dlfkit.montecarlo.results` (:class:`SpectrumResult`, :func:`probability_paper`),
 :mod:`~dlfkit.montecarlo.store` (result files, ``out`` and its ``.partial`` folder),
-:mod:`~dlfkit.montecarlo.mix` (:func:`traffic_mix`, :func:`mixture_summary`, :func:`table5`).
+:mod:`~dlfkit.montecarlo.mix` (:func:`traffic_mix`, :func:`mixture_summary`, :func:`table5`),
+:mod:`~dlfkit.montecarlo.lateral` (:class:`LateralPosition`: where trucks drive across a bridge
+with girders).
 """
 
+from .lateral import DEFAULT_WANDER_SD, LateralPosition
 from .mix import _occurrence, mixture_summary, table5, traffic_mix  # noqa: F401
 from .options import DEFAULT_SPEED, MAX_SPEED, SpectrumOptions
 from .results import SpectrumResult, probability_paper
@@ -44,5 +47,5 @@ __all__ = [
     "dlf_spectrum", "SpectrumResult", "traffic_mix", "mixture_summary", "table5",
     "sample_gross_weights", "sample_roughness", "probability_paper", "DEFAULT_SPEED",
     "SpectrumOptions", "check_output_path", "MAX_CROSSINGS", "MAX_STEPS_PER_CROSSING",
-    "MAX_BATCH_SAMPLES", "MAX_SPEED", "SUFFIXES",
+    "MAX_BATCH_SAMPLES", "MAX_SPEED", "SUFFIXES", "LateralPosition", "DEFAULT_WANDER_SD",
 ]

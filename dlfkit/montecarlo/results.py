@@ -70,7 +70,65 @@ class SpectrumResult:
             "min": d.min(), "p05": np.percentile(d, 5), "p50": np.percentile(d, 50),
             "p95": np.percentile(d, 95), "max": d.max(),
             "lift_off_fraction": float(self.frame["lift_off"].mean()),
-            **self._two_truck_summary()}, name=self.params["truck"])
+            **self._two_truck_summary(), **self._girder_entries()}, name=self.params["truck"])
+
+    def _girder_entries(self) -> dict:
+        """Mean, sd and 95th percentile of each girder response's DLF (``mean:moment@15.24m:G0``)."""
+        if "lateral_position_m" not in self.frame:
+            return {}
+        out = {}
+        for c in self.frame.columns:
+            if c.startswith("dlf_") and ":G" in c:
+                d = self.frame[c].to_numpy()
+                name = c[4:]
+                out[f"mean:{name}"] = d.mean()
+                out[f"sd:{name}"] = d.std(ddof=1) if d.size > 1 else 0.0
+                out[f"p95:{name}"] = np.percentile(d, 95)
+        return out
+
+    def girder_summary(self, small_share: float = 0.05) -> pd.DataFrame:
+        """Per girder: its DLF's statistics and its mean static share of the section's total.
+
+        Needs a run on a :class:`~dlfkit.bridges.Grillage` with a response asked of every girder
+        (``responses=bridge.girder_responses(Moment(x))``).
+
+        Parameters
+        ----------
+        small_share : float
+            A girder whose mean static share is below this in size is flagged
+            ``small_static`` (its DLF is a ratio of small numbers) [-]. Default 0.05 [A].
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per response and girder: ``response``, ``girder``, ``count``, ``mean``,
+            ``sd``, ``p05``, ``p50``, ``p95``, ``max`` (of the DLF), ``static_share`` (mean over
+            the crossings), ``small_static``.
+        """
+        import re
+        groups = {}
+        for c in self.frame.columns:
+            m = re.fullmatch(r"dlf_(.+):G(\d+)", c)
+            if m and f"static_{m.group(1)}:G{m.group(2)}" in self.frame:
+                groups.setdefault(m.group(1), []).append(int(m.group(2)))
+        if not groups:
+            raise ValueError("girder_summary() needs a run on a bridge with girders with a "
+                             "response of every girder (responses=bridge.girder_responses(...))")
+        rows = []
+        for name, girders in groups.items():
+            girders = sorted(girders)
+            static = np.stack([self.frame[f"static_{name}:G{g}"].to_numpy() for g in girders],
+                              axis=1)
+            share = (static / static.sum(axis=1, keepdims=True)).mean(axis=0)
+            for k, g in enumerate(girders):
+                d = self.frame[f"dlf_{name}:G{g}"].to_numpy()
+                rows.append({"response": name, "girder": g, "count": d.size, "mean": d.mean(),
+                             "sd": d.std(ddof=1) if d.size > 1 else 0.0,
+                             "p05": np.percentile(d, 5), "p50": np.percentile(d, 50),
+                             "p95": np.percentile(d, 95), "max": d.max(),
+                             "static_share": share[k],
+                             "small_static": bool(abs(share[k]) < small_share)})
+        return pd.DataFrame(rows)
 
     def _two_truck_summary(self) -> dict:
         if "dlf_two_truck" not in self.frame:

@@ -23,6 +23,7 @@ from ..road import RoadProfile
 from ..simulation import largest_time_step, required_profile_range, simulate
 from ..traffic import TwoTruckTraffic, VehicleFamily, paper_family
 from ..vehicles.paper_trucks import PAPER_TRUCKS
+from .lateral import LateralPosition, lateral_positions
 from .options import SpectrumOptions
 from .results import SpectrumResult
 from .sampling import _Draws
@@ -69,18 +70,57 @@ def _run_batch(task: dict) -> dict:
     t1 = time.perf_counter()
     profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
     t2 = time.perf_counter()
-    res = simulate(trucks, bridge, opt.speed, profiles, approach_length=opt.approach_length,
-                   dt=opt.dt, lift_off=opt.lift_off, history=False,
-                   responses=task.get("responses"))
+    out = _crossings(task, trucks, profiles)
     t3 = time.perf_counter()
     events = _two_truck_events(task, trucks, profiles) if task.get("traffic") else {}
     t4 = time.perf_counter()
-    return {"max_dynamic": res.max_dynamic, "max_static": res.max_static, "events": events,
-            "dlf_by_response": ({f"dlf_{r.name}": r.dlf_all for r in res.responses}
-                                if task.get("responses") else {}),
-            "lift_off": np.isfinite(res.lift_off_time).any(axis=1),
-            "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2,
-                       **({"two_truck_events": t4 - t3} if events else {})}}
+    out.update({"events": events,
+                "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2,
+                           **({"two_truck_events": t4 - t3} if events else {})}})
+    return out
+
+
+def _crossings(task, trucks, profiles) -> dict:
+    """The batch's crossings through the engine: one call, or on a bridge with girders one call
+    per distinct lateral position (each position has its own wheel paths)."""
+    opt, bridge, part = task["options"], task["bridge"], task["part"]
+    lat: LateralPosition | None = task.get("lateral")
+    resp = task.get("responses")
+    kw = dict(approach_length=opt.approach_length, dt=opt.dt, lift_off=opt.lift_off,
+              history=False, responses=resp)
+    n = len(part)
+    if lat is None:
+        groups = [(None, np.arange(n))]
+        y = None
+    else:
+        y = lat.sample(bridge, task["track_width"], part["profile_seed"].to_numpy())
+        values, inverse = np.unique(y, return_inverse=True)
+        groups = [(float(v), np.flatnonzero(inverse == k)) for k, v in enumerate(values)]
+    batch = profiles.as_batch() if len(groups) > 1 else None
+    cols = {"max_dynamic": np.empty(n), "max_static": np.empty(n), "lift_off": np.empty(n, bool)}
+    names = [] if resp is None else [r.name for r in resp]
+    per = {f"dlf_{m}": np.empty(n) for m in names}
+    if lat is not None and resp is not None:
+        per.update({f"static_{m}": np.empty(n) for m in names})
+    for pos, rows in groups:
+        if batch is None:
+            tr, prof = trucks, profiles
+        else:
+            tr = [trucks[r] for r in rows]
+            prof = RoadProfile(profiles.x, batch[rows] if rows.size > 1 else batch[rows[0]])
+        res = simulate(tr if len(tr) > 1 else tr[0], bridge, opt.speed, prof,
+                       lateral_position=pos, **kw)
+        cols["max_dynamic"][rows], cols["max_static"][rows] = res.max_dynamic, res.max_static
+        cols["lift_off"][rows] = np.isfinite(res.lift_off_time).any(axis=1)
+        for r in res.responses:
+            per[f"dlf_{r.name}"][rows] = r.dlf_all
+            if f"static_{r.name}" in per:
+                per[f"static_{r.name}"][rows] = r.static_extreme
+    out = dict(cols)
+    out["dlf_by_response"] = per
+    if y is not None:
+        out["dlf_by_response"]["lateral_position_m"] = y
+    return out
 
 
 #: Two-truck events per engine call: each has its own geometry (its own lane group), so calls
@@ -106,6 +146,9 @@ def _two_truck_events(task, trucks, profiles) -> dict:
             convoys = [tr.convoy(trucks[r], kind, ev["follower_weight_n"][r], ev["gap_m"][r],
                                  opt.assumptions) for r in rows]
             prof = RoadProfile(profiles.x, batch[rows] if len(rows) > 1 else batch[rows[0]])
+            if task.get("lateral") is not None:
+                raise ValueError("traffic= (two-truck events) is not yet combined with a bridge "
+                                 "with girders")
             res = simulate(convoys if len(rows) > 1 else convoys[0], bridge, opt.speed, prof,
                            approach_length=opt.approach_length, dt=opt.dt,
                            lift_off=opt.lift_off, history=False,
@@ -133,7 +176,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
                  batch_size: int = 250, progress: bool | None = None,
                  options: SpectrumOptions | None = None, out=None, resume: bool = False,
                  responses=None, traffic: TwoTruckTraffic | None = None,
-                 **option_overrides) -> SpectrumResult:
+                 lateral=None, **option_overrides) -> SpectrumResult:
     """DLF spectrum of one truck type by Monte Carlo over weights and road profiles.
 
     Draws and crossings stream batch by batch: the working memory is that of one batch (per
@@ -186,6 +229,14 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         ``follower_truck``, ``follower_weight_n``, ``gap_m`` and ``dlf_two_truck`` (against the
         pair's own static curve), and ``summary()`` the events' statistics. The decks then
         cover the longest pair, so the single-truck DLFs differ from a run without traffic.
+    lateral : float or LateralPosition, optional
+        On a bridge with girders (:class:`~dlfkit.bridges.Grillage`): where each truck's centre
+        line runs across the deck, a position [m from the bridge axis] or a
+        :class:`~dlfkit.montecarlo.LateralPosition` (a lane, or wander about a lane centre
+        [A]). Default centred (y = 0). The frame gets ``lateral_position_m`` and, for each
+        response, ``static_<name>`` (its static extreme) beside ``dlf_<name>``; give every
+        girder's response (``bridge.girder_responses(Moment(x))``) for every girder's DLF
+        and :meth:`SpectrumResult.girder_summary`.
     **option_overrides
         Fields of :class:`SpectrumOptions` to replace, e.g. ``speed=20.0``.
 
@@ -232,7 +283,19 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         raise TypeError(f"bridge must be a dlfkit bridge (dlfkit.Bridge or a dlfkit.bridges "
                         f"model), got {type(bridge).__name__}")
     resp = None if responses is None else bridge.check_responses(responses)
+    lat = lateral_positions(lateral)
+    if lat is not None and not hasattr(bridge, "lane_centres"):
+        raise ValueError("lateral needs a bridge with girders (dlfkit.bridges.Grillage); this "
+                         f"{type(bridge).__name__} is one beam")
+    if lat is None and hasattr(bridge, "lane_centres"):
+        lat = LateralPosition.fixed(0.0)
+    if lat is not None and traffic is not None:
+        raise ValueError("traffic= (two-truck events) is not yet combined with a bridge with "
+                         "girders; run the single trucks, or the events on a beam")
     extra = [] if resp is None else [f"dlf_{r.name}" for r in resp]
+    if lat is not None:
+        extra = extra + ([] if resp is None else [f"static_{r.name}" for r in resp]) \
+            + ["lateral_position_m"]
     if resume and out is None:
         raise ValueError("resume=True needs out= (the file of the run to finish)")
     out = None if out is None else check_output_path(out, "out")
@@ -240,7 +303,11 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     truck = family.name
     # Axle spacings do not depend on the weight: one truck gives the profile extent.
     draws = _Draws(truck, n_weights, n_profiles, seed, opt, family)
-    length = family.build(draws.rows(0, 1)["gross_weight_n"].iloc[0]).length
+    first = family.build(draws.rows(0, 1)["gross_weight_n"].iloc[0])
+    length = first.length
+    track = float(np.max(first.system().contact_track)) if lat is not None else 0.0
+    if lat is not None:
+        lat.check(bridge, track)
     if traffic is not None:    # the deck under the longest pair
         length += traffic.longest_gap + max(
             paper_family(k, opt.assumptions).build(paper_family(k).weight_mean).length
@@ -257,6 +324,8 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         params["vehicle_family"] = family.to_dict()
     if traffic is not None:
         params["traffic"] = traffic.to_dict()
+    if lat is not None:
+        params["lateral"] = lat.to_dict()
     params = json.loads(json.dumps(params))
     partial = None
     done = []
@@ -289,7 +358,8 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         for r0, r1 in _missing_batches(filled, batch_size):
             yield {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
                    "part": draws.rows(r0, r1), "rows": (r0, r1), "responses": resp,
-                   "family": family, "traffic": traffic, "seed": seed}
+                   "family": family, "traffic": traffic, "seed": seed, "lateral": lat,
+                   "track_width": track}
 
     timing = {}
     bar = _progress(n, progress)
