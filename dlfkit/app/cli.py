@@ -353,6 +353,12 @@ def main(argv=None) -> int:
     except OSError as exc:                   # a file or folder the user named
         print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:
+        from dlfkit.runstore import RunLockedError
+        if not isinstance(exc, RunLockedError):
+            raise
+        print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)   # another process
+        return 2
     except KeyboardInterrupt as exc:
         print(f"dlfkit {args.command}: {exc or 'interrupted'}", file=sys.stderr)
         return 130

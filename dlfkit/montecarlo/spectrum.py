@@ -26,7 +26,8 @@ from ..vehicles.paper_trucks import PAPER_TRUCKS
 from .options import SpectrumOptions
 from .results import SpectrumResult
 from .sampling import _Draws
-from .store import _Partial, _read_batch, check_output_path
+from ..runstore import DamagedRunError, UnidentifiableError, describe, fingerprint
+from .store import _Partial, _lock, _read_batch, _same_run, check_output_path
 
 __all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH_SAMPLES']
 
@@ -257,19 +258,40 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         params["vehicle_family"] = family.to_dict()
     if traffic is not None:
         params["traffic"] = traffic.to_dict()
+    # The full definitions, not the summaries above: a resume, and a finished out, must match
+    # these (a beam with EI and m both doubled has the same frequencies but is another run).
+    parts = {"vehicle": family, "options": opt, "bridge": bridge, "responses": resp,
+             "traffic": traffic}
+    try:
+        params["fingerprints"] = {k: fingerprint(describe(v, k)) for k, v in parts.items()}
+    except UnidentifiableError as exc:
+        if out is not None:
+            raise UnidentifiableError(f"out: a kept run is resumed only by the same "
+                                      f"configuration, and this one cannot be identified: "
+                                      f"{exc}") from None
     params = json.loads(json.dumps(params))
-    partial = None
-    done = []
-    if out is not None:
+    if "fingerprints" in params:
+        params["fingerprint"] = fingerprint(params)
+    # What every batch's task carries besides its rows (plain data, so it pickles).
+    base = {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
+            "responses": resp, "family": family, "traffic": traffic, "seed": seed}
+    if out is None:
+        return _run_rows(base, draws, params, extra, batch_size, executor, progress)
+    with _lock(out):            # one process at a time on one out (RunLockedError otherwise)
         if resume and out.exists() and not _Partial(out).dir.exists():
             old = SpectrumResult.load(out)
-            if old.params != params:
-                raise ValueError(f"out: {out} holds a different run; resume with the same "
-                                 f"arguments")
+            _same_run(old.params, params, f"out: {out}")
             return old
         partial = _Partial(out)
         done = partial.start(params, resume)
+        return _run_rows(base, draws, params, extra, batch_size, executor, progress, partial,
+                         done)
 
+
+def _run_rows(base, draws, params, extra, batch_size, executor, progress, partial=None,
+              done=()) -> SpectrumResult:
+    """Run the rows of a spectrum not yet in the kept batches ``done``, keeping each batch."""
+    n, truck, traffic = params["rows"], base["truck"], base["traffic"]
     # Every column filled batch by batch (no copy of the whole run at the end).
     cols = {"weight_index": np.empty(n, np.int64), "profile_index": np.empty(n, np.int64),
             "gross_weight_n": np.empty(n), "a_m3": np.empty(n), "n": np.empty(n),
@@ -280,16 +302,17 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
                 "gap_m": np.empty(n), "dlf_two_truck": np.empty(n)} if traffic else {})}
     filled = np.zeros(n, bool)
     for r0, r1, f in done:
-        rows = _read_batch(f, r0, r1)
+        if r1 > n or filled[r0:r1].any():
+            raise DamagedRunError(f"out: the kept batch {f} overlaps another or lies beyond the "
+                                  f"run's {n:,} rows; delete it and resume")
+        rows = _read_batch(f, r0, r1, partial.fingerprint, cols)
         for c in cols:
             cols[c][r0:r1] = rows[c].to_numpy()
         filled[r0:r1] = True
 
     def tasks():
         for r0, r1 in _missing_batches(filled, batch_size):
-            yield {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
-                   "part": draws.rows(r0, r1), "rows": (r0, r1), "responses": resp,
-                   "family": family, "traffic": traffic, "seed": seed}
+            yield {**base, "part": draws.rows(r0, r1), "rows": (r0, r1)}
 
     timing = {}
     bar = _progress(n, progress)
@@ -323,7 +346,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         if partial is not None:
             msg = (f"interrupted: {kept:,} of {n:,} crossings are kept in {partial.dir}; "
                    f"finish with the same call and resume=True (dlfkit spectrum ... --out "
-                   f"{out} --resume)")
+                   f"{partial.out} --resume)")
         else:
             msg = (f"interrupted after {kept:,} of {n:,} crossings; nothing was kept (give "
                    f"out=PATH, or --out, to keep finished batches and resume)")

@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..runstore import DamagedRunError, RunLock, RunMismatchError, checksum
+
 __all__ = ['check_output_path', 'SUFFIXES']
 
 _CSV_MARK = "# dlfkit: "
@@ -150,24 +152,50 @@ def _checked_frame(frame, params, path) -> pd.DataFrame:
     return frame
 
 
+def _same_run(stored: dict, params: dict, where: str) -> None:
+    """Refuse a kept run whose parameters differ from the call's, naming what differs."""
+    if stored == params:
+        return
+    diff = sorted(k for k in set(params) | set(stored)
+                  if params.get(k) != stored.get(k) and k != "fingerprint")
+    a, b = stored.get("fingerprints") or {}, params.get("fingerprints") or {}
+    if "fingerprints" in diff:   # name the parts whose full definitions differ
+        diff.remove("fingerprints")
+        diff += [f"{k} (full definition)" for k in sorted(set(a) | set(b))
+                 if a.get(k) != b.get(k)]
+    raise RunMismatchError(f"{where} is a different run (differs in {diff or ['fingerprint']}); "
+                           f"resume with the same arguments, or delete it")
+
+
+def _lock(out: Path) -> RunLock:
+    """The lock of the run of ``out``: file ``<out>.lock`` next to it, taken at once."""
+    return RunLock(out.with_name(out.name + ".lock"), f"out: {out}").acquire()
+
+
 class _Partial:
     """The unfinished output of a run: folder ``<out>.partial`` next to ``out``.
 
-    It holds ``run.json`` (the run's parameters, format ``dlfkit-partial-1``) and one Parquet
+    It holds ``run.json`` (the run's parameters, format ``dlfkit-partial-2``) and one Parquet
     file per finished batch, ``rows-<first>-<end>.parquet`` (rows ``first .. end-1`` with every
     output column), each written under a temporary name and renamed, so a file present is
-    whole. When the run ends the result is written to ``out`` and the folder removed.
+    whole. Each batch carries in its metadata its row range, the run's fingerprint and a
+    checksum of its columns; on resume a batch that is damaged, renamed (range other than its
+    name's), foreign (another fingerprint), edited (checksum) or holds a non-finite value is
+    refused, naming the file. When the run ends the result is written to ``out`` and the
+    folder removed.
     """
 
-    FORMAT = "dlfkit-partial-1"
+    FORMAT = "dlfkit-partial-2"
 
     def __init__(self, out: Path):
         self.out = out
         self.dir = out.with_name(out.name + ".partial")
+        self.fingerprint = None
 
     def start(self, params: dict, resume: bool) -> list[tuple[int, int, Path]]:
         """Create the folder, or on resume check it is this run's; return the batches done."""
         run = self.dir / "run.json"
+        self.fingerprint = params.get("fingerprint")
         if self.dir.exists():
             if not resume:
                 raise ValueError(f"out: {self.dir} holds an unfinished run; resume it with "
@@ -175,22 +203,26 @@ class _Partial:
             try:
                 stored = json.loads(run.read_text())
             except (OSError, ValueError) as exc:
-                raise ValueError(f"out: {run} is damaged ({exc}); delete {self.dir}") from None
-            if stored.get("format") != self.FORMAT or stored.get("params") != params:
-                diff = sorted(k for k in set(params) | set(stored.get("params", {}))
-                              if params.get(k) != stored.get("params", {}).get(k))
-                raise ValueError(f"out: {self.dir} is a different run (differs in {diff}); "
-                                 f"resume with the same arguments or delete that folder")
+                raise DamagedRunError(f"out: {run} is missing or damaged ({exc}); delete "
+                                      f"{self.dir}") from None
+            if not isinstance(stored, dict) or stored.get("format") != self.FORMAT \
+                    or not isinstance(stored.get("params"), dict):
+                raise RunMismatchError(f"out: {self.dir} was written by another dlfkit version "
+                                       f"(not {self.FORMAT!r}); delete that folder")
+            _same_run(stored["params"], params, f"out: {self.dir}")
         else:
             self.dir.mkdir()
             self._write_text(run, json.dumps({"format": self.FORMAT, "params": params}))
         done = []
-        for f in sorted(self.dir.glob("rows-*-*.parquet")):
-            try:
-                r0, r1 = (int(x) for x in f.stem.split("-")[1:3])
-            except ValueError:
-                continue
-            done.append((r0, r1, f))
+        for f in sorted(self.dir.glob("rows-*")):
+            if f.name.endswith(".tmp"):
+                continue              # a write cut short: its rows are run again
+            parts = f.name.removesuffix(".parquet").split("-")
+            if not f.name.endswith(".parquet") or len(parts) != 3 \
+                    or not all(x.isdigit() for x in parts[1:]) or int(parts[1]) >= int(parts[2]):
+                raise DamagedRunError(f"out: {f} is not a batch this run wrote (a batch is "
+                                      f"rows-<first>-<end>.parquet); remove it and resume")
+            done.append((int(parts[1]), int(parts[2]), f))
         return done
 
     def _write_text(self, path, text):
@@ -199,13 +231,23 @@ class _Partial:
         os.replace(tmp, path)
 
     def add(self, r0: int, r1: int, rows: pd.DataFrame) -> None:
-        """Keep the finished rows ``r0 .. r1-1``."""
+        """Keep the finished rows ``r0 .. r1-1`` with their range, fingerprint and checksum."""
         import pyarrow as pa
         import pyarrow.parquet as pq
         path = self.dir / f"rows-{r0:012d}-{r1:012d}.parquet"
         tmp = path.with_name(path.name + ".tmp")
-        pq.write_table(pa.Table.from_pandas(rows, preserve_index=False), tmp)
-        os.replace(tmp, path)
+        meta = {"rows": [r0, r1], "fingerprint": self.fingerprint,
+                "checksum": checksum({c: rows[c].to_numpy() for c in rows.columns})}
+        table = pa.Table.from_pandas(rows, preserve_index=False)
+        table = table.replace_schema_metadata({**(table.schema.metadata or {}),
+                                               b"dlfkit-batch": json.dumps(meta).encode()})
+        try:
+            pq.write_table(table, tmp)
+            os.replace(tmp, path)
+        except OSError as exc:
+            if tmp.exists():
+                tmp.unlink()
+            raise OSError(f"out: cannot keep the batch {path}: {exc.strerror or exc}") from None
 
     def finish(self, result: "SpectrumResult") -> None:
         """Write the whole result to ``out`` and remove the folder."""
@@ -214,13 +256,35 @@ class _Partial:
         shutil.rmtree(self.dir)
 
 
-def _read_batch(path, r0, r1) -> pd.DataFrame:
+def _read_batch(path, r0, r1, fingerprint=None, columns=()) -> pd.DataFrame:
+    """A kept batch, checked: whole, its own range, this run's, unedited, finite."""
     import pyarrow.parquet as pq
+    again = "; delete it and resume (its rows will be run again)"
     try:
-        rows = pq.read_table(path).to_pandas()
+        table = pq.read_table(path)
+        rows = table.to_pandas()
     except Exception as exc:   # noqa: BLE001 - any damage: say which file
-        raise ValueError(f"out: the kept batch {path} is damaged ({exc}); delete it and resume "
-                         f"(it will be run again)") from None
-    if len(rows) != r1 - r0 or any(c not in rows for c in _COLUMNS):
-        raise ValueError(f"out: the kept batch {path} is incomplete; delete it and resume")
+        raise DamagedRunError(f"out: the kept batch {path} is damaged ({exc}){again}") from None
+    try:
+        meta = json.loads((table.schema.metadata or {})[b"dlfkit-batch"])
+        got_rows, got_fp, got_sum = meta["rows"], meta["fingerprint"], meta["checksum"]
+    except (KeyError, TypeError, ValueError):
+        raise DamagedRunError(f"out: the kept batch {path} carries no row range, fingerprint "
+                              f"and checksum (not written by this run){again}") from None
+    if got_rows != [r0, r1]:
+        raise DamagedRunError(f"out: the kept batch {path} holds rows {got_rows[0]}..{got_rows[1]}"
+                              f" - 1, not those of its name (renamed?){again}")
+    if got_fp != fingerprint:
+        raise DamagedRunError(f"out: the kept batch {path} belongs to another run (its "
+                              f"fingerprint differs){again}")
+    if len(rows) != r1 - r0 or any(c not in rows for c in (*_COLUMNS, *columns)):
+        raise DamagedRunError(f"out: the kept batch {path} is incomplete{again}")
+    if checksum({c: rows[c].to_numpy() for c in rows.columns}) != got_sum:
+        raise DamagedRunError(f"out: the kept batch {path} was changed after it was written "
+                              f"(checksum){again}")
+    for c in rows.columns:
+        v = rows[c].to_numpy()
+        if v.dtype.kind == "f" and not np.isfinite(v).all():
+            raise DamagedRunError(f"out: the kept batch {path} has non-finite values in column "
+                                  f"{c!r}{again}")
     return rows
