@@ -55,9 +55,10 @@ from .targets import STATISTICS, read_target, spectrum_statistics
 # Private names reached through the package before the split. Patch them in their module
 # (e.g. ``calibration.evaluation.dlf_spectrum``): rebinding them here changes nothing.
 from ..montecarlo import SpectrumOptions, dlf_spectrum  # noqa: F401
-from .evaluation import (_Evaluator, _Exhausted, _append_row, _apply, _deck_iri,  # noqa: F401
-                         _key, _read_rows)
-from .parameters import _default_value, _has_field, _plain, _same, _tandems_parameter  # noqa: F401
+from .evaluation import (_Evaluator, _Exhausted, _append_row, _deck_iri, _key,  # noqa: F401
+                         _open_out, _read_rows)
+from .parameters import (_apply, _check_values, _default_value, _has_field, _plain,  # noqa: F401
+                         _same, _tandems_parameter)
 from .result import _FORMAT, _json_default  # noqa: F401
 from .search import _KEY_SCREEN, _pareto, _sobol, _spacing, _stop  # noqa: F401
 from .sensitivity import _features, _jacobian, _screen_sensitivity  # noqa: F401

@@ -4,8 +4,8 @@ cached by the candidate's values and sample, each appended to ``evaluations.json
 
 from __future__ import annotations
 
-import dataclasses
 import json
+import math
 import os
 import time
 from pathlib import Path
@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 
 from ..montecarlo import SpectrumOptions, dlf_spectrum
-from ..sensitivity import parameter_kind
-from .parameters import _plain
+from ..runstore import DamagedRunError, RunLock, RunMismatchError
+from .parameters import _apply, _plain
 from .targets import spectrum_statistics
 
 __all__ = ['IRI_DECKS']
@@ -26,16 +26,6 @@ IRI_DECKS = 40
 
 class _Exhausted(Exception):
     pass
-
-
-def _apply(values: dict, parameters, options: SpectrumOptions, bridge):
-    kinds = {p.name: parameter_kind(p.name) for p in parameters}
-    opt = {k: v for k, v in values.items() if kinds[k] == "options"}
-    ass = {k: v for k, v in values.items() if kinds[k] == "assumptions"}
-    br = {k: v for k, v in values.items() if kinds[k] == "bridge"}
-    o = dataclasses.replace(options, **opt,
-                            assumptions=dataclasses.replace(options.assumptions, **ass))
-    return o, (dataclasses.replace(bridge, **br) if br else bridge)
 
 
 def _key(values: dict, n_weights, n_profiles, seed) -> str:
@@ -68,6 +58,7 @@ class _Evaluator:
         self.weights = None
         self.bar = None
         self.runs = 0              # new or cached evaluations at the search size
+        self.run = None            # the run's fingerprint, written with every evaluation
 
     def objective(self, row) -> float:
         if row.get("error"):
@@ -83,7 +74,7 @@ class _Evaluator:
             row = self._run(values, n_weights, n_profiles, seed, stage, key)
             self.cache[key] = row
             if self.out_file is not None:
-                _append_row(self.out_file, row)
+                _append_row(self.out_file, row, self.run)
         if self.bar is not None:
             self.bar.update(1)
         return row
@@ -111,6 +102,9 @@ class _Evaluator:
                         self.iri_cache[rk] = _deck_iri(fr, opt)
                     row["iri_median"] = self.iri_cache[rk]
             row["lift_off"] = float(np.mean(lifts))
+            bad = [k for k, v in row.items() if isinstance(v, float) and not math.isfinite(v)]
+            if bad:           # counted as a failed candidate, never ranked
+                row["error"] = f"non-finite {bad[0]} (the spectrum gave NaN or infinity)"
         except (ValueError, ArithmeticError) as exc:   # an infeasible truck or option
             row["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
         row["distance"] = float(np.sqrt(np.mean(
@@ -119,25 +113,83 @@ class _Evaluator:
         return row
 
 
-def _append_row(path: Path, row: dict):
-    """One JSON line per evaluation: a row present in the file is whole."""
-    with open(path, "a", encoding="utf-8") as fh:
-        fh.write(json.dumps(row, default=_plain) + "\n")
-        fh.flush()
-        os.fsync(fh.fileno())
+def _append_row(path: Path, row: dict, run=None):
+    """One JSON line per evaluation, with the run's fingerprint: a row present is whole."""
+    try:
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps({"run": run, **row}, default=_plain) + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+    except OSError as exc:
+        raise OSError(f"out: cannot append to {path}: {exc.strerror or exc}") from None
 
 
-def _read_rows(path: Path) -> dict:
+def _read_rows(path: Path, run=None) -> dict:
+    """The kept evaluations of ``path``, each checked: whole, this run's, finite."""
     cache = {}
     if not path.exists():
         return cache
+    again = f"; delete {path.parent} (or give another folder) and run again"
     with open(path, encoding="utf-8") as fh:
-        for line in fh:
+        for i, line in enumerate(fh, 1):
             if not line.endswith("\n"):
                 break                   # a cut-off last line: run that candidate again
             try:
                 row = json.loads(line)
-            except json.JSONDecodeError:
-                continue
+            except json.JSONDecodeError as exc:
+                raise DamagedRunError(f"out: {path}, line {i}: damaged ({exc.msg}){again}") \
+                    from None
+            if not isinstance(row, dict) or not isinstance(row.get("key"), str):
+                raise DamagedRunError(f"out: {path}, line {i}: not an evaluation{again}")
+            if row.pop("run", None) != run:
+                raise DamagedRunError(f"out: {path}, line {i}: an evaluation of another run "
+                                      f"(its fingerprint differs){again}")
+            if not row.get("error"):
+                bad = [k for k, v in row.items() if isinstance(v, float) and not math.isfinite(v)]
+                if bad:
+                    raise DamagedRunError(f"out: {path}, line {i}: non-finite {bad[0]!r} in an "
+                                          f"evaluation that did not fail{again}")
             cache[row["key"]] = row
     return cache
+
+
+def _open_out(out: Path, settings: dict, resume: bool):
+    """Lock the folder ``out``; on resume check it is this run's and read its evaluations.
+
+    Returns the held :class:`RunLock`, the evaluations file and the kept evaluations by key.
+    """
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"out: {out} is not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    lock = RunLock(out / "run.lock", f"out: {out}").acquire()
+    try:
+        run_json, out_file = out / "run.json", out / "evaluations.jsonl"
+        cache = {}
+        if run_json.exists() or out_file.exists():
+            if not resume:
+                raise ValueError(f"out: {out} holds a calibration already; resume it "
+                                 f"(resume=True, --resume) or give another folder")
+            if not run_json.exists():
+                raise DamagedRunError(f"out: {run_json} (the run's description) is missing, "
+                                      f"so the evaluations in {out_file.name} cannot be "
+                                      f"checked; give another folder")
+            try:
+                old = json.loads(run_json.read_text(encoding="utf-8"))
+            except (OSError, ValueError) as exc:
+                raise DamagedRunError(f"out: {run_json} is damaged ({exc}); give another "
+                                      f"folder") from None
+            if old != settings:
+                old = old if isinstance(old, dict) else {}
+                diff = sorted(k for k in set(old) | set(settings)
+                              if old.get(k) != settings.get(k) and k != "fingerprint")
+                raise RunMismatchError(f"out: {out} holds a calibration with other arguments "
+                                       f"(differs in {diff or ['fingerprint']}); resume with "
+                                       f"the same arguments or give another folder")
+            cache = _read_rows(out_file, settings["fingerprint"])
+        tmp = run_json.with_name(run_json.name + ".tmp")
+        tmp.write_text(json.dumps(settings, indent=1), encoding="utf-8")
+        os.replace(tmp, run_json)
+    except BaseException:
+        lock.release()
+        raise
+    return lock, out_file, cache

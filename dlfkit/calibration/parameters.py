@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import _validate as V
 from ..bridges import Bridge
 from ..montecarlo import SpectrumOptions
 from ..sensitivity import parameter_kind
@@ -103,13 +104,21 @@ class Parameter:
         else:
             if self.lo is None or self.hi is None:
                 raise ValueError(f"parameter {self.name}: give lo and hi (a range) or choices")
-            lo, hi = float(self.lo), float(self.hi)
+            default = _default_value(self.name)
+            if isinstance(default, (bool, str, tuple, int, np.integer)) \
+                    and not isinstance(default, float):
+                # a range would be searched as floats: 2.7 tires, 'radians' + 0.3
+                raise ValueError(f"parameter {self.name}: a field of whole numbers, text or "
+                                 f"flags (default {default!r}) takes choices=(...), not a "
+                                 f"range lo, hi")
+            lo = V.as_float(f"parameter {self.name}: lo", self.lo)
+            hi = V.as_float(f"parameter {self.name}: hi", self.hi)
             if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
                 raise ValueError(f"parameter {self.name}: need finite lo < hi, got "
                                  f"({self.lo!r}, {self.hi!r})")
             if self.log and lo <= 0:
                 raise ValueError(f"parameter {self.name}: a log scale needs lo > 0, got {lo:g}")
-            nominal = float(nominal)
+            nominal = V.as_float(f"parameter {self.name}: nominal", nominal)
             if not lo <= nominal <= hi:
                 raise ValueError(f"parameter {self.name}: nominal {nominal:g} {self.unit} is "
                                  f"outside the range [{lo:g}, {hi:g}]")
@@ -278,3 +287,35 @@ def table5_parameters(names=None) -> list:
                              f"({', '.join(known)})")
         out.append(known[n])
     return out
+
+
+def _apply(values: dict, parameters, options: SpectrumOptions, bridge):
+    """The options and bridge with ``values`` (parameter name -> value) put in."""
+    kinds = {p.name: parameter_kind(p.name) for p in parameters}
+    opt = {k: v for k, v in values.items() if kinds[k] == "options"}
+    ass = {k: v for k, v in values.items() if kinds[k] == "assumptions"}
+    br = {k: v for k, v in values.items() if kinds[k] == "bridge"}
+    o = dataclasses.replace(options, **opt,
+                            assumptions=dataclasses.replace(options.assumptions, **ass))
+    return o, (dataclasses.replace(bridge, **br) if br else bridge)
+
+
+def _check_values(parameters, options: SpectrumOptions, bridge) -> None:
+    """Refuse, before anything runs, a choice or a range end the options or bridge reject.
+
+    Each parameter's choices (or both ends of its range) are put in one at a time, the others
+    at their nominal values.
+    """
+    nominal = {p.name: p.nominal for p in parameters}
+    try:
+        _apply(nominal, parameters, options, bridge)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"parameters: the nominal set is not valid ({exc})") from None
+    for p in parameters:
+        for v in (p.choices if p.kind == "categorical" else (p.lo, p.hi)):
+            try:
+                _apply({**nominal, p.name: v}, parameters, options, bridge)
+            except (ValueError, TypeError) as exc:
+                what = "choice" if p.kind == "categorical" else "range end"
+                raise ValueError(f"parameter {p.name}: the {what} {v!r} is not a value "
+                                 f"{p.name} takes ({exc})") from None

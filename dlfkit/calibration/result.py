@@ -99,6 +99,11 @@ class CalibrationResult:
             u = by[k].unit if k in by else ""
             lines.append(f"  {k} = {v:.6g} {u}" if isinstance(v, float) else f"  {k} = {v!r}")
         lines.append(self.residuals.to_string(index=False, float_format=lambda x: f"{x:.4f}"))
+        ev = self.evaluations
+        failed = ev[ev["error"].fillna("").astype(str) != ""] if "error" in ev else ev.iloc[:0]
+        if len(failed):       # counted, never ranked: say how many and why
+            lines.append(f"failed candidates: {len(failed)} of {len(ev)} (the first: "
+                         f"{failed['error'].iloc[0]})")
         return "\n".join(lines)
 
     def save(self, path) -> Path:

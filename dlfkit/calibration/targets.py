@@ -44,8 +44,10 @@ def read_target(target) -> pd.DataFrame:
     pandas.DataFrame
         Indexed by truck, the statistics and SE columns as floats.
     """
+    where = ""                # the file, in messages about its cells
     if isinstance(target, (str, os.PathLike)):
         path = Path(target)
+        where = f" {path}"
         if not path.exists():
             raise FileNotFoundError(f"target: {path}: no such file")
         try:
@@ -55,6 +57,7 @@ def read_target(target) -> pd.DataFrame:
     if not isinstance(target, pd.DataFrame):
         raise TypeError(f"target must be a DataFrame or a CSV file, got {type(target).__name__}")
     t = target.copy()
+    t.columns = [str(c) for c in t.columns]
     if "truck" in t.columns:
         t = t.set_index("truck")
     t.index = t.index.astype(str)
@@ -72,10 +75,14 @@ def read_target(target) -> pd.DataFrame:
             raise ValueError(f"target: column {c!r} has no statistic {c[:-3]!r}")
     if not stats:
         raise ValueError("target: no statistic columns (mean, sd, pXX, lift_off_fraction)")
-    try:
-        t = t.astype(float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"target: every statistic must be a number ({exc})") from None
+    for c in t.columns:       # the first cell that is not a number, by truck and column
+        for truck, v in t[c].items():
+            try:
+                float(v)
+            except (TypeError, ValueError):
+                raise ValueError(f"target{where}: {truck} {c} = {v!r} is not a number") \
+                    from None
+    t = t.astype(float)
     for c in stats:
         if t[c].isna().all():
             raise ValueError(f"target: column {c!r} has no values")
@@ -85,7 +92,31 @@ def read_target(target) -> pd.DataFrame:
     for c in t.columns:
         if c.endswith("_se") and (t[c].dropna() < 0).any():
             raise ValueError(f"target: column {c!r} must be >= 0")
+    _check_reachable(t, stats, where)
     return t
+
+
+#: What a DLF statistic can be [-]: a crossing's DLF is at least about 1 (the dynamic peak
+#: is the static one plus the vibration's) and no bridge reaches a mean of 3.
+_STAT_RANGE = {"mean": (1.0, 3.0), "sd": (0.0, 2.0), "lift_off_fraction": (0.0, 1.0)}
+_PERCENTILE_RANGE = (0.5, 5.0)
+
+
+def _check_reachable(t: pd.DataFrame, stats, where: str) -> None:
+    """Refuse targets no spectrum can have, before anything runs."""
+    for c in stats:
+        lo, hi = _STAT_RANGE.get(c, _PERCENTILE_RANGE)
+        for truck, v in t[c].dropna().items():
+            if not lo <= v <= hi:
+                raise ValueError(f"target{where}: {truck} {c} = {v:g} is impossible for a DLF "
+                                 f"statistic; {c} must be in [{lo:g}, {hi:g}]")
+    pct = sorted((float(c[1:]), c) for c in stats if _is_percentile(c))
+    for truck in t.index:
+        got = [(c, t.loc[truck, c]) for _, c in pct if not pd.isna(t.loc[truck, c])]
+        for (c1, v1), (c2, v2) in zip(got, got[1:]):
+            if v2 < v1:
+                raise ValueError(f"target{where}: {truck}'s percentiles are out of order "
+                                 f"({c1} = {v1:g} > {c2} = {v2:g})")
 
 
 def _target_items(t: pd.DataFrame):
