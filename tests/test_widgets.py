@@ -175,7 +175,9 @@ def test_unit_toggle_converts_the_display_not_the_si_result():
     np.testing.assert_allclose(p.sources["deflection"].data["x"], x_us * FT)
     np.testing.assert_allclose(p.sources["deflection"].data["dynamic"], y_us * INCH * 1e3)
     np.testing.assert_allclose(p.sources["contact"].data["ys"][0], f_us * KIP / 1e3)
-    assert c["speed"].value == pytest.approx(speed_mph * MPH * 3.6)
+    # shown on the control's grid (1 km/h steps), not as 88.51392 (issue #20)
+    assert c["speed"].value == 89.0 == p.entries["speed"].value
+    assert p.entries["gross_weight"].value == 197.5     # 44.41 kips = 197.5455 kN, 0.5 kN steps
     assert c["speed"].description == "speed [km/h]"
     assert c["gross_weight"].description == "gross weight [kN]"
     assert p.figures["deflection"].xaxis.axis_label == "front axle position [m]"
@@ -196,7 +198,7 @@ def test_truck_change_resets_weight_to_table2_mean_and_range():
     c["truck"].value = "S2"
     assert p.state["gross_weight"] == pytest.approx(15.26 * KIP)
     assert (c["gross_weight"].min, c["gross_weight"].max) == pytest.approx((10.0, 30.0))
-    assert c["gross_weight"].value == pytest.approx(15.26)
+    assert c["gross_weight"].value == pytest.approx(15.3)      # on the 0.1 kips grid
     assert len(p.sources["contact"].data["ys"]) == 2
     c["truck"].value = "T4"
     assert len(p.sources["contact"].data["ys"]) == 3
@@ -274,8 +276,12 @@ def test_widget_is_a_vbox_with_a_bokeh_model_over_the_same_sources():
     p = Wd.road_panel(length=100.0, n_profiles=1)
     w = p.widget
     assert isinstance(w, ipywidgets.VBox)
-    bokeh = [c for c in w.children if isinstance(c, BokehModel)]
+    bokeh = [c for c in _descendants(w) if isinstance(c, BokehModel)]
     assert len(bokeh) == 1
+    # the figures beside the controls, in one column there (issue #20)
+    row = [c for c in _descendants(w) if "dlf-controls" in getattr(c, "_dom_classes", ())]
+    assert row and bokeh[0] in _descendants(w.children[1].children[1])
+    assert all(type(r).__name__ != "Row" for r in p.layout.children)
     doc_sources = {m.id for m in bokeh[0]._document.models}
     assert all(src.id in doc_sources for src in p.sources.values())
     for f in p.figures.values():
@@ -287,6 +293,13 @@ def test_widget_is_a_vbox_with_a_bokeh_model_over_the_same_sources():
     bokeh[0].send = lambda msg, buffers=None: sent.append(msg)   # capture the patches
     p.controls["seed"].value = p.controls["seed"].value + 1
     assert sent, "changing a control must push a document patch to the browser"
+
+
+def _descendants(w):
+    out = [w]
+    for c in getattr(w, "children", ()):
+        out += _descendants(c)
+    return out
 
 
 def test_static_layout_needs_no_widgets():
@@ -419,6 +432,9 @@ def test_typed_value_out_of_range_is_reported_in_display_units_not_clamped():
     p.set_units("SI")
     p.entries["span"].value = 5.0                       # m, below the 10 m minimum
     assert "5 m" in p.message and "10 m" in p.message
+    p.widget
+    p.set_units("US")                                   # the message spoke of metres
+    assert p.message is None and "outside" not in p._status.value
 
 
 def test_errors_carry_display_units():
@@ -485,3 +501,75 @@ def test_settings_table_and_code_of_crossing_settings():
     df = s.to_frame("US")
     assert df.loc["speed", "unit"] == "mph" and df.loc["speed", "value"] == pytest.approx(55.0)
     assert "<table" in s._repr_html_() and "np.float64" not in s._repr_html_()
+
+
+# ------------------------------------------------------------------ issue #20: keeping up
+def test_quick_changes_in_a_live_session_give_one_recompute_of_the_last(monkeypatch):
+    """In a kernel (an event loop runs): five quick changes, busy at once, one recompute."""
+    import asyncio
+    from dlfkit.ui.panels import base
+    monkeypatch.setattr(base, "_engine_ready", lambda: True)
+
+    async def run():
+        p = Wd.crossing_panel()
+        w = p.widget
+        n0 = p.recomputes
+        for v in (56.0, 57.0, 58.0, 59.0, 60.0):
+            p.controls["speed"].value = v
+            await asyncio.sleep(0.02)
+            assert p.busy and "dlf-busy" in w._dom_classes and "computing" in p._status.value
+        assert p.recomputes == n0 and "55.0 mph" in p._div.text     # nothing computed yet
+        for _ in range(100):
+            await asyncio.sleep(0.05)
+            if not p.busy:
+                break
+        assert p.recomputes == n0 + 1 and p.state["speed"] == pytest.approx(60 * MPH)
+        assert "60.0 mph" in p._div.text and "up to date" in p._status.value
+        p.set(speed=50 * MPH)                               # code, not a control: at once
+        assert p.recomputes == n0 + 2 and "50.0 mph" in p._div.text
+    asyncio.run(run())
+
+
+def test_first_run_on_a_fresh_install_says_it_compiles(monkeypatch):
+    """In a kernel with the engine not compiled: the panel shows at once with the compile
+    message, takes changes meanwhile, and draws the latest settings when the engine is ready;
+    reading a result before that waits for it."""
+    import asyncio
+    import threading
+    from dlfkit.ui.panels import base
+    done = threading.Event()
+
+    class Compile:
+        def is_alive(self):
+            return not done.is_set()
+
+        def join(self):
+            done.wait(30)
+    monkeypatch.setattr(base, "_engine_ready", done.is_set)
+    monkeypatch.setattr(base, "prepare_engine", lambda batch=False: Compile())
+
+    async def run():
+        p = Wd.crossing_panel()
+        w = p.widget
+        assert p.recomputes == 0 and p.busy
+        assert "compiling the engine once" in p._status.value and "compiling" in p._div.text
+        p.controls["speed"].value = 50.0
+        await asyncio.sleep(0.3)
+        assert p.recomputes == 0 and "compiling the engine once" in p._status.value
+        done.set()
+        for _ in range(100):
+            await asyncio.sleep(0.05)
+            if not p.busy:
+                break
+        assert p.recomputes == 1 and "50.0 mph" in p._div.text and "dlf-busy" not in w._dom_classes
+        done.clear()
+        q = Wd.crossing_panel()
+        threading.Timer(0.2, done.set).start()
+        assert q.summary["dlf"] > 1.0 and q.recomputes == 1           # waited, then computed
+    asyncio.run(run())
+
+
+def test_prepare_engine_is_a_no_op_when_compiled():
+    from dlfkit.simulation import engine_is_compiled
+    Wd.crossing_panel()
+    assert engine_is_compiled() and Wd.prepare_engine() is None

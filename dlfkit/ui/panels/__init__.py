@@ -31,11 +31,12 @@ Layout: :mod:`.controls` (the shared control specs and help), :mod:`.base` (:cla
 and one module per panel: :mod:`.crossing`, :mod:`.road`, :mod:`.truck`, :mod:`.bridge`.
 """
 
-from .base import Panel, _decimate, _engine_ready, _TruckWeight  # noqa: F401
+from .base import (COMPILE_SECONDS, DEBOUNCE, Panel, _decimate, _engine_ready,  # noqa: F401
+                   _TruckWeight, prepare_engine)
 from .bridge import _BridgePanel, bridge_panel  # noqa: F401
 from .controls import _CHOICES, _INTS, _PLAIN_UNITS, _SI_IN_TEXT, _SLIDERS, HELP  # noqa: F401
 from .crossing import _CrossingPanel, crossing_panel  # noqa: F401
 from .road import _RoadPanel, road_panel  # noqa: F401
 from .truck import _TruckPanel, truck_panel  # noqa: F401
 
-__all__ = ["Panel", "crossing_panel", "road_panel", "truck_panel", "bridge_panel"]
+__all__ = ["Panel", "crossing_panel", "road_panel", "truck_panel", "bridge_panel", "prepare_engine"]

@@ -19,7 +19,74 @@ from ...units import KIP, to_display, to_si, unit_label, unit_system
 from .. import plotting as P
 from .controls import _CHOICES, _INTS, _PLAIN_UNITS, _SI_IN_TEXT, _SLIDERS, HELP
 
-__all__ = ["Panel"]
+__all__ = ["Panel", "prepare_engine", "DEBOUNCE", "COMPILE_SECONDS"]
+
+#: The live widget's column of controls [px], its labels and the number boxes beside sliders;
+#: the figures take the rest of the row beside it (below it when the row is narrower).
+CONTROLS_WIDTH = 510
+LABEL_WIDTH = 200
+ENTRY_WIDTH = 90
+
+#: Quiet time [s] a live panel waits after a control change before it recomputes: a run of
+#: quick changes (keys held on a slider) gives one recompute, of the last value.
+DEBOUNCE = 0.25
+#: About how long the first crossing's compile takes on a fresh install [s] (README, Speed:
+#: 3.5 s for the scalar loop on the reference machine; more on a busy one).
+COMPILE_SECONDS = 10
+#: The background compile started by :func:`prepare_engine` (one per process).
+_WARM_UP = None
+
+
+def _running_loop():
+    """The event loop running in this thread (a Jupyter or Voilà kernel's), or None."""
+    import asyncio
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
+
+
+def prepare_engine(batch: bool = False):
+    """Start compiling the engine on a background thread, unless it is ready already.
+
+    The notebooks call it when they open, so that the compile (several seconds on a fresh
+    install, once) runs while the student reads; a panel made meanwhile shows "compiling the
+    engine once…" and draws when it is done.
+
+    Parameters
+    ----------
+    batch : bool
+        Compile the Monte Carlo (lanes) loop too, after the single-crossing one.
+
+    Returns
+    -------
+    threading.Thread or None
+        The thread compiling (the one already running if any), or None when nothing needs it.
+    """
+    global _WARM_UP
+    from ...simulation import engine_is_compiled, warm_up
+    if _WARM_UP is not None and _WARM_UP.is_alive():
+        return _WARM_UP
+    if engine_is_compiled() and (not batch or engine_is_compiled(batch=True)):
+        return None
+    import threading
+
+    def work():
+        if not engine_is_compiled():
+            warm_up()
+        if batch and not engine_is_compiled(batch=True):
+            warm_up(batch=True)
+    _WARM_UP = threading.Thread(target=work, name="dlfkit-prepare-engine", daemon=True)
+    _WARM_UP.start()
+    return _WARM_UP
+
+
+def _round_to_step(value: float, step: float) -> float:
+    """``value`` on the control's grid of ``step``, written with the step's decimals."""
+    if not step or not math.isfinite(value):
+        return value
+    decimals = max(0, -math.floor(math.log10(step) + 1e-9)) + (0 if step >= 1 else 1)
+    return round(round(value / step) * step, decimals)
 
 
 def _decimate(n: int, most: int = 4000) -> slice:
@@ -50,6 +117,10 @@ class Panel:
     _TITLE = ""
     #: Choice to fall back on when a setting's value is not allowed (e.g. no trailer spring).
     _FALLBACK: dict = {}
+    #: Whether the panel runs dlfkit.simulate (and so waits for the engine's first compile).
+    _NEEDS_ENGINE = True
+    #: Quiet time [s] after a control change before a live panel recomputes.
+    DEBOUNCE = DEBOUNCE
 
     def __init__(self, units: str = "US", **settings):
         unit_system(units)
@@ -70,21 +141,89 @@ class Panel:
         self._export = None
         self._download = None
         self._syncing = False
-        #: True while the panel computes (the widget shows a busy state).
+        #: True while the panel computes or a recompute is due (the widget shows a busy state).
         self.busy = False
         #: The last message about a control (e.g. a typed value out of range), display units.
         self.message: str | None = None
-        self.error: str | None = None
-        self.summary: dict = {}
+        #: Recomputes done (:meth:`update` calls), and changes asked for (one per control change).
+        self.recomputes = 0
+        self._generation = 0
+        self._timer = None
+        self._pending_first = False
+        self._warm = None
+        self._error: str | None = None
+        self._summary: dict = {}
         self.figures: dict = {}
-        self.sources: dict = {}
+        self._sources: dict = {}
         self._build_figures()
         for fig in self.figures.values():      # panels sit two abreast: legends below
             P.finish_figure(fig, "below")
         from bokeh.models import Div
         self._div = Div(text="", width=P.FIG_WIDTH, sizing_mode="stretch_width",
                         min_width=P.MIN_WIDTH, max_width=2 * P.MAX_WIDTH)
+        self._loop = _running_loop()
+        if self._NEEDS_ENGINE and self._loop is not None and not _engine_ready():
+            # a live session on a fresh install: the panel shows at once and says it waits
+            # for the compile (background thread); it draws when the engine is ready
+            self._pending_first = True
+            self._warm = prepare_engine()
+            self._div.text = f"<b>{self._TITLE}</b><br>{self._compile_text()}"
+            self.busy = True
+            self._loop.call_later(0.2, self._poll_first)
+        else:
+            self.update()
+
+    # ------------------------------------------------------------------ first run
+    def _compile_text(self) -> str:
+        return (f"compiling the engine once (~{COMPILE_SECONDS} s, on a fresh install only); "
+                "the plots follow")
+
+    def _poll_first(self) -> None:
+        if not self._pending_first:
+            return
+        if self._warm is not None and self._warm.is_alive():
+            self._loop.call_later(0.2, self._poll_first)
+            return
+        self._ensure_ready()
+
+    def _ensure_ready(self) -> None:
+        """Finish the first run now if it is waiting for the engine's compile."""
+        if not self._pending_first:
+            return
+        if self._warm is not None:
+            self._warm.join()
+        self._pending_first = False
         self.update()
+
+    @property
+    def summary(self) -> dict:
+        """The headline numbers of the last computation (SI)."""
+        self._ensure_ready()
+        return self._summary
+
+    @summary.setter
+    def summary(self, value):
+        self._summary = value
+
+    @property
+    def error(self) -> str | None:
+        """Why the settings could not be computed (display units), or None."""
+        self._ensure_ready()
+        return self._error
+
+    @error.setter
+    def error(self, value):
+        self._error = value
+
+    @property
+    def sources(self) -> dict:
+        """The bokeh ``ColumnDataSource`` objects of the figures, by name (display units)."""
+        self._ensure_ready()
+        return self._sources
+
+    @sources.setter
+    def sources(self, value):
+        self._sources = value
 
     # ------------------------------------------------------------------ settings
     @property
@@ -116,6 +255,7 @@ class Panel:
             raise TypeError(f"unknown settings {sorted(unknown)}")
         self._state.update(settings)
         self._sync_controls()
+        self._ensure_ready()
         self.update()
 
     def set_units(self, units: str) -> None:
@@ -128,8 +268,11 @@ class Panel:
         """
         unit_system(units)
         self._units = units
+        self.message = None        # it spoke of values in the old units
         self._sync_controls()
-        self._render()
+        self._show_status()
+        if not self._pending_first:
+            self._render()
 
     def _u(self, quantity):
         return unit_label(quantity, self._units)
@@ -145,15 +288,51 @@ class Panel:
         crossing also compiles the engine, some seconds).
         """
         self._set_busy(True)
+        self.recomputes += 1
         try:
             try:
                 self._compute()
-                self.error = None
+                self._error = None
             except (ValueError, TypeError) as exc:
-                self.error = self.display_message(str(exc))
+                self._error = self.display_message(str(exc))
             self._render()
         finally:
             self._set_busy(False)
+
+    def request_update(self) -> None:
+        """Recompute for the latest settings: the latest change wins.
+
+        Without an event loop (a script, the tests) at once. In a live session (a Jupyter or
+        Voilà kernel) after :attr:`DEBOUNCE` seconds without another change: the panel turns
+        busy at once, and a run of quick changes gives one recompute, of the last settings
+        (a scheduled recompute that a newer change overtook is dropped).
+        """
+        self._generation += 1
+        loop = _running_loop()
+        if loop is None:
+            if self._pending_first:
+                self._ensure_ready()
+            else:
+                self.update()
+            return
+        if self._pending_first:         # the first run waits for the compile, then uses the
+            self._show_status()         # latest settings
+            return
+        self._set_busy(True)
+        if self._timer is not None:
+            self._timer.cancel()
+        self._timer = loop.call_later(self.DEBOUNCE, self._run_scheduled, self._generation)
+
+    def _run_scheduled(self, generation: int) -> None:
+        self._timer = None
+        if generation != self._generation:
+            return                      # overtaken by a newer change
+        try:
+            self.update()
+        except Exception as exc:  # noqa: BLE001 - a loop callback has nobody to raise to
+            self._error = self.display_message(f"{type(exc).__name__}: {exc}")
+            self._set_busy(False)
+            self._render()
 
     def _set_busy(self, busy: bool) -> None:
         self.busy = bool(busy)
@@ -169,12 +348,13 @@ class Panel:
             return
         if self.busy:
             # a fresh install compiles the crossing loop on its first call (issue #11)
-            what = "computing…" if _engine_ready() else \
-                "compiling the engine once… (a few seconds, on a fresh install only)"
+            what = "computing…" if not self._NEEDS_ENGINE or (
+                not self._pending_first and _engine_ready()) else \
+                f"{self._compile_text()}…"
             text = f"<span class='dlf-busy-text' style='color:#8a5a00'>&#9203; {what}</span>"
         elif self.message:
             text = f"<span class='dlf-message' style='color:#b00'>{html.escape(self.message)}</span>"
-        elif self.error:
+        elif self._error:
             text = "<span class='dlf-message' style='color:#b00'>cannot compute (see below)</span>"
         else:
             text = "<span class='dlf-ready' style='color:#080'>&#10003; up to date</span>"
@@ -218,16 +398,16 @@ class Panel:
     def _render(self) -> None:
         # The summary text is made before anything is assigned, and the data and the text go
         # out in one batch (document hold), so the DLF line never lags the plot.
-        lines = self._summary_lines() if not self.error else []
+        lines = self._summary_lines() if not self._error else []
         text = "<br>".join(lines)
-        if self.error:
-            text = (f"<span style='color:#b00'>cannot compute: {html.escape(self.error)}</span>"
+        if self._error:
+            text = (f"<span style='color:#b00'>cannot compute: {html.escape(self._error)}</span>"
                     + ("<br>" + text if text else ""))
         doc = self._div.document
         if doc is not None:
             doc.hold("combine")
         try:
-            if not self.error:
+            if not self._error:
                 self._draw()
             self._div.text = f"<b>{self._TITLE}</b><br>{text}"
         finally:
@@ -238,14 +418,23 @@ class Panel:
 
     @property
     def layout(self):
-        """The bokeh layout (figures and the summary), without ipywidgets."""
+        """The bokeh layout (the summary and the figures), without ipywidgets.
+
+        Two figures abreast (a report page), or one column when the live :attr:`widget` was
+        made first (the figures sit in a column beside the controls there).
+        """
         from bokeh.layouts import column, row
         if getattr(self, "_layout", None) is None:
             figs = list(self.figures.values())
-            rows = [row(*figs[i:i + 2], sizing_mode="stretch_width")
-                    for i in range(0, len(figs), 2)]
+            if self._widget_layout:
+                rows = figs
+            else:
+                rows = [row(*figs[i:i + 2], sizing_mode="stretch_width")
+                        for i in range(0, len(figs), 2)]
             self._layout = column(self._div, *rows, sizing_mode="stretch_width")
         return self._layout
+
+    _widget_layout = False
 
     # ------------------------------------------------------------------ widgets (lazy)
     @property
@@ -262,8 +451,11 @@ class Panel:
                                       value=self._units, description="units",
                                       tooltip=self._tooltip("units"))}
         c["units"].observe(lambda ch: self.set_units(ch["new"]), names="value")
-        style = {"description_width": "215px"}
-        lay = W.Layout(width="470px")
+        # widths that hold the longest label ("spring rate trailer [lb/in]") and option
+        # ("deflection, mid span 1") whole, in a column of CONTROLS_WIDTH beside the plots
+        style = {"description_width": f"{LABEL_WIDTH}px"}
+        lay = W.Layout(width=f"{CONTROLS_WIDTH - ENTRY_WIDTH - 10}px")
+        wide = W.Layout(width=f"{CONTROLS_WIDTH - 10}px")
         for keys in self._TABS.values():
             for key in keys:
                 if key in _SLIDERS:
@@ -271,7 +463,7 @@ class Panel:
                     # is typed in the box beside the slider and checked against the range
                     w = W.FloatSlider(continuous_update=False, style=style, layout=lay,
                                       readout=False)
-                    box = W.FloatText(layout=W.Layout(width="95px"))
+                    box = W.FloatText(layout=W.Layout(width=f"{ENTRY_WIDTH}px"))
                     box.add_class("dlf-entry")
                     box.observe(lambda ch, key=key: self._on_entry(key, ch["new"]),
                                 names="value")
@@ -279,13 +471,19 @@ class Panel:
                 elif key in _CHOICES:
                     label, options, kind = _CHOICES[key]
                     opts = [o for o in options if self._choice_allowed(key, o[1])]
-                    cls = W.Dropdown if kind == "dropdown" else W.ToggleButtons
-                    w = cls(options=opts, value=self._state[key], description=label, style=style)
+                    if kind == "dropdown":
+                        w = W.Dropdown(options=opts, value=self._state[key], description=label,
+                                       style=style, layout=wide)
+                    else:
+                        w = W.ToggleButtons(options=opts, value=self._state[key],
+                                            description=label, layout=wide,
+                                            style={**style, "button_width": "auto"})
                 elif key in _INTS:
                     label, lo, hi = _INTS[key]
                     if key == "seed":
                         w = W.BoundedIntText(min=lo, max=hi, value=self._state[key],
-                                             description=label, style=style)
+                                             description=label, style=style,
+                                             layout=W.Layout(width=f"{LABEL_WIDTH + 120}px"))
                     else:
                         w = W.IntSlider(min=lo, max=hi, value=self._state[key],
                                         description=label, continuous_update=False,
@@ -410,7 +608,8 @@ class Panel:
                 if key in _SLIDERS:
                     label, q, _ = _SLIDERS[key]
                     lo, hi, step = self._slider_range(key)
-                    value = min(max(self._d(self._state[key], q), lo), hi)
+                    value = _round_to_step(min(max(self._d(self._state[key], q), lo), hi),
+                                           step)
                     if lo > w.max:        # keep min <= max at every step
                         w.max, w.min = hi, lo
                     else:
@@ -453,7 +652,7 @@ class Panel:
         self.message = None
         self._state[key] = value
         self._on_change(key)
-        self.update()
+        self.request_update()
 
     def _on_change(self, key) -> None:
         """Hook: adjust dependent settings before recomputing (e.g. weight range per truck)."""
@@ -482,10 +681,23 @@ class Panel:
             self._download_button.on_click(lambda _b: self.offer_download())
             self._download = W.HTML()
             self._download.add_class("dlf-download-link")
-            self._widget = W.VBox([c["units"], tabs, self._status,
-                                   BokehModel(self.layout, layout=W.Layout(width="100%")),
-                                   W.HBox([self._download_button, self._download]),
-                                   self._export], layout=W.Layout(width="100%"))
+            # the figures beside the controls (below them in a narrow column): a slider and
+            # the plot it moves are on the screen together at 1366x768
+            self._widget_layout = getattr(self, "_layout", None) is None
+            left = W.VBox([tabs, W.HBox([self._download_button, self._download]),
+                           self._export],
+                          layout=W.Layout(width=f"{CONTROLS_WIDTH}px",
+                                          flex=f"0 0 {CONTROLS_WIDTH}px"))
+            left.add_class("dlf-controls")
+            right = W.VBox([BokehModel(self.layout, layout=W.Layout(width="100%"))],
+                           layout=W.Layout(flex=f"1 1 {P.MIN_WIDTH + 40}px",
+                                           min_width=f"{P.MIN_WIDTH}px"))
+            right.add_class("dlf-figures")
+            head = W.HBox([c["units"], self._status],
+                          layout=W.Layout(align_items="center", flex_flow="row wrap"))
+            body = W.HBox([left, right], layout=W.Layout(width="100%", flex_flow="row wrap",
+                                                         align_items="flex-start"))
+            self._widget = W.VBox([head, body], layout=W.Layout(width="100%"))
             self._widget.add_class("dlf-panel")
             self._show_status()
             self._show_export()
@@ -500,6 +712,7 @@ class Panel:
         """
         import csv
         import io
+        self._ensure_ready()
         buf = io.StringIO()
         out = csv.writer(buf, lineterminator="\n")
         out.writerow(["figure", "series", "x", "y", "x_unit", "y_unit"])
@@ -592,6 +805,7 @@ class Panel:
             Show static bokeh figures (report mode) instead of the live widget.
         """
         if static:
+            self._ensure_ready()
             from bokeh.io import show
             from bokeh.io.state import curstate
             if not curstate().notebook:

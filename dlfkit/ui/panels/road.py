@@ -14,6 +14,7 @@ __all__ = ["road_panel"]
 
 class _RoadPanel(Panel):
     _TITLE = "Road profile and its PSD (Eqs 8-17)"
+    _NEEDS_ENGINE = False
     _TABS = {"spectrum": ["roughness", "a", "n", "iso_class", "convention", "psd_frequency"],
              "sampling": ["length", "n_profiles", "gamma_a", "gamma_b", "seed"]}
     _EXTRA = {"length": 400.0, "n_profiles": 4, "gamma_a": 0.05, "gamma_b": 3.0}
