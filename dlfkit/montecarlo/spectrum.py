@@ -113,7 +113,7 @@ def _crossings(task, trucks, profiles) -> dict:
                        lateral_position=pos, **kw)
         cols["max_dynamic"][rows], cols["max_static"][rows] = res.max_dynamic, res.max_static
         cols["lift_off"][rows] = np.isfinite(res.lift_off_time).any(axis=1)
-        for r in res.responses:
+        for r in res.responses if resp is not None else ():
             per[f"dlf_{r.name}"][rows] = r.dlf_all
             if f"static_{r.name}" in per:
                 per[f"static_{r.name}"][rows] = r.static_extreme
