@@ -257,3 +257,30 @@ def test_continuous_diaphragms_and_lanes():
                           responses=g.girder_responses(Moment(20.0)),
                           lateral_position=g.lane_centre(1))
     assert np.all(np.isfinite(res.distribution()["dlf"]))
+
+
+# ----------------------------------------------------------------------------- Monte Carlo
+def test_spectrum_on_a_grillage_per_girder():
+    from dlfkit.montecarlo import LateralPosition
+    g = Grillage.paper_example(n_modes=8)
+    resp = g.girder_responses(Moment(15.24))
+    lat = LateralPosition.wander(0, sd=0.3)
+    a = dlfkit.dlf_spectrum("T5", 3, 2, bridge=g, responses=resp, seed=3, lateral=lat)
+    b = dlfkit.dlf_spectrum("T5", 3, 2, bridge=g, responses=resp, seed=3, lateral=lat,
+                            batch_size=2)
+    fa, fb = a.to_frame(), b.to_frame()
+    assert fa.equals(fb)                                   # batches do not change a draw
+    y = fa["lateral_position_m"].to_numpy()
+    c = g.lane_centre(0)
+    room = 0.5 * (g.lane_width - dlfkit.paper_truck("T5", 200e3).track_width)
+    assert np.all(np.abs(y - c) <= room) and np.unique(y).size == y.size
+    s = a.girder_summary()
+    assert list(s["girder"]) == [0, 1, 2, 3, 4]
+    assert s["static_share"].sum() == pytest.approx(1.0, abs=1e-12)
+    assert s["mean"].iloc[0] == pytest.approx(fa["dlf_moment@15.24m:G0"].mean(), rel=1e-14)
+    summ = a.summary()
+    assert summ["mean:moment@15.24m:G4"] == pytest.approx(fa["dlf_moment@15.24m:G4"].mean())
+    with pytest.raises(ValueError, match="lateral.*one beam"):
+        dlfkit.dlf_spectrum("T5", 1, 1, lateral=0.5)
+    with pytest.raises(ValueError, match="lateral.*off the roadway"):
+        dlfkit.dlf_spectrum("T5", 1, 1, bridge=g, lateral=5.2)
