@@ -284,3 +284,31 @@ def test_spectrum_on_a_grillage_per_girder():
         dlfkit.dlf_spectrum("T5", 1, 1, lateral=0.5)
     with pytest.raises(ValueError, match="lateral.*off the roadway"):
         dlfkit.dlf_spectrum("T5", 1, 1, bridge=g, lateral=5.2)
+
+
+# ----------------------------------------------------------------------------- against LRFD
+def test_static_shares_and_lrfd_comparison(paper):
+    from dlfkit.codes import lrfd_distribution_factors
+    from dlfkit.girders import lrfd_comparison, side_by_side_positions, static_girder_shares
+    t5 = dlfkit.paper_truck("T5", 200e3)
+    df = static_girder_shares(paper, t5, [0.0, 1.8])
+    for _, grp in df.groupby("case"):
+        # for one truck at one position the girders' peaks (near one truck position) sum to
+        # about the section's; exactly at a common instant, so within a few percent
+        assert grp["share"].sum() == pytest.approx(1.0, abs=0.03)
+    centred = df[df["case"] == 0]["share"].to_numpy()
+    assert centred[0] == pytest.approx(centred[4], rel=1e-10)
+    pos = side_by_side_positions(paper, t5.track_width, 2, n=5)
+    edge = 0.5 * paper.roadway_width - 2 * FT - t5.track_width / 2
+    assert pos[0][0] == pytest.approx(-edge) and pos[-1][1] == pytest.approx(edge)
+    assert pos[0][1] - pos[0][0] == pytest.approx(t5.track_width + 4 * FT)
+    cmp_ = lrfd_comparison(paper, t5, 7.5 * 0.0254, n=9)
+    code = lrfd_distribution_factors(8 * FT, paper.length, 7.5 * 0.0254,
+                                     paper.girder_flexural_rigidity / 25e9, 2 * FT, 5)
+    assert cmp_["lrfd_one_lane"].iloc[2] == pytest.approx(code.interior_moment_one_lane)
+    assert cmp_["lrfd_multi_lane"].iloc[0] == pytest.approx(code.exterior_moment_multi_lane)
+    # the grillage's interior one-lane factor is within 10 % of the code's on this bridge
+    assert cmp_["grillage_one_lane"].iloc[1] == pytest.approx(code.interior_moment_one_lane,
+                                                              rel=0.1)
+    with pytest.raises(ValueError, match="n_trucks=6"):
+        side_by_side_positions(paper, t5.track_width, 6)

@@ -1,0 +1,248 @@
+"""Static load distribution of a girder bridge, beside the design code's (issue #17).
+
+The paper assumes that "the static and dynamic load distribution factors are the same", so its
+bridge is one beam. With a :class:`~dlfkit.bridges.Grillage` the static share of each girder
+follows from the deck; this module sets it beside AASHTO LRFD's distribution factors
+(:func:`dlfkit.codes.lrfd_distribution_factors`):
+
+* :func:`static_girder_shares` - each girder's largest static response to one truck (or
+  trucks side by side) at given lateral positions, as a share of the cross-section's;
+* :func:`lrfd_comparison` - the grillage's distribution factors in lanes (one truck anywhere
+  on the roadway; two trucks side by side), each girder's worst lateral position, against
+  LRFD's formulas for the same bridge.
+
+The dynamic side, each girder's DLF and its dynamic share, is :meth:`dlfkit.SimulationResult.
+distribution` and :meth:`dlfkit.SpectrumResult.girder_summary`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+
+from . import _validate as V
+from .bridges.grillage import Grillage
+from .codes import lrfd_distribution_factors
+from .responses import Moment, Response, Shear
+from .units import FT
+
+__all__ = ["static_girder_shares", "lrfd_comparison", "side_by_side_positions",
+           "WHEEL_FROM_CURB", "TRUCK_GAP"]
+
+#: Nearest a wheel's centre comes to the roadway's edge, 2 ft [m] [S: AASHTO LRFD 3.6.1.3.1].
+WHEEL_FROM_CURB = 2.0 * FT
+#: Least distance between the wheels of two trucks side by side, 4 ft [m] [S: AASHTO LRFD
+#: 3.6.1.3.1, design trucks in adjacent lanes].
+TRUCK_GAP = 4.0 * FT
+
+
+def _section(bridge, response):
+    if response is None:
+        a, b = bridge.first_span
+        response = Moment(0.5 * (a + b))
+    if not isinstance(response, Response):
+        raise TypeError(f"response must be a dlfkit.responses.Response, got "
+                        f"{type(response).__name__}")
+    return dataclasses.replace(response, girder=None)
+
+
+def static_girder_shares(bridge: Grillage, vehicle, lateral_positions, response=None,
+                         n_positions: int = 801) -> pd.DataFrame:
+    """Each girder's largest static response to a truck crossing at each lateral position.
+
+    The truck crosses at every one of ``n_positions`` front-axle positions from the left end
+    until its last axle leaves; at each lateral position, girder ``i``'s largest value of
+    ``response`` (its sign that of the section's) is set beside the largest value of the
+    whole cross-section's (the beam's, for one truck).
+
+    Parameters
+    ----------
+    bridge : Grillage
+        The bridge.
+    vehicle : vehicle model
+        Its static axle loads, axle positions and track width are used.
+    lateral_positions : sequence of float or of tuple of float
+        Centre lines across [m from the bridge axis]: one number per case for one truck, or a
+        tuple for trucks side by side (the same vehicle, axles abreast [A]).
+    response : Response, optional
+        The response (its ``girder`` is ignored). Default the moment at the middle of the
+        first span.
+    n_positions : int
+        Front-axle positions along [-], 11-100001. Default 801.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per case and girder: ``case``, ``lateral_position_m`` (text for several
+        trucks), ``girder``, ``girder_y_m``, ``girder_static`` and ``section_static`` [response
+        unit] and ``share`` (the first over the second; with ``k`` trucks abreast, ``k`` times
+        it is the girder's distribution factor in lanes).
+    """
+    if not isinstance(bridge, Grillage):
+        raise TypeError(f"bridge must be a dlfkit.bridges.Grillage, got {type(bridge).__name__}")
+    if not hasattr(vehicle, "system"):
+        raise TypeError(f"vehicle must be a dlfkit vehicle model, got {type(vehicle).__name__}")
+    n_positions = V.integer("n_positions", n_positions, 11, 100_001)
+    sec = _section(bridge, response)
+    (sec,) = bridge.check_responses(sec)
+    s = vehicle.system()
+    W, offs, track = s.static_loads, s.axle_offsets, s.contact_track
+    front = np.linspace(0.0, bridge.length + offs.max(), n_positions)
+    cases = [np.atleast_1d(np.asarray(c, float)) for c in np.atleast_1d(
+        np.asarray(lateral_positions, dtype=object)).tolist()] if not np.isscalar(
+        lateral_positions) else [np.array([float(lateral_positions)])]
+    responses = bridge.girder_responses(sec) + (sec,)
+    rows = []
+    for c, ys in enumerate(cases):
+        wheels, loads, offsets = [], [], []
+        for y in ys:
+            for w, o, t in zip(W, offs, track):
+                wheels.append((y - t / 2, y + t / 2) if t > 0 else (y,))
+                loads.append(w)
+                offsets.append(o)
+        path = bridge.wheel_path(wheels)
+        pos = front[:, None] - np.array(offsets)[None, :]
+        vals = path.influence_many(responses, pos) * np.array(loads)[None, :, None]
+        curves = vals.sum(axis=1)                                   # (n_positions, R)
+        total = curves[:, -1]
+        sign = np.sign(total[np.argmax(np.abs(total))]) or 1.0
+        sec_max = sign * np.max(sign * total)
+        label = float(ys[0]) if ys.size == 1 else ", ".join(f"{v:.3f}" for v in ys)
+        for g in range(bridge.n_girders):
+            gmax = sign * np.max(sign * curves[:, g])
+            rows.append({"case": c, "lateral_position_m": label, "girder": g,
+                         "girder_y_m": float(bridge.girder_positions[g]),
+                         "girder_static": gmax, "section_static": sec_max,
+                         "share": gmax / sec_max})
+    return pd.DataFrame(rows)
+
+
+def side_by_side_positions(bridge: Grillage, track_width: float, n_trucks: int = 1,
+                           n: int = 41) -> list:
+    """Lateral positions of ``n_trucks`` trucks abreast sliding across the roadway.
+
+    Each truck's wheels stay at least :data:`WHEEL_FROM_CURB` from the roadway's edges, and
+    adjacent trucks' wheels :data:`TRUCK_GAP` apart (AASHTO LRFD 3.6.1.3.1).
+
+    Parameters
+    ----------
+    bridge : Grillage
+        The bridge (its roadway).
+    track_width : float
+        The trucks' track width [m].
+    n_trucks : int
+        Trucks abreast [-], 1-6.
+    n : int
+        Positions of the group [-], >= 2.
+
+    Returns
+    -------
+    list of tuple of float
+        For each position of the group, the trucks' centre lines [m across].
+    """
+    n_trucks = V.integer("n_trucks", n_trucks, 1, 6)
+    n = V.integer("n", n, 2, 10_001)
+    pitch = track_width + TRUCK_GAP
+    half = 0.5 * bridge.roadway_width - WHEEL_FROM_CURB - 0.5 * track_width
+    span = (n_trucks - 1) * pitch
+    if span > 2 * half + 1e-9:
+        raise ValueError(f"n_trucks={n_trucks} trucks abreast ({span + track_width:.2f} m wheel "
+                         f"to wheel) do not fit the {bridge.roadway_width:.2f} m roadway")
+    first = np.linspace(-half, half - span, n)
+    return [tuple(float(f + k * pitch) for k in range(n_trucks)) for f in first]
+
+
+def lrfd_comparison(bridge: Grillage, vehicle, slab_thickness: float, *,
+                    longitudinal_stiffness: float | None = None, deck_modulus: float = 25e9,
+                    action: str = "moment", n: int = 41) -> pd.DataFrame:
+    """The grillage's static distribution factors against AASHTO LRFD's, girder by girder.
+
+    The grillage's factor of a girder is its largest static response over the response of the
+    whole cross-section to one truck (so in "lanes", as LRFD's), for the worst lateral position:
+
+    * one lane: one truck anywhere across the roadway (wheels >= 2 ft from its edges), times
+      the one-lane multiple-presence factor 1.2 [S: AASHTO LRFD Table 3.6.1.1.2-1], since the
+      code's formulas include it;
+    * multi lane: two trucks abreast (wheels >= 4 ft apart), times 1.0; or more trucks if
+      the roadway holds more lanes (the worst of 2..lanes, with 0.85 for three and 0.65 for
+      more).
+
+    Parameters
+    ----------
+    bridge : Grillage
+        A simple span with equal girders.
+    vehicle : vehicle model
+        The truck (e.g. ``paper_truck("T5", ...)``, or an HL-93-like ``MovingForce``).
+    slab_thickness : float
+        Deck slab thickness ``ts`` [m], for the LRFD formulas.
+    longitudinal_stiffness : float, optional
+        ``Kg`` [m^4]; default the girder's ``EI`` over ``deck_modulus`` [A] (the composite
+        girder's stiffness in deck units).
+    deck_modulus : float
+        The deck concrete's Young's modulus [Pa], > 0. Default 25 GPa [A].
+    action : {"moment", "shear"}
+        Moment at mid-span or shear at the left end.
+    n : int
+        Lateral positions tried [-], >= 2.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per girder: ``girder``, ``position`` (interior or exterior),
+        ``grillage_one_lane``, ``grillage_multi_lane``, ``lrfd_one_lane``,
+        ``lrfd_multi_lane`` [lanes], and the lateral positions that govern.
+    """
+    if not isinstance(bridge, Grillage):
+        raise TypeError(f"bridge must be a dlfkit.bridges.Grillage, got {type(bridge).__name__}")
+    if action not in ("moment", "shear"):
+        raise ValueError(f"action must be 'moment' or 'shear', got {action!r}")
+    if bridge.spans is not None and len(bridge.spans) > 1:
+        raise ValueError("lrfd_comparison: the LRFD formulas here are for simple spans; this "
+                         f"bridge has {len(bridge.spans)} spans")
+    EI = np.atleast_1d(bridge.girder_flexural_rigidity)
+    if np.ptp(EI) > 0:
+        raise ValueError("lrfd_comparison needs girders of one EI (the code's formulas do)")
+    deck_modulus = V.positive("deck_modulus", deck_modulus, "Pa")
+    Kg = float(EI[0]) / deck_modulus if longitudinal_stiffness is None else \
+        V.positive("longitudinal_stiffness", longitudinal_stiffness, "m^4")
+    track = float(np.max(vehicle.system().contact_track))
+    de = bridge.overhang - 0.5 * (bridge.deck_width - bridge.roadway_width)
+    code = lrfd_distribution_factors(bridge.girder_spacing, bridge.length, slab_thickness, Kg, de,
+                                     bridge.n_girders, track_width=max(track, 1e-3))
+    resp = Moment(0.5 * bridge.length) if action == "moment" else Shear(0.0)
+    lanes = max(1, len(bridge.lane_centres))
+    presence = {1: 1.2, 2: 1.0, 3: 0.85}
+    best = {}
+    for k in range(1, max(2, min(lanes, 4)) + 1):
+        try:
+            cases = side_by_side_positions(bridge, track, k, n)
+        except ValueError:
+            break
+        df = static_girder_shares(bridge, vehicle, cases, resp)
+        mp = presence.get(k, 0.65)
+        for g, grp in df.groupby("girder"):
+            i = int(np.argmax(grp["share"].to_numpy()))
+            # the share is of all k trucks' section response: k times it is in lanes
+            val = mp * k * float(grp["share"].iloc[i])
+            key = "one" if k == 1 else "multi"
+            if val > best.get((g, key), (-np.inf,))[0]:
+                best[(g, key)] = (val, grp["lateral_position_m"].iloc[i], k)
+    rows = []
+    for g in range(bridge.n_girders):
+        ext = g in (0, bridge.n_girders - 1)
+        one = best.get((g, "one"), (np.nan, "", 1))
+        multi = best.get((g, "multi"), (np.nan, "", 2))
+        if action == "moment":
+            c1 = code.exterior_moment_one_lane if ext else code.interior_moment_one_lane
+            c2 = code.exterior_moment_multi_lane if ext else code.interior_moment_multi_lane
+        else:
+            c1 = code.exterior_shear_one_lane if ext else code.interior_shear_one_lane
+            c2 = code.exterior_shear_multi_lane if ext else code.interior_shear_multi_lane
+        rows.append({"girder": g, "position": "exterior" if ext else "interior",
+                     "grillage_one_lane": one[0], "grillage_multi_lane": multi[0],
+                     "lrfd_one_lane": c1, "lrfd_multi_lane": c2,
+                     "governing_one_lane_m": one[1], "governing_multi_lane_m": multi[1],
+                     "governing_trucks": multi[2]})
+    return pd.DataFrame(rows)
