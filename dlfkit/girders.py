@@ -7,6 +7,9 @@ follows from the deck; this module sets it beside AASHTO LRFD's distribution fac
 
 * :func:`static_girder_shares` - each girder's largest static response to one truck (or
   trucks side by side) at given lateral positions, as a share of the cross-section's;
+* :func:`dlf_across` - each girder's DLF, static and dynamic share for a truck crossing at
+  each of several lateral positions (the paper's assumption put to the test);
+* :func:`deck_mode_grid` - mode shapes on a grid over the deck plan, for drawing;
 * :func:`lrfd_comparison` - the grillage's distribution factors in lanes (one truck anywhere
   on the roadway; two trucks side by side), each girder's worst lateral position, against
   LRFD's formulas for the same bridge.
@@ -28,8 +31,8 @@ from .codes import lrfd_distribution_factors
 from .responses import Moment, Response, Shear
 from .units import FT
 
-__all__ = ["static_girder_shares", "lrfd_comparison", "side_by_side_positions",
-           "WHEEL_FROM_CURB", "TRUCK_GAP"]
+__all__ = ["static_girder_shares", "lrfd_comparison", "side_by_side_positions", "dlf_across",
+           "deck_mode_grid", "WHEEL_FROM_CURB", "TRUCK_GAP"]
 
 #: Nearest a wheel's centre comes to the roadway's edge, 2 ft [m] [S: AASHTO LRFD 3.6.1.3.1].
 WHEEL_FROM_CURB = 2.0 * FT
@@ -246,3 +249,76 @@ def lrfd_comparison(bridge: Grillage, vehicle, slab_thickness: float, *,
                      "governing_one_lane_m": one[1], "governing_multi_lane_m": multi[1],
                      "governing_trucks": multi[2]})
     return pd.DataFrame(rows)
+
+
+def dlf_across(bridge: Grillage, vehicle, speed: float, lateral_positions, response=None,
+               profile=None, **simulate_kw) -> pd.DataFrame:
+    """Each girder's DLF and its static and dynamic share, crossing by crossing across the deck.
+
+    Parameters
+    ----------
+    bridge : Grillage
+        The bridge.
+    vehicle : vehicle model
+        The truck.
+    speed : float
+        Its speed [m/s], > 0.
+    lateral_positions : sequence of float
+        Centre lines to cross at [m from the bridge axis].
+    response : Response, optional
+        Which response of every girder (its ``girder`` ignored). Default the moment at the
+        middle of the first span.
+    profile : RoadProfile, optional
+        The road (None: smooth).
+    **simulate_kw
+        More arguments of :func:`dlfkit.simulate` (``dt``, ``approach_length``, ...).
+
+    Returns
+    -------
+    pandas.DataFrame
+        :meth:`~dlfkit.SimulationResult.distribution`'s columns with ``lateral_position_m``.
+    """
+    from .simulation import simulate
+    if not isinstance(bridge, Grillage):
+        raise TypeError(f"bridge must be a dlfkit.bridges.Grillage, got {type(bridge).__name__}")
+    sec = _section(bridge, response)
+    ys = V.finite_array("lateral_positions", lateral_positions, ndim=(0, 1)).ravel()
+    frames = []
+    for y in ys:
+        res = simulate(vehicle, bridge, speed, profile, responses=bridge.girder_responses(sec),
+                       lateral_position=float(y), history=False, **simulate_kw)
+        d = res.distribution()
+        d.insert(0, "lateral_position_m", float(y))
+        frames.append(d.drop(columns="crossing"))
+    return pd.concat(frames, ignore_index=True)
+
+
+def deck_mode_grid(bridge: Grillage, modes=None, nx: int = 61, ny: int = 15):
+    """Mode shapes on a grid over the deck plan (for drawing the modes).
+
+    Parameters
+    ----------
+    bridge : Grillage
+        The bridge.
+    modes : sequence of int, optional
+        Mode indices (0-based). Default the first six.
+    nx, ny : int
+        Grid points along and across [-], >= 2.
+
+    Returns
+    -------
+    tuple
+        ``x`` (nx,) and ``y`` (ny,) [m], ``shapes`` (n, ny, nx) [-] and the modes'
+        frequencies [Hz].
+    """
+    if not isinstance(bridge, Grillage):
+        raise TypeError(f"bridge must be a dlfkit.bridges.Grillage, got {type(bridge).__name__}")
+    nx, ny = V.integer("nx", nx, 2, 2001), V.integer("ny", ny, 2, 501)
+    modes = list(range(min(6, bridge.n_modes))) if modes is None else [
+        V.integer("modes", m, 0, bridge.n_modes - 1) for m in modes]
+    x = np.linspace(0.0, bridge.length, nx)
+    half = 0.5 * bridge.deck_width
+    y = np.linspace(-half, half, ny)
+    X, Y = np.meshgrid(x, y)
+    shapes = bridge.mode_shapes(X, Y)[modes]
+    return x, y, shapes, bridge.natural_frequencies[modes]

@@ -34,6 +34,9 @@ DOCUMENTED = {
                                "speed_mph", "seed", "report_mode"},
     "05_parameter_studies": {"truck", "n_samples", "speeds_mph", "spans_ft", "iso_classes",
                              "seed", "report_mode"},
+    "06_girder_bridges": {"n_girders", "girder_spacing_ft", "truck", "gross_weight_kips",
+                          "speed_mph", "n_lateral", "n_weights", "n_profiles", "wander_sd_m",
+                          "seed", "report_mode"},
 }
 
 #: Small, fast parameters that still exercise every code path (and some non-defaults).
@@ -47,6 +50,9 @@ SMALL = {
                                "study_truck": "S2"},
     "05_parameter_studies": {"truck": "S3", "n_samples": 2, "speeds_mph": [40, 60],
                              "spans_ft": [80, 100], "iso_classes": ["A", "C"]},
+    "06_girder_bridges": {"n_girders": 4, "girder_spacing_ft": 9.0, "truck": "S3",
+                          "gross_weight_kips": 40.0, "n_lateral": 3, "n_weights": 2,
+                          "n_profiles": 2},
 }
 
 BOOKS = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
