@@ -18,18 +18,19 @@ import numpy as np
 import pandas as pd
 
 from .bridges.continuous import ContinuousBeam
+from .bridges.grillage import Grillage
 from .bridges.simple import PAPER_SPAN, Bridge
 from .responses import Deflection, Moment, Shear
 from .road import (DEFAULT_FADE_IN_LENGTH, DEFAULT_GAMMA_RANGE, ISO8608_CLASSES, TABLE4_MEAN_A,
                    TABLE4_MEAN_N, RoadProfile, coefficient_per_cycle)
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
                          required_profile_range, simulate)
-from .units import KIP, MPH
+from .units import FT, KIP, MPH
 from .vehicles.models import Convoy
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 
 #: Bridge types of :class:`CrossingSettings`.
-BRIDGE_TYPES = ("simple", "continuous")
+BRIDGE_TYPES = ("simple", "continuous", "grillage")
 #: Responses of :class:`CrossingSettings`.
 RESPONSES = ("deflection", "moment", "shear", "pier_moment")
 
@@ -116,9 +117,11 @@ class CrossingSettings:
     extra_assumptions : dict
         Further :class:`~dlfkit.paper_trucks.TruckAssumptions` fields, e.g.
         ``{"initial_friction": 1.0}`` or ``{"t4_axles": (1, 2, 1)}``.
-    bridge_type : {"simple", "continuous"}
-        A simple span (the paper's) or ``n_spans`` equal continuous spans of ``span`` each,
-        with the simple span's EI and mass [A]. Default "simple".
+    bridge_type : {"simple", "continuous", "grillage"}
+        A simple span (the paper's), ``n_spans`` equal continuous spans of ``span`` each,
+        with the simple span's EI and mass [A], or the simple span as a grillage of
+        ``n_girders`` girders sharing that EI and mass under a concrete deck
+        (:meth:`dlfkit.bridges.Grillage.paper_example`) [A]. Default "simple".
     n_spans : int
         Spans of the continuous bridge, 2 to 5. Default 2.
     response : {"deflection", "moment", "shear", "pier_moment"}
@@ -134,6 +137,17 @@ class CrossingSettings:
         Its gross weight [N]. Default 30 kips.
     gap : float
         Clear gap from the first truck's last axle to the second's front axle [m]. Default 15.
+    n_girders : int
+        Girders of the grillage, 2 to 10. Default 5 [A].
+    girder_spacing : float
+        Their spacing [m]. Default 8 ft [A].
+    girder : int
+        Whose response on the grillage: a girder index (0 first, on the negative side of the
+        axis), or -1 for the whole cross-section (the paper's beam). Default -1.
+    lateral_position : float
+        The truck's centre line across the grillage's deck [m from the bridge axis]. Default 0.
+    grillage_modes : int
+        Modes of the grillage, 4 to 40. Default 20 [A].
     """
 
     truck: str = "T5"
@@ -168,6 +182,11 @@ class CrossingSettings:
     second_truck: str = "none"
     second_gross_weight: float = 30.0 * KIP
     gap: float = 15.0
+    n_girders: int = 5
+    girder_spacing: float = 8.0 * FT
+    girder: int = -1
+    lateral_position: float = 0.0
+    grillage_modes: int = 20
 
     def __post_init__(self):
         if self.truck not in PAPER_TRUCKS:
@@ -198,9 +217,23 @@ class CrossingSettings:
         if n_spans != self.n_spans or not 2 <= n_spans <= 5:
             raise ValueError(f"n_spans must be a whole number from 2 to 5, got {self.n_spans!r}")
         object.__setattr__(self, "n_spans", n_spans)
-        if self.response == "pier_moment" and self.bridge_type == "simple":
+        if self.response == "pier_moment" and self.bridge_type != "continuous":
             raise ValueError("response='pier_moment' needs bridge_type='continuous' (a simple "
                              "span has no pier)")
+        for name, lo, hi in (("n_girders", 2, 10), ("grillage_modes", 4, 40)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or int(v) != v or not lo <= int(v) <= hi:
+                raise ValueError(f"{name} must be a whole number from {lo} to {hi}, got {v!r}")
+            object.__setattr__(self, name, int(v))
+        g = self.girder
+        if isinstance(g, bool) or int(g) != g or not -1 <= int(g) < self.n_girders:
+            raise ValueError(f"girder must be -1 (the whole section) or a girder index 0.."
+                             f"{self.n_girders - 1}, got {g!r}")
+        object.__setattr__(self, "girder", int(g))
+        object.__setattr__(self, "girder_spacing", float(self.girder_spacing))
+        object.__setattr__(self, "lateral_position", float(self.lateral_position))
+        if not self.girder_spacing > 0:
+            raise ValueError(f"girder_spacing must be > 0 m, got {self.girder_spacing}")
         object.__setattr__(self, "second_gross_weight", float(self.second_gross_weight))
         object.__setattr__(self, "gap", float(self.gap))
         if self.gap <= 0:
@@ -250,8 +283,17 @@ class CrossingSettings:
                          f"{self.n_spans}, flexural_rigidity=bridge.flexural_rigidity,\n"
                          f"    mass_per_length={r(self.mass_per_length)}, "
                          f"damping_ratio={r(self.damping_ratio)}, n_modes={r(self.n_modes)})")
+        if self.bridge_type == "grillage":
+            n = self.n_girders
+            lines.append(f"bridge = dlfkit.bridges.Grillage.paper_example(n_girders={n}, "
+                         f"girder_spacing={r(self.girder_spacing)}, span={r(self.span)},\n"
+                         f"    girder_flexural_rigidity=bridge.flexural_rigidity / {n}, "
+                         f"girder_mass_per_length={r(self.mass_per_length)} / {n},\n"
+                         f"    damping_ratio={r(self.damping_ratio)}, "
+                         f"n_modes={r(self.grillage_modes)})  # [m], [N m^2], [kg/m]")
         resp = self.response_spec()
-        lines.append(f"response = dlfkit.responses.{type(resp).__name__}({r(resp.x)})")
+        girder = "" if resp.girder is None else f", girder={resp.girder}"
+        lines.append(f"response = dlfkit.responses.{type(resp).__name__}({r(resp.x)}{girder})")
         lo, hi = self.profile_range()
         if self.roughness == "smooth":
             lines.append("road = None  # a smooth deck")
@@ -269,7 +311,10 @@ class CrossingSettings:
         dt = self.time_step()
         lines += [f"result = dlfkit.simulate(truck, bridge, {r(self.speed)}, road, "
                   f"approach_length={r(self.approach_length)}, dt={r(dt)},\n"
-                  "                         responses=response)  # speed [m/s], [m], [s]",
+                  "                         responses=response"
+                  + (f", lateral_position={r(self.lateral_position)}"
+                     if self.bridge_type == "grillage" else "")
+                  + ")  # speed [m/s], [m], [s]",
                   'print(f"DLF = {result.dlf:.4f}")']
         return "\n".join(lines) + "\n"
 
@@ -287,7 +332,8 @@ class CrossingSettings:
                       "spring_rate_front": "stiffness", "spring_rate_drive": "stiffness",
                       "spring_rate_trailer": "stiffness", "approach_length": "length",
                       "second_gross_weight": "force", "gap": "length",
-                      "fade_in_length": "length", "decay_length": "short"}
+                      "fade_in_length": "length", "decay_length": "short",
+                      "girder_spacing": "length", "lateral_position": "length"}
         rows = []
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
@@ -314,6 +360,13 @@ class CrossingSettings:
                                   damping_ratio=self.damping_ratio, n_modes=self.n_modes)
         if self.bridge_type == "simple":
             return simple
+        if self.bridge_type == "grillage":
+            n = self.n_girders
+            return Grillage.paper_example(
+                n_girders=n, girder_spacing=self.girder_spacing, span=self.span,
+                girder_flexural_rigidity=simple.flexural_rigidity / n,
+                girder_mass_per_length=self.mass_per_length / n,
+                damping_ratio=self.damping_ratio, n_modes=self.grillage_modes)
         return ContinuousBeam(spans=(self.span,) * self.n_spans,
                               flexural_rigidity=simple.flexural_rigidity,
                               mass_per_length=self.mass_per_length,
@@ -329,8 +382,14 @@ class CrossingSettings:
         """
         b = bridge or self.bridge()
         mid = 0.5 * (b.supports[0] + b.supports[1])
-        return {"deflection": Deflection(mid), "moment": Moment(mid), "shear": Shear(0.0),
+        g = None if self.bridge_type != "grillage" or self.girder < 0 else self.girder
+        return {"deflection": Deflection(mid, girder=g), "moment": Moment(mid, girder=g),
+                "shear": Shear(0.0, girder=g),
                 "pier_moment": Moment(float(b.supports[1]))}[self.response]
+
+    def lateral(self):
+        """The truck's lateral position for :func:`dlfkit.simulate` [m] (None on a beam)."""
+        return self.lateral_position if self.bridge_type == "grillage" else None
 
     def assumptions(self) -> TruckAssumptions:
         """The truck assumptions these settings override."""
@@ -430,7 +489,7 @@ class CrossingSettings:
         b, v = self.bridge(), self.vehicle()
         return simulate(v, b, self.speed, self.profiles(), approach_length=self.approach_length,
                         dt=self.time_step(b, v), history=history,
-                        responses=self.response_spec(b))
+                        responses=self.response_spec(b), lateral_position=self.lateral())
 
     def run_batch(self, n_samples: int, seed: int | None = None):
         """``n_samples`` crossings at the settings' weight on independent profiles.
@@ -453,7 +512,7 @@ class CrossingSettings:
         trucks = v if prof is None or n_samples == 1 else [v] * n_samples
         return simulate(trucks, b, self.speed, prof, approach_length=self.approach_length,
                         dt=self.time_step(b, v), history=False,
-                        responses=self.response_spec(b))
+                        responses=self.response_spec(b), lateral_position=self.lateral())
 
 
 def sweep(settings: CrossingSettings, name: str, values, n_samples: int = 10,

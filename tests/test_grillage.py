@@ -312,3 +312,27 @@ def test_static_shares_and_lrfd_comparison(paper):
                                                               rel=0.1)
     with pytest.raises(ValueError, match="n_trucks=6"):
         side_by_side_positions(paper, t5.track_width, 6)
+
+
+# ----------------------------------------------------------------------------- workbench
+def test_crossing_settings_and_panel_on_a_grillage():
+    from dlfkit.scenario import CrossingSettings
+    from dlfkit.ui.panels import crossing_panel
+    s = CrossingSettings(bridge_type="grillage", girder=4, lateral_position=1.8,
+                         response="moment", roughness="smooth")
+    res = s.simulate()
+    assert res.responses[0].name == "moment@15.24m:G4" and res.lateral_position == (1.8,)
+    ns = {}
+    exec(s.to_code(), ns)                       # copy-as-code reproduces the crossing
+    assert ns["result"].dlf == pytest.approx(res.dlf, rel=1e-12)
+    with pytest.raises(ValueError, match="girder must be -1"):
+        CrossingSettings(bridge_type="grillage", girder=5)
+    p = crossing_panel(bridge_type="grillage", girder=2, lateral_position=1.0)
+    p.update()
+    assert p.error is None and "girder 2" in " ".join(p._summary_lines())
+    assert p.applies("lateral_position") and not p.applies("n_modes")
+    p.set(lateral_position=9.0)
+    p.update()
+    assert "lateral_position" in p.error and "off the roadway" in p.error
+    beam = crossing_panel()
+    assert not beam.applies("lateral_position") and not beam.applies("girder")

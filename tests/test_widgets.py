@@ -64,6 +64,10 @@ CONTEXT = {
     ("crossing", "n_spans"): {"bridge_type": "continuous"},
     ("crossing", "second_gross_weight"): {"second_truck": "S3"},
     ("crossing", "gap"): {"second_truck": "S3"},
+    **{("crossing", k): {"bridge_type": "grillage"}
+       for k in ("n_girders", "girder_spacing", "girder", "grillage_modes")},
+    # the whole section's mean deflection hardly moves with the truck: watch girder 0
+    ("crossing", "lateral_position"): {"bridge_type": "grillage", "girder": 0},
     ("truck", "suspension_damping_ratio"): {"suspension": "linear"},
     ("truck", "spring_rate_trailer"): {"group": 2},
     ("truck", "friction_ratio"): {"group": 0},

@@ -550,6 +550,11 @@ class Panel:
             return not str(m.get("truck", "T5")).startswith("S")
         if key == "n_spans":
             return m.get("bridge_type") == "continuous"
+        if key in ("n_girders", "girder_spacing", "girder", "lateral_position",
+                   "grillage_modes"):
+            return m.get("bridge_type") == "grillage"
+        if key == "n_modes":
+            return m.get("bridge_type", "simple") != "grillage"
         if key in ("second_gross_weight", "gap"):
             return m.get("second_truck", "none") != "none"
         return True

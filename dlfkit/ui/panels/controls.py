@@ -46,6 +46,10 @@ _SLIDERS = {
                                                              "SI": (45.0, 400.0, 0.5)}),
     "gap": ("gap to the follower", "length", {"US": (15.0, 200.0, 1.0),
                                                   "SI": (5.0, 60.0, 0.5)}),
+    "girder_spacing": ("girder spacing", "length", {"US": (4.0, 14.0, 0.5),
+                                                    "SI": (1.2, 4.2, 0.05)}),
+    "lateral_position": ("truck across the deck", "length", {"US": (-20.0, 20.0, 0.25),
+                                                             "SI": (-6.0, 6.0, 0.05)}),
 }
 #: Choice controls: key -> (label, options as (text, value) pairs, style).
 _CHOICES = {
@@ -59,8 +63,10 @@ _CHOICES = {
                                           ("c/m (as printed)", "cycles")], "toggle"),
     "suspension": ("suspension", [("leaf (Fancher)", "leaf"), ("linear", "linear")], "toggle"),
     "group": ("spring", [("front", 0), ("drive", 1), ("trailer", 2)], "dropdown"),
-    "bridge_type": ("bridge", [("simple span", "simple"), ("continuous", "continuous")],
-                    "toggle"),
+    "bridge_type": ("bridge", [("simple span", "simple"), ("continuous", "continuous"),
+                               ("girders (grillage)", "grillage")], "toggle"),
+    "girder": ("girder", [("whole section", -1)] + [(f"girder {i}", i) for i in range(10)],
+               "dropdown"),
     "response": ("response", [("deflection, mid span 1", "deflection"),
                               ("moment, mid span 1", "moment"), ("shear, left end", "shear"),
                               ("moment over pier 1", "pier_moment")], "dropdown"),
@@ -70,7 +76,8 @@ _CHOICES = {
                      "dropdown"),
 }
 _INTS = {"n_modes": ("bridge modes", 1, 10), "seed": ("seed", 0, 999_999),
-         "n_spans": ("spans", 2, 5),
+         "n_spans": ("spans", 2, 5), "n_girders": ("girders", 2, 10),
+         "grillage_modes": ("grillage modes", 4, 40),
          "n_profiles": ("profiles", 1, 40)}
 #: Help of every control: key -> (what it is, source tag). The tooltip adds the unit. Tags:
 #: [P] the paper gives it, [A] an assumption (dlfkit's choice where the paper is silent).
@@ -112,8 +119,15 @@ HELP = {
     "amplitude": ("stroke amplitude of the largest drawn hysteresis loop", "[A]"),
     "group": ("the axle group whose spring loop is drawn", "[A]"),
     "n_profiles": ("independent profiles averaged in the PSD estimate", "[A]"),
-    "bridge_type": ("a simple span (the paper's) or equal continuous spans of the same section",
-                    "[A]"),
+    "bridge_type": ("a simple span (the paper's), equal continuous spans of the same section, "
+                    "or the simple span as girders under a concrete deck (a grillage)", "[A]"),
+    "n_girders": ("girders of the grillage, sharing the span's EI and mass", "[A]"),
+    "girder_spacing": ("centre-to-centre spacing of the girders", "[A]"),
+    "girder": ("whose response: one girder (0 on the left) or the whole cross-section (the "
+               "paper's one beam)", "[A]"),
+    "lateral_position": ("the truck's centre line across the deck, from the bridge axis (its "
+                         "wheels must stay on the roadway)", "[A]"),
+    "grillage_modes": ("modes of the grillage kept (bending, twisting and transverse)", "[A]"),
     "n_spans": ("number of equal continuous spans", "[A]"),
     "response": ("whose DLF: deflection or moment at mid span 1, shear at the left end, or the "
                  "hogging moment over the first pier (continuous only)", "[A]"),

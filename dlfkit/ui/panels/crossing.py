@@ -16,7 +16,9 @@ class _CrossingPanel(_TruckWeight):
     _TABS = {
         "vehicle": ["truck", "gross_weight", "speed", "tandems", "second_truck",
                     "second_gross_weight", "gap"],
-        "bridge": ["bridge_type", "n_spans", "span", "damping_ratio", "n_modes", "response"],
+        "bridge": ["bridge_type", "n_spans", "span", "damping_ratio", "n_modes", "response",
+                   "n_girders", "girder_spacing", "girder", "lateral_position",
+                   "grillage_modes"],
         "road": ["roughness", "a", "n", "iso_class", "convention", "psd_frequency", "seed"],
         "suspension": ["suspension", "friction_ratio", "decay_length",
                        "suspension_damping_ratio", "spring_rate_front", "spring_rate_drive",
@@ -26,16 +28,42 @@ class _CrossingPanel(_TruckWeight):
     _FALLBACK = {"response": "moment"}
 
     def _choice_allowed(self, key, value):
-        # a simple span has no pier
+        # a simple span has no pier; a grillage has n_girders girders
+        if key == "girder":
+            return value < int(self._state.get("n_girders", 5))
         return not (key == "response" and value == "pier_moment"
                     and self._state.get("bridge_type") != "continuous")
 
+    def _slider_range(self, key):
+        if key == "lateral_position":
+            # every wheel on the roadway: the bridge's own limits for these girders
+            lo, hi, step = super()._slider_range(key)
+            half = self._lateral_limit()
+            room = self._d(half, "length")
+            room = np.floor(room / step) * step
+            return -room, room, step
+        return super()._slider_range(key)
+
+    def _lateral_limit(self) -> float:
+        """Largest |lateral position| [m] that keeps the truck's wheels on the roadway."""
+        from ...units import FT
+        m = self._state
+        n, s = int(m.get("n_girders", 5)), float(m.get("girder_spacing", 8 * FT))
+        road = (n - 1) * s + 4.0 * FT          # Grillage.paper_example's roadway
+        return max(0.0, 0.5 * road - 0.5 * 6.0 * FT)
+
     def _on_change(self, key) -> None:
         super()._on_change(key)
+        if key in ("n_girders", "girder_spacing"):
+            lim = self._lateral_limit()
+            self._state["lateral_position"] = min(max(self._state.get("lateral_position", 0.0),
+                                                      -lim), lim)
         if key == "bridge_type" and self._state.get("bridge_type") != "continuous" \
                 and self._state.get("response") == "pier_moment":
             self._state["response"] = self._FALLBACK["response"]
-        if key == "bridge_type":
+        if key == "n_girders" and self._state.get("girder", -1) >= self._state["n_girders"]:
+            self._state["girder"] = -1
+        if key in ("bridge_type", "n_girders", "girder_spacing"):
             self._sync_controls()
 
     def _build_figures(self):
@@ -58,12 +86,14 @@ class _CrossingPanel(_TruckWeight):
         self.result = simulate(self.vehicle, self.bridge, s.speed, self.profile,
                                approach_length=s.approach_length,
                                dt=s.time_step(self.bridge, self.vehicle),
-                               responses=s.response_spec(self.bridge))
+                               responses=s.response_spec(self.bridge),
+                               lateral_position=s.lateral())
         r = self.result
         f1 = float(self.bridge.natural_frequencies[0])
         self.summary = {"dlf": r.dlf, "max_dynamic": float(r.max_dynamic[0]),
                         "max_static": float(r.max_static[0]), "lifted_off": r.lifted_off,
                         "response": r.responses[0].name,
+                        "lateral": s.lateral(), "girder": s.girder,
                         "f1": f1, "alpha": s.speed / (2 * f1 * s.span),
                         "vehicle_frequencies": self.vehicle.natural_frequencies()}
 
@@ -117,7 +147,16 @@ class _CrossingPanel(_TruckWeight):
                 f"{self._d(s['max_dynamic'], q):.3f} {self._u(q)}, "
                 f"static {self._d(s['max_static'], q):.3f} "
                 f"{self._u(q)}; wheel lift-off: {'yes' if s['lifted_off'] else 'no'}",
-                f"truck body frequencies (leaf envelope): {fv} Hz"]
+                f"truck body frequencies (leaf envelope): {fv} Hz"] + self._plan_line()
+
+    def _plan_line(self):
+        s = self.summary
+        if s.get("lateral") is None:
+            return []
+        who = "the whole cross-section" if s["girder"] < 0 else f"girder {s['girder']}"
+        return [f"{self._state['n_girders']} girders; truck centre line "
+                f"{self._d(s['lateral'], 'length'):+.2f} {self._u('length')} from the bridge "
+                f"axis; response of {who}"]
 
 
 def crossing_panel(units: str = "US", **settings) -> Panel:
