@@ -60,9 +60,20 @@ The free-DOF matrices ``K`` and ``M`` are dense. Free DOFs whose row of the mass
 (the ``wy`` DOFs when ``polar_inertia = 0``) are removed by exact static condensation before the
 dense generalized eigenproblem is solved with :func:`scipy.linalg.eigh`. A moving force is
 integrated directly in time on the condensed model with :func:`scipy.integrate.solve_ivp`
-(Radau, constant Jacobian), one station-to-station interval at a time (the load's nodal weights
-are smooth only inside an element), with the classical damping matrix
-``C = M Phi diag(2 zeta omega_n / M_n) Phi^T M`` built from EVERY mode of the condensed model.
+(DOP853 by default, Radau with the exact Jacobian on request), one element crossing at a time
+(the load's nodal weights are a cubic in time inside an element and only C1 across a station),
+with the classical damping matrix ``C = M Phi diag(2 zeta omega_n / M_n) Phi^T M`` built from
+EVERY mode of the condensed model. DOP853 is the default because without damping the highest
+modes of the mesh keep whatever the load gave them, so even an implicit method has to follow
+them within its tolerance; measured here, Radau was 5-10 times slower for the same answer.
+The cost grows with (highest / lowest frequency) x (number of periods), i.e. with
+``n_elements^2 / speed``: keep the meshes of moving-force checks coarse.
+
+Responses during the crossing come from the nodal displacements plus the quasi-static local
+correction of the element holding the force. The dynamic bearing force includes, by default,
+the inertia force ``M_full[support, :] u''`` of the consistent mass at the support DOF (the
+element's end force converges to the true bearing force only with it); pass
+``reaction_inertia=False`` for the bare ``F - K u`` of the constrained DOF.
 """
 
 from __future__ import annotations
@@ -582,7 +593,8 @@ class DenseGrillage:
     def moving_force_response(self, force: float, speed: float, y: float, kind: str, x,
                               girder: int, damping_ratio: float, t_end: float | None = None,
                               n_out: int = 2000, side: str = "right", method: str = "DOP853",
-                              rtol: float = 1e-9, atol_factor: float = 1e-9):
+                              rtol: float = 1e-9, atol_factor: float = 1e-9,
+                              reaction_inertia: bool = True):
         """Response history of a girder to a constant downward force crossing the bridge.
 
         The force enters at x = 0 at t = 0 and moves along the line ``y`` at ``speed``; after
@@ -598,8 +610,7 @@ class DenseGrillage:
         y : float
             Transverse position of the path [m].
         kind : {"deflection", "moment", "shear", "reaction"}
-            Response, as in :meth:`static_response`. The dynamic reaction includes the
-            consistent-mass inertia force at the support DOF.
+            Response, as in :meth:`static_response`.
         x : float or int
             Position along the girder [m]; for "reaction" the support index.
         girder : int
@@ -619,6 +630,9 @@ class DenseGrillage:
         atol_factor : float
             Absolute tolerance as a fraction of the largest static nodal displacement under the
             force at midspan (times omega_1 for the velocities).
+        reaction_inertia : bool
+            For "reaction": include the consistent-mass inertia force at the support DOF
+            (default) or give the bare ``F - K u`` of the constrained DOF.
 
         Returns
         -------
@@ -711,7 +725,7 @@ class DenseGrillage:
             on_deck = F is not None
             ld = (min(speed * t, L), y, force) if on_deck else None
             acc = None
-            if kind == "reaction":
+            if kind == "reaction" and reaction_inertia:
                 qdd = Minv @ (Fc - C @ qd - Kc @ q)
                 acc = self._full(self._expand_accel(qdd))
             dynamic[j] = self._response(kind, x, girder, u, ld, side, acc)

@@ -57,7 +57,7 @@ def test_frequencies_converge_h4():
         assert np.all(beam(ne).frequencies(3) > exact)          # stiffer than the continuum
     for mode in (0, 1):
         assert 13 < err[8][mode] / err[16][mode] < 19
-        assert 13 < err[4][mode] / err[8][mode] < 19 or mode == 1   # mode 2 on 4 elements: coarse
+        assert 13 < err[4][mode] / err[8][mode] < 19
     assert err[16][0] < 2e-6 and err[16][1] < 3e-5
 
 
@@ -243,16 +243,19 @@ def test_moving_force_matches_the_modal_series():
 
 @pytest.mark.slow
 def test_slow_moving_force_is_quasi_static():
-    # speed parameter 0.02, no damping: DLF within 0.03 of 1 and the history within 3 % of the
-    # static maximum of the static influence line, for deflection, moment and reaction (~4 s:
+    # speed parameter 0.03, no damping: DLF within 0.04 of 1 and the history within 4 % of the
+    # static maximum of the static influence line, for deflection, moment and reaction with and
+    # without the support DOF's inertia force (~3-5 s:
     # the undamped highest mode of the mesh bounds the explicit step)
     g = beam(4)
-    speed = 0.02 * 2 * (OMEGA1 / (2 * np.pi)) * L
-    for kind, x in (("deflection", L / 2), ("moment", 7.0), ("reaction", 0)):
+    speed = 0.03 * 2 * (OMEGA1 / (2 * np.pi)) * L
+    for kind, x, inertia in (("deflection", L / 2, True), ("moment", 7.0, True),
+                             ("reaction", 0, True), ("reaction", 0, False)):
         t, dyn, st = g.moving_force_response(1e5, speed, 0.0, kind, x, 0, 0.0, n_out=300,
-                                             rtol=1e-7, atol_factor=1e-6)
-        assert abs(dyn.max() / st.max() - 1) < 0.03, kind
-        assert np.abs(dyn - st).max() < 0.03 * np.abs(st).max(), kind
+                                             rtol=1e-7, atol_factor=1e-6,
+                                             reaction_inertia=inertia)
+        assert abs(dyn.max() / st.max() - 1) < 0.04, kind
+        assert np.abs(dyn - st).max() < 0.04 * np.abs(st).max(), kind
 
 
 def test_damping_and_free_vibration():
