@@ -126,6 +126,25 @@ def test_shear_at_the_load_station_takes_the_side():
         pytest.approx(-8.0 / L, abs=1e-10)
 
 
+def test_eccentric_load_on_the_rigid_overhang_twists_the_girder():
+    # one girder, a load on the overhang edge (y = e) at a station a: bending as a beam plus the
+    # twist of a shaft with both ends held, theta(x) = P e x (L - a) / (GJ L) for x <= a
+    # (linear elements are exact at the nodes for a nodal torque); the edge moves by w + e theta.
+    # Tolerance 1e-10 of the edge deflection.
+    e = 1.5
+    g = DenseGrillage((L,), 1, 0.0, EI, GJ, MASS, 0.0, 0.0, 5, overhang=e)
+    Kinv = np.linalg.inv(g.K)
+    for a, x in ((8.0, 4.0), (8.0, 8.0), (12.0, 16.0)):
+        edge = g.load_vector(x, e) @ Kinv @ g.load_vector(a, e)
+        lo, hi = min(a, x), max(a, x)
+        theta = e * lo * (L - hi) / (GJ * L)
+        expected = ss_deflection(x, a) + e * theta
+        assert edge == pytest.approx(expected, rel=1e-10)
+        # the girder itself only bends
+        assert g.static_response("deflection", x, 0, a, e) == pytest.approx(
+            ss_deflection(x, a), rel=1e-10)
+
+
 # --------------------------------------------------------------------------- two girders
 
 def two_girders(**kw):
