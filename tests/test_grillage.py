@@ -7,6 +7,8 @@ reciprocity, mesh convergence, and the independent dense implementation in
 in time on the finite-element model).
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -336,3 +338,69 @@ def test_crossing_settings_and_panel_on_a_grillage():
     assert "lateral_position" in p.error and "off the roadway" in p.error
     beam = crossing_panel()
     assert not beam.applies("lateral_position") and not beam.applies("girder")
+
+
+# ----------------------------------------------------------------------------- independent FE
+@pytest.fixture(scope="module")
+def pair():
+    """The same grillage from dlfkit and from the dense reference (tests/grillage_reference.py):
+    continuous, unequal girders, overhangs, a diaphragm."""
+    from grillage_reference import DenseGrillage
+    kw = dict(n_girders=4, girder_spacing=2.2, girder_flexural_rigidity=(2.5e9, 2e9, 2e9, 2.4e9),
+              girder_torsional_rigidity=4e6, girder_mass_per_length=(2600.0, 2400.0, 2400.0, 2500.0),
+              deck_flexural_rigidity=1.2e7, deck_torsional_rigidity=9e6, n_elements=6,
+              overhang=0.9)
+    g = Grillage(spans=(18.0, 22.0), n_modes=12, diaphragms=(Diaphragm(9.0, 4e8, 2e6),), **kw)
+    ref = DenseGrillage(spans=(18.0, 22.0), diaphragms=((9.0, 4e8, 2e6),), **kw)
+    return g, ref
+
+
+def test_frequencies_and_modal_masses_against_the_dense_reference(pair):
+    g, ref = pair
+    assert np.allclose(g.natural_frequencies, ref.frequencies(12), rtol=1e-9)
+    assert np.allclose(g.modal_masses, ref.modal_masses(12), rtol=1e-7)
+
+
+@pytest.mark.parametrize("kind", ["deflection", "moment", "shear", "reaction"])
+def test_static_responses_against_the_dense_reference(pair, kind):
+    """Influence values of every girder's responses at deck points (between nodes, across bays
+    and on the overhangs) agree with the dense reference to 1e-9 of their scale."""
+    g, ref = pair
+    cls = {"deflection": Deflection, "moment": Moment, "shear": Shear}
+    points = [(2.3, 0.1), (9.0, -3.2), (14.7, 1.1), (25.4, 3.9), (31.0, -1.7), (37.9, 2.0)]
+    where = [1, 2] if kind == "reaction" else [6.0, 9.0, 20.5, 29.2]
+    for girder in range(g.n_girders):
+        for x in where:
+            r = Reaction(x, girder=girder) if kind == "reaction" else cls[kind](x, girder=girder)
+            mine = np.array([g.influence(r, a, b) for a, b in points]).ravel()
+            theirs = np.array([ref.static_response(kind, x, girder, a, b) for a, b in points])
+            scale = np.max(np.abs(theirs)) or 1.0
+            assert np.max(np.abs(mine - theirs)) < 1e-9 * scale, (r.name, mine, theirs)
+
+
+@pytest.mark.slow
+def test_moving_force_against_direct_time_integration(pair):
+    """A force along girder line 1: the engine (30 modes, mode acceleration) against solve_ivp
+    on the whole FE model (every mode damped 2 %). Girder 1's deflection history within 5e-4
+    of its peak (the 12 modes of the fixture give 9e-4, 6 give 3e-3: modal truncation); its
+    moment within 5e-3 - the rest is the element's own inertia load, which the engine's modal
+    coefficients include (docs/model.md §5.5) and the reference's nodal moments do not; the
+    DLFs within 2e-3."""
+    g0, ref = pair
+    g = dataclasses.replace(g0, n_modes=30)
+    v, P = 15.0, 1e5
+    y = float(g.girder_positions[1])
+    for kind, cls, tol in (("deflection", Deflection, 5e-4), ("moment", Moment, 5e-3)):
+        r = cls(9.0, girder=1)
+        res = dlfkit.simulate(MovingForce([P]), g, v, responses=r, approach_length=0.0,
+                              dt=2e-4, lift_off=False, lateral_position=y)
+        t, dyn, stat = ref.moving_force_response(P, v, y, kind, 9.0, 1, 0.02, n_out=800)
+        mine = np.interp(t, res.t, res.responses[0].dynamic)
+        peak = np.max(np.abs(dyn))
+        assert np.max(np.abs(mine - dyn)) < tol * peak
+        # the static curves (the engine's read between its 0.2 ms samples)
+        assert np.allclose(np.interp(t, res.t, res.responses[0].static), stat, rtol=0,
+                           atol=1e-4 * peak)
+        sign = np.sign(stat[np.argmax(np.abs(stat))])
+        ref_dlf = np.max(sign * dyn) / np.max(sign * stat)
+        assert res.dlf == pytest.approx(ref_dlf, abs=2e-3)
