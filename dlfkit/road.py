@@ -64,7 +64,7 @@ from dlfkit._validate import as_float, finite_array, in_range, nonnegative, posi
 
 __all__ = ["coefficient_per_cycle", "RoadProfile", "iri", "psd_estimate", "profile_variance",
            "ISO8608_CLASSES", "DEFAULT_GAMMA_RANGE", "DEFAULT_FADE_IN_LENGTH", "TABLE4_MEAN_A",
-           "TABLE4_MEAN_N"]
+           "TABLE4_MEAN_N", "MAX_PROFILE_SAMPLES"]
 
 #: Band of the PSD ``a gamma^-n``, gamma_a to gamma_b [cycles/m] [A] (20 m to 0.33 m
 #: wavelength; docs/model.md §3.2). The one home of this default.
@@ -118,6 +118,9 @@ _MIN_FREQUENCIES = 100
 _BLOCK_ELEMENTS = 2**22
 #: Relative tolerance on the sample steps for a grid to count as uniform.
 _UNIFORM_RTOL = 1e-9
+#: Most samples a generated profile (or batch: n_profiles x points, or FFT length) may hold
+#: [-], 8 bytes each: checked before any is allocated, so a dx far too fine is refused at once.
+MAX_PROFILE_SAMPLES = 100_000_000
 
 
 # --------------------------------------------------------------------------------------------
@@ -201,7 +204,12 @@ def _grid(start, end, dx) -> np.ndarray:
     dx = positive("dx", dx, "m")
     if end <= start:
         raise ValueError(f"end must be > start, got start={start}, end={end}")
-    n_steps = max(1, math.ceil((end - start) / dx - 1e-9))
+    steps = (end - start) / dx
+    if steps + 1 > MAX_PROFILE_SAMPLES:
+        raise ValueError(f"dx={dx:g} m over [{start:g}, {end:g}] m needs {steps + 1:,.0f} points; "
+                         f"the limit is MAX_PROFILE_SAMPLES = {MAX_PROFILE_SAMPLES:,}: raise dx "
+                         f"or shorten the profile")
+    n_steps = max(1, math.ceil(steps - 1e-9))
     x = start + (end - start) / n_steps * np.arange(n_steps + 1)
     x[-1] = end
     return x
@@ -765,6 +773,10 @@ class RoadProfile:
         xr = x - x[0]        # phase origin at the start keeps the cosine arguments small
         step = length / (x.size - 1)
         if method == "cosine":
+            if n_profiles * x.size > MAX_PROFILE_SAMPLES:
+                raise ValueError(f"{n_profiles} profile(s) x {x.size:,} points exceed "
+                                 f"MAX_PROFILE_SAMPLES = {MAX_PROFILE_SAMPLES:,}: raise dx, "
+                                 f"shorten the profile or generate fewer at once")
             gamma, width = _band_midpoints(gamma_a, gamma_b, n_freq)
             xi = gamma
         else:
@@ -773,6 +785,10 @@ class RoadProfile:
             n_fft = scipy.fft.next_fast_len(max(x.size,
                                                 math.ceil(n_freq / ((gamma_b - gamma_a) * step)),
                                                 math.ceil(0.5 / (gamma_a * step))), real=True)
+            if n_profiles * n_fft > MAX_PROFILE_SAMPLES:   # before the spectrum is allocated
+                raise ValueError(f"{n_profiles} profile(s) x {n_fft:,} FFT points exceed "
+                                 f"MAX_PROFILE_SAMPLES = {MAX_PROFILE_SAMPLES:,}: raise dx, "
+                                 f"shorten the profile or generate fewer at once")
             index, width, xi = _fft_bins(gamma_a, gamma_b, n_fft, step)
         psd = a_arr[:, None] * xi[None, :] ** (-n_arr[:, None])
         amplitude = np.sqrt(c * psd * width[None, :])                       # Eq 15

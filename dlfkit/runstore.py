@@ -63,10 +63,11 @@ def _callable_name(obj, where: str) -> dict:
 def describe(obj, where: str = "configuration"):
     """A canonical, JSON-serialisable description of ``obj`` that identifies it fully.
 
-    Numbers are exact (floats by ``float.hex``, a whole float as its int), arrays by dtype, shape and the SHA-256 of their
-    bytes, dataclasses by their type and every field given at construction (derived fields
-    follow from those), mappings by sorted keys, module-level functions and classes by module
-    and qualified name, ``functools.partial`` by its function and arguments.
+    Numbers are exact (floats by ``float.hex``, a whole float as its int), arrays by dtype,
+    shape and the SHA-256 of their bytes, dataclasses by their type and every field given at
+    construction (derived fields follow from those), mappings by sorted keys, module-level
+    functions and classes by module and qualified name, ``functools.partial`` by its function
+    and arguments.
 
     Parameters
     ----------

@@ -44,7 +44,7 @@ from ._kernel import (LANES, engine_is_compiled, flops_per_step, nonzeros, prepa
                       run_single)
 from .bridges.base import BeamBridge
 from .results import SimulationResult
-from .road import RoadProfile
+from .road import MAX_PROFILE_SAMPLES, RoadProfile
 from .vehicles.system import VehicleSystem
 
 __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEGA_DT",
@@ -261,6 +261,10 @@ def _uniform_profile(profile, lo, hi, name="profile"):
     if not profile.is_uniform:
         # The kernel indexes a uniform grid; resample at the finest spacing the user gave.
         dx = float(np.min(np.diff(x)))
+        if ((x[-1] - x[0]) / dx + 1) * elev.shape[0] > MAX_PROFILE_SAMPLES:   # issue #19
+            raise ValueError(f"{name} is not uniform and its finest spacing is {dx:g} m: "
+                             f"resampling onto it needs {(x[-1] - x[0]) / dx + 1:,.0f} points "
+                             f"a profile; resample it onto a uniform grid first")
         xu = np.arange(x[0], x[-1] + 0.5 * dx, dx)
         xu = xu[xu <= x[-1]]
         elev = np.stack([np.interp(xu, x, e) for e in elev])

@@ -85,6 +85,12 @@ class VehicleFamily:
         hi = V.positive("weight_max", self.weight_max, "N")
         if hi <= lo:
             raise ValueError(f"weight_max ({hi:g} N) must exceed weight_min ({lo:g} N)")
+        mean, sd = float(self.weight_mean), float(self.weight_sd)
+        if not _normal_mass(mean, sd, lo, hi) > 0.0:
+            # nothing to draw: a sampler would search for ever (issue #19)
+            raise ValueError(f"weight_mean {mean:g} N with weight_sd {sd:g} N puts no mass "
+                             f"inside [weight_min, weight_max] = [{lo:g}, {hi:g}] N: no weight "
+                             f"can be drawn; move weight_mean into the range or widen it")
 
     def build(self, gross_weight):
         """The vehicle at one gross weight.
@@ -113,6 +119,16 @@ class VehicleFamily:
                                                        type(self.factory).__name__),
                 "weight_mean": self.weight_mean, "weight_sd": self.weight_sd,
                 "weight_min": self.weight_min, "weight_max": self.weight_max}
+
+
+def _normal_mass(mean: float, sd: float, lo: float, hi: float) -> float:
+    """Share of a normal's mass inside ``[lo, hi]`` [-], on the side that keeps precision."""
+    from scipy.special import ndtr
+    if sd == 0.0:
+        return 1.0 if lo <= mean <= hi else 0.0
+    a, b = (lo - mean) / sd, (hi - mean) / sd
+    # above the mean, the survival function keeps the digits that 1 - cdf would lose
+    return float(ndtr(-a) - ndtr(-b)) if a > 0 else float(ndtr(b) - ndtr(a))
 
 
 def paper_family(name: str, assumptions: TruckAssumptions | None = None) -> VehicleFamily:

@@ -26,8 +26,9 @@ The package's modules: :mod:`~dlfkit.montecarlo.options` (:class:`SpectrumOption
 from .mix import _occurrence, mixture_summary, table5, traffic_mix  # noqa: F401
 from .options import DEFAULT_SPEED, MAX_SPEED, SpectrumOptions
 from .results import SpectrumResult, probability_paper
-from .sampling import sample_gross_weights, sample_roughness
-from .spectrum import MAX_BATCH_SAMPLES, MAX_CROSSINGS, MAX_STEPS_PER_CROSSING, dlf_spectrum
+from .sampling import REJECTION_MIN_MASS, sample_gross_weights, sample_roughness
+from .spectrum import (MAX_BATCH_SAMPLES, MAX_CROSSINGS, MAX_STEPS_PER_CROSSING, MAX_TABLE_BYTES,
+                       dlf_spectrum)
 from .store import SUFFIXES, check_output_path
 # Private names other dlfkit modules, scripts and tests reach through the package, kept where
 # they were before the split. Patch them in their module (e.g. ``montecarlo.spectrum._run_batch``
@@ -44,5 +45,5 @@ __all__ = [
     "dlf_spectrum", "SpectrumResult", "traffic_mix", "mixture_summary", "table5",
     "sample_gross_weights", "sample_roughness", "probability_paper", "DEFAULT_SPEED",
     "SpectrumOptions", "check_output_path", "MAX_CROSSINGS", "MAX_STEPS_PER_CROSSING",
-    "MAX_BATCH_SAMPLES", "MAX_SPEED", "SUFFIXES",
+    "MAX_BATCH_SAMPLES", "MAX_SPEED", "SUFFIXES", "MAX_TABLE_BYTES", "REJECTION_MIN_MASS",
 ]

@@ -13,7 +13,8 @@ import pandas as pd
 
 from .. import _validate as V
 from .options import SpectrumOptions
-from .store import _CSV_MARK, _checked_frame, _read_csv, _read_parquet, _suffix_checked, check_output_path
+from .store import (_CSV_MARK, _checked_frame, _read_csv, _read_parquet, _suffix_checked,
+                    check_output_path)
 
 __all__ = ['SpectrumResult', 'probability_paper']
 

@@ -14,13 +14,44 @@ import pandas as pd
 from ..data import load_table
 from ..road import coefficient_per_cycle
 from ..units import CM2_PER_CYCLE_PER_M, KIP
+from ..traffic import _normal_mass
 from ..vehicles.paper_trucks import PAPER_TRUCKS
 
-__all__ = ['sample_gross_weights', 'sample_roughness']
+__all__ = ['sample_gross_weights', 'sample_roughness', 'REJECTION_MIN_MASS']
 
 #: Seed-sequence keys of the independent random streams.
 _KEY_WEIGHTS, _KEY_ROUGHNESS, _KEY_PROFILE = 0, 1, 2
 _TRUCK_KEY = {name: k for k, name in enumerate(PAPER_TRUCKS)}
+
+
+#: Below this share of a normal's mass inside its truncation range, values are drawn by the
+#: inverse CDF (one uniform a value, exact) instead of by rejection, which would need about
+#: 1/mass draws a value and never ends at zero mass [-]. Above it (Tables 2 and 4 keep
+#: 80-99 %) rejection is kept, so the draws of every such run stay what they were.
+REJECTION_MIN_MASS = 0.01
+
+
+def _normal_draw(mean: float, sd: float, lo: float, hi: float, what: str = "distribution"):
+    """``draw(rng, k)`` of a normal truncated to [lo, hi] that always terminates.
+
+    Rejection (``rng.normal`` filtered by the caller) when the mass inside is at least
+    :data:`REJECTION_MIN_MASS`, else inverse-CDF values, all inside; zero mass is refused.
+    """
+    from scipy.special import ndtr, ndtri
+    mass = _normal_mass(mean, sd, lo, hi)
+    if not mass > 0.0:
+        raise ValueError(f"{what}: a normal of mean {mean:g} and sd {sd:g} has no mass inside "
+                         f"[{lo:g}, {hi:g}]: nothing can be drawn")
+    if sd == 0.0 or mass >= REJECTION_MIN_MASS:
+        return lambda g, k: g.normal(mean, sd, k)
+    a, b = (lo - mean) / sd, (hi - mean) / sd
+    if a > 0:              # above the mean: invert the survival function (keeps the digits)
+        sa, sb = ndtr(-a), ndtr(-b)
+        z = lambda u: -ndtri(sa - u * (sa - sb))
+    else:
+        fa, fb = ndtr(a), ndtr(b)
+        z = lambda u: ndtri(fa + u * (fb - fa))
+    return lambda g, k: np.clip(mean + sd * z(g.random(k)), lo, hi)
 
 
 def _truncated(draw, lo, hi, n, rng):
@@ -48,8 +79,8 @@ def sample_gross_weights(truck: str, n: int, rng) -> np.ndarray:
         raise ValueError(f"truck must be one of {PAPER_TRUCKS}, got {truck!r}")
     row = load_table("gross_weight").loc[truck]
     rng = np.random.default_rng(rng)
-    kips = _truncated(lambda g, k: g.normal(row.mean_kips, row.sd_kips, k), row.min_kips,
-                      row.max_kips, n, rng)
+    kips = _truncated(_normal_draw(row.mean_kips, row.sd_kips, row.min_kips, row.max_kips),
+                      row.min_kips, row.max_kips, n, rng)
     return kips * KIP
 
 
@@ -131,13 +162,14 @@ class _Draws:
         if family is None or family.seed_key < len(PAPER_TRUCKS):
             # the paper's types: Table 2 in kips, as whole-run sampling always drew them
             row = load_table("gross_weight").loc[truck]
-            self._w = _TruncatedStream(lambda g, k: g.normal(row.mean_kips, row.sd_kips, k),
-                                       row.min_kips, row.max_kips,
+            self._w = _TruncatedStream(_normal_draw(row.mean_kips, row.sd_kips, row.min_kips,
+                                                    row.max_kips), row.min_kips, row.max_kips,
                                        np.random.default_rng(ss(_KEY_WEIGHTS, _TRUCK_KEY[truck])))
             self._unit = KIP
         else:
             f = family
-            self._w = _TruncatedStream(lambda g, k: g.normal(f.weight_mean, f.weight_sd, k),
+            self._w = _TruncatedStream(_normal_draw(f.weight_mean, f.weight_sd, f.weight_min,
+                                                    f.weight_max, f"truck {f.name!r}: weight"),
                                        f.weight_min, f.weight_max,
                                        np.random.default_rng(ss(_KEY_WEIGHTS, f.seed_key)))
             self._unit = 1.0

@@ -29,13 +29,17 @@ from .sampling import _Draws
 from ..runstore import DamagedRunError, UnidentifiableError, describe, fingerprint
 from .store import _Partial, _lock, _read_batch, _same_run, check_output_path
 
-__all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH_SAMPLES']
+__all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH_SAMPLES',
+           'MAX_TABLE_BYTES']
 
 #: Most crossings one spectrum may hold [-]. Draws and crossings stream batch by batch, so only
 #: the returned frame grows with the run: about 81 bytes a crossing, 1.6 GB at this limit.
 MAX_CROSSINGS = 20_000_000
 #: Most time steps one crossing may take [-] (distance driven / speed / dt).
 MAX_STEPS_PER_CROSSING = 2_000_000
+#: Most bytes the engine's mode tables of one crossing call may take [B] (checked before any
+#: is built: a 200-mode beam at the time step it needs would otherwise ask for tens of GB).
+MAX_TABLE_BYTES = 2 * 1024**3
 #: Most road-profile samples one batch may hold [-] (batch_size x profile points, 8 bytes each).
 MAX_BATCH_SAMPLES = 50_000_000
 
@@ -246,7 +250,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         length += traffic.longest_gap + max(
             paper_family(k, opt.assumptions).build(paper_family(k).weight_mean).length
             for k in traffic.mix)
-    _check_sizes(opt, bridge, family, length, batch_size)
+    _check_sizes(opt, bridge, family, length, batch_size, traffic)
     n = n_weights * n_profiles
     from .. import __version__
     params = {"truck": truck, "n_weights": n_weights, "n_profiles": n_profiles,
@@ -393,8 +397,18 @@ def _missing_batches(filled: np.ndarray, batch_size: int):
             yield r0, min(r0 + batch_size, int(e))
 
 
+def _table_bytes(n_modes: int, contacts: int, steps: float, geometries: int = 1) -> float:
+    """Peak bytes of the engine's mode tables for one call [B] (before building them).
+
+    ``simulate`` tabulates the mode shapes and slopes at every half-step for every contact:
+    two ``(geometries, 2 steps + 1, contacts, n_modes)`` float arrays, each briefly held twice
+    while made contiguous.
+    """
+    return 4.0 * 8.0 * geometries * (2.0 * steps + 1.0) * contacts * n_modes
+
+
 def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, length: float,
-                 batch_size: int):
+                 batch_size: int, traffic=None):
     """Refuse runs whose crossings would take unbounded time or memory."""
     lo, hi = required_profile_range(length, bridge.length, opt.speed, opt.approach_length)
     steps = (hi - lo) / opt.speed / opt.dt
@@ -403,11 +417,31 @@ def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, le
                          f"steps per crossing; the limit is {MAX_STEPS_PER_CROSSING:,} (raise "
                          f"speed or dt, or shorten approach_length)")
     # The engine's time-step limit, for the lightest and heaviest truck of the distribution.
-    limit = min(largest_time_step(bridge, family.build(w))
-                for w in (family.weight_min, family.weight_max))
+    trucks = [family.build(w) for w in (family.weight_min, family.weight_max)]
+    limit = min(largest_time_step(bridge, v) for v in trucks)
+    contacts = max(v.system().n_contacts for v in trucks)
+    if traffic is not None:      # a pair: the longest follower's contacts too, a few per call
+        contacts += max(paper_family(k).build(paper_family(k).weight_mean).system().n_contacts
+                        for k in traffic.mix)
+
+    def table_bytes(dt):
+        return _table_bytes(bridge.n_modes, contacts, (hi - lo) / opt.speed / dt,
+                            _EVENTS_PER_CALL if traffic is not None else 1)
+
     if opt.dt > limit:
+        hint = ""
+        if table_bytes(limit) > MAX_TABLE_BYTES:     # the advice itself would not fit
+            hint = (f"; at that dt the engine's mode tables would take "
+                    f"{table_bytes(limit) / 1024**3:,.1f} GiB (limit MAX_TABLE_BYTES "
+                    f"{MAX_TABLE_BYTES / 1024**3:g} GiB): keep fewer modes (n_modes)")
         raise ValueError(f"dt {opt.dt:g} s is too coarse for this bridge ({bridge.n_modes} "
-                         f"modes) and truck: need dt <= {limit:.3g} s")
+                         f"modes) and truck: need dt <= {limit:.3g} s{hint}")
+    if table_bytes(opt.dt) > MAX_TABLE_BYTES:
+        raise ValueError(f"the engine's mode tables for {bridge.n_modes} modes x {contacts} tire "
+                         f"contacts x {2 * steps:,.0f} half-steps (dt {opt.dt:g} s) would take "
+                         f"{table_bytes(opt.dt) / 1024**3:,.1f} GiB, beyond MAX_TABLE_BYTES "
+                         f"({MAX_TABLE_BYTES / 1024**3:g} GiB): keep fewer modes (n_modes), "
+                         f"raise dt or the speed, or shorten approach_length")
     samples = batch_size * ((hi - lo + 2.0) / opt.dx + 1)
     if samples > MAX_BATCH_SAMPLES:
         raise ValueError(f"batch_size {batch_size} x {(hi - lo + 2.0) / opt.dx:,.0f} profile "

@@ -1,0 +1,102 @@
+"""No hangs, no memory kills, no silent reinterpretation (issue #19).
+
+Each test here would hang, allocate tens of GB or accept a wrong input on the code before the
+issue; every one is refused (or sampled exactly) at once.
+"""
+
+import functools
+
+import numpy as np
+import pytest
+from scipy import stats
+
+import dlfkit
+from dlfkit import montecarlo as mc
+from dlfkit.bridges import ContinuousBeam
+from dlfkit.data import load_table
+from dlfkit.montecarlo import SpectrumOptions, dlf_spectrum
+from dlfkit.road import MAX_PROFILE_SAMPLES, RoadProfile
+from dlfkit.traffic import VehicleFamily
+from dlfkit.units import KIP
+from dlfkit.vehicles.paper_trucks import paper_truck
+
+S2 = functools.partial(paper_truck, "S2")
+
+
+def _no_engine(task):
+    raise AssertionError("the engine ran although the run should have been refused")
+
+
+# ---------------------------------------------------------------------------------- samplers
+@pytest.mark.parametrize("mean, sd", [(5e5, 0.0), (5e6, 1e4), (1e4, 1e3)])
+def test_a_weight_distribution_with_no_mass_is_refused_at_construction(mean, sd):
+    with pytest.raises(ValueError, match=r"puts no mass inside \[weight_min, weight_max\]"):
+        VehicleFamily("x", S2, mean, sd, 1e5, 2e5)
+
+
+def test_a_tiny_mass_is_sampled_exactly_by_inverse_cdf():
+    # mean 8 sd below the range: rejection would need ~1e15 draws a value (it hung)
+    fam = VehicleFamily("far", S2, 5e5, 5e4, 1e5, 2e5)
+    w = mc._Draws("far", 4000, 1, 0, SpectrumOptions(), fam).rows(0, 4000)["gross_weight_n"]
+    w = w.to_numpy()
+    assert w.min() >= 1e5 and w.max() <= 2e5
+    ref = stats.truncnorm(-8.0, -6.0, loc=5e5, scale=5e4)
+    assert abs(w.mean() - ref.mean()) < 4 * ref.std() / np.sqrt(w.size)
+    assert stats.kstest(w, ref.cdf).pvalue > 1e-3
+    # above the range too (survival side), and the same values whatever the windows
+    up = VehicleFamily("up", S2, 1e4, 1e4, 1e5, 2e5)
+    d = mc._Draws("up", 300, 1, 1, SpectrumOptions(), up)
+    whole = d.rows(0, 300)["gross_weight_n"].to_numpy()
+    d2 = mc._Draws("up", 300, 1, 1, SpectrumOptions(), up)
+    parts = np.concatenate([d2.rows(r, r + 100)["gross_weight_n"].to_numpy()
+                            for r in (0, 100, 200)])
+    np.testing.assert_array_equal(whole, parts)
+    assert whole.min() >= 1e5 and whole.max() <= 2e5
+
+
+def test_weight_sd_zero_gives_the_mean_exactly():
+    fam = VehicleFamily("fixed", S2, 1.5e5, 0.0, 1e5, 2e5)
+    w = mc._Draws("fixed", 20, 1, 0, SpectrumOptions(), fam).rows(0, 20)["gross_weight_n"]
+    assert (w == 1.5e5).all()
+
+
+def test_a_usual_mass_keeps_the_draws_of_rejection():
+    # Tables 2 and 4 keep >= 80 % of their mass: the draws are those of plain rejection
+    row = load_table("gross_weight").loc["T5"]
+    rng = np.random.default_rng(5)
+    x = rng.normal(row.mean_kips, row.sd_kips, 4000)
+    kept = x[(x >= row.min_kips) & (x <= row.max_kips)][:100]
+    got = mc.sample_gross_weights("T5", 100, np.random.default_rng(5))
+    np.testing.assert_array_equal(got, kept * KIP)
+
+
+# ----------------------------------------------------------------------------- table sizes
+BEAM200 = ContinuousBeam(spans=(30.0, 30.0), flexural_rigidity=2e10, mass_per_length=8e3,
+                         n_modes=200)
+
+
+def test_a_200_mode_beam_at_the_advised_dt_is_refused_before_allocating(monkeypatch):
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
+    with pytest.raises(ValueError, match=r"need dt <= (\S+) s; at that dt the engine's mode "
+                                         r"tables would take [\d.]+ GiB") as e:
+        dlf_spectrum("T5", 1, 1, bridge=BEAM200, progress=False)
+    advised = float(str(e.value).split("need dt <= ")[1].split(" s")[0])
+    with pytest.raises(ValueError, match=r"mode tables for 200 modes .* GiB, beyond "
+                                         r"MAX_TABLE_BYTES"):
+        dlf_spectrum("T5", 1, 1, bridge=BEAM200, progress=False, dt=advised * 0.99)
+
+
+def test_from_psd_with_a_dx_beyond_its_point_limit_is_refused_at_once():
+    with pytest.raises(ValueError, match=r"needs [\d,]+ points; the limit is MAX_PROFILE_SAMPLES"):
+        RoadProfile.from_psd(1e-6, 2.0, start=0.0, end=1000.0, dx=1e-6, gamma_range=(0.05, 3.0))
+    with pytest.raises(ValueError, match=r"profile\(s\) x .* exceed MAX_PROFILE_SAMPLES"):
+        RoadProfile.from_psd(1e-6, 2.0, start=0.0, end=1000.0, dx=0.01, n_profiles=20_000,
+                             method="fft")
+    assert MAX_PROFILE_SAMPLES >= 10**7
+
+
+def test_a_profile_with_one_tiny_spacing_is_not_resampled_at_it(paper_bridge):
+    x = np.r_[-80.0, -80.0 + 1e-9, np.linspace(-79.0, 80.0, 160)]
+    prof = RoadProfile(x, np.zeros_like(x))
+    with pytest.raises(ValueError, match=r"not uniform and its finest spacing is 1e-09 m"):
+        dlfkit.simulate(paper_truck("S2", 1.5e5), paper_bridge, 20.0, prof)
