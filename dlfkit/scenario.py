@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from . import _validate as V
 from .bridges.continuous import ContinuousBeam
 from .bridges.simple import PAPER_SPAN, Bridge
 from .responses import Deflection, Moment, Shear
@@ -39,6 +40,26 @@ __all__ = ["BRIDGE_TYPES", "RESPONSES", "CrossingSettings", "sweep", "response_s
 PAPER_MASS_PER_LENGTH = Bridge.paper_example().mass_per_length
 
 _ROUGHNESS = ("psd", "iso", "smooth")
+
+
+def _text_number(name, value, kind):
+    """A number given as text (papermill parameters, a text box) read strictly, else as is."""
+    if not isinstance(value, str):
+        return value
+    try:
+        return kind(value.strip())
+    except ValueError:
+        raise TypeError(f"{name} must be a number, got {value!r}") from None
+
+
+def _number(name, value) -> float:
+    """Coerce to float as the panels need, but never a flag: float(True) is no speed."""
+    return V.as_float(name, _text_number(name, value, float))
+
+
+def _whole(name, value, lo=None, hi=None) -> int:
+    """Coerce to int, refusing what int() would truncate: 2.7 modes, seed 1.9, True."""
+    return V.integer(name, _text_number(name, value, int), lo, hi)
 
 
 def time_step(bridge: Bridge, vehicle=None) -> float:
@@ -182,24 +203,30 @@ class CrossingSettings:
                      "friction_ratio", "decay_length", "suspension_damping_ratio",
                      "spring_rate_front", "spring_rate_drive", "spring_rate_trailer",
                      "approach_length", "fade_in_length", "mass_per_length"):
-            object.__setattr__(self, name, float(getattr(self, name)))
-        object.__setattr__(self, "n_modes", int(self.n_modes))
-        object.__setattr__(self, "seed", int(self.seed))
-        object.__setattr__(self, "gamma_range", tuple(float(g) for g in self.gamma_range))
+            object.__setattr__(self, name, _number(name, getattr(self, name)))
+        object.__setattr__(self, "n_modes", _whole("n_modes", self.n_modes, 1))
+        object.__setattr__(self, "seed", _whole("seed", self.seed, 0))
+        g = self.gamma_range
+        if isinstance(g, (str, bytes)) or np.ndim(g) != 1 or len(g) != 2:
+            raise TypeError(f"gamma_range must be two numbers (low, high) [cycles/m], got {g!r}")
+        object.__setattr__(self, "gamma_range",
+                           tuple(_number(f"gamma_range[{i}]", x) for i, x in enumerate(g)))
+        if not isinstance(self.extra_assumptions, dict):
+            raise TypeError(f"extra_assumptions must be a dict of TruckAssumptions fields, got "
+                            f"{type(self.extra_assumptions).__name__}")
         object.__setattr__(self, "extra_assumptions", dict(self.extra_assumptions))
         for name, allowed in (("bridge_type", BRIDGE_TYPES), ("response", RESPONSES),
                               ("second_truck", ("none",) + PAPER_TRUCKS)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, got {getattr(self, name)!r}")
-        n_spans = int(self.n_spans)
-        if n_spans != self.n_spans or not 2 <= n_spans <= 5:
-            raise ValueError(f"n_spans must be a whole number from 2 to 5, got {self.n_spans!r}")
+        n_spans = _whole("n_spans", self.n_spans, 2, 5)
         object.__setattr__(self, "n_spans", n_spans)
         if self.response == "pier_moment" and self.bridge_type == "simple":
             raise ValueError("response='pier_moment' needs bridge_type='continuous' (a simple "
                              "span has no pier)")
-        object.__setattr__(self, "second_gross_weight", float(self.second_gross_weight))
-        object.__setattr__(self, "gap", float(self.gap))
+        object.__setattr__(self, "second_gross_weight",
+                           _number("second_gross_weight", self.second_gross_weight))
+        object.__setattr__(self, "gap", _number("gap", self.gap))
         if self.gap <= 0:
             raise ValueError(f"gap must be > 0 m, got {self.gap}")
         self.assumptions()          # fail early on a bad assumption

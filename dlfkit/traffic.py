@@ -173,6 +173,8 @@ class TwoTruckTraffic:
         if self.mix is None:
             t1 = load_table("occurrence")["frequency_percent"]
             object.__setattr__(self, "mix", {k: float(t1[k]) for k in PAPER_TRUCKS})
+        if not isinstance(self.mix, dict):
+            raise TypeError(f"mix must be a dict truck type -> frequency, got {self.mix!r}")
         mix = dict(self.mix)
         bad = set(mix) - set(PAPER_TRUCKS)
         if bad:
@@ -182,6 +184,9 @@ class TwoTruckTraffic:
             raise ValueError("mix must have a positive total frequency")
         object.__setattr__(self, "mix", mix)
         V.positive("gap_mean", self.gap_mean, "m")
+        g = self.gap_range
+        if isinstance(g, (str, bytes)) or np.ndim(g) != 1 or len(g) != 2:
+            raise TypeError(f"gap_range must be two numbers (low, high) [m], got {g!r}")
         lo, hi = (V.nonnegative("gap_range[0]", self.gap_range[0], "m"),
                   V.positive("gap_range[1]", self.gap_range[1], "m"))
         if hi <= lo:

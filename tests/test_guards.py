@@ -100,3 +100,72 @@ def test_a_profile_with_one_tiny_spacing_is_not_resampled_at_it(paper_bridge):
     prof = RoadProfile(x, np.zeros_like(x))
     with pytest.raises(ValueError, match=r"not uniform and its finest spacing is 1e-09 m"):
         dlfkit.simulate(paper_truck("S2", 1.5e5), paper_bridge, 20.0, prof)
+
+
+# ------------------------------------------------------------- inputs no longer reinterpreted
+@pytest.mark.parametrize("kw, exc, message", [
+    (dict(speed=True), TypeError, r"speed must be a real number"),
+    (dict(n_modes=2.7), TypeError, r"n_modes must be a whole number >= 1, got 2.7"),
+    (dict(seed=1.9), TypeError, r"seed must be a whole number >= 0, got 1.9"),
+    (dict(seed=True), TypeError, r"seed must be a whole number"),
+    (dict(n_spans=2.5, bridge_type="continuous"), TypeError, r"n_spans must be a whole number"),
+    (dict(gap=False), TypeError, r"gap must be a real number"),
+    (dict(extra_assumptions=[("t4_axles", (1, 2, 1))]), TypeError, r"extra_assumptions must"),
+])
+def test_crossing_settings_refuse_what_they_used_to_truncate(kw, exc, message):
+    from dlfkit.scenario import CrossingSettings
+    with pytest.raises(exc, match=message):
+        CrossingSettings(**kw)
+
+
+def test_crossing_settings_still_read_text_and_whole_floats():
+    from dlfkit.scenario import CrossingSettings
+    s = CrossingSettings(speed="25", n_modes=5.0, seed="3")
+    assert (s.speed, s.n_modes, s.seed) == (25.0, 5, 3)
+
+
+@pytest.mark.parametrize("t4, message", [((1, 1.5, 2), r"t4_axles\[1\] must be a whole"),
+                                         ((True, 1, 2), r"t4_axles\[0\]"),
+                                         (4, r"t4_axles must be 3 whole numbers")])
+def test_t4_axles_must_be_whole_numbers(t4, message):
+    from dlfkit.vehicles.paper_trucks import TruckAssumptions
+    with pytest.raises(TypeError, match=message):
+        TruckAssumptions(t4_axles=t4)
+
+
+def test_tandem_spread_beyond_the_wheelbase_is_refused():
+    from dlfkit.vehicles.paper_trucks import TruckAssumptions
+    A = TruckAssumptions(tandems="walking_beam", tandem_spread=5.0)
+    paper_truck("S3", 2e5, A)                        # S3's wheelbase is 5.55 m
+    with pytest.raises(ValueError, match=r"tandem_spread 5 m is too wide for the T5.*< 4\.267"):
+        paper_truck("T5", 3e5, A)
+    paper_truck("T5", 3e5, TruckAssumptions(tandem_spread=50.0))   # lumped: spread unused
+
+
+def test_modal_bridge_without_modal_masses_is_checked_or_warned():
+    from dlfkit.bridges import ModalBridge, SimplySupported
+    ss = SimplySupported(span=20.0, flexural_rigidity=2e10, mass_per_length=8e3, n_modes=3)
+    x = np.linspace(0.0, 20.0, 201)
+    unit = ss.mode_shapes(x)                          # amplitude 1, not mass-normalised
+    with pytest.raises(ValueError, match=r"hold \[.*\] kg; pass modal_masses"):
+        ModalBridge(x=x, shapes=unit, frequencies=ss.natural_frequencies, mass_per_length=8e3)
+    with pytest.warns(UserWarning, match="taken as mass-normalised"):
+        ModalBridge(x=x, shapes=unit, frequencies=ss.natural_frequencies)
+    normalised = unit / np.sqrt(8e3 * 10.0)           # int m phi^2 = m L / 2 = 1 kg
+    b = ModalBridge(x=x, shapes=normalised, frequencies=ss.natural_frequencies,
+                    mass_per_length=8e3)
+    np.testing.assert_allclose(b.modal_masses, 1.0)
+
+
+def test_cli_prefixes_are_not_options(capsys):
+    from dlfkit.app.cli import main
+    assert main(["spectrum", "--truck", "S2", "--speed", "20", "--quiet"]) == 2
+    assert "unrecognized arguments: --speed 20" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("kw, message", [(dict(gap_range=5.0), "gap_range must be two numbers"),
+                                         (dict(mix=["T5"]), "mix must be a dict")])
+def test_two_truck_traffic_names_its_bad_argument(kw, message):
+    from dlfkit.traffic import TwoTruckTraffic
+    with pytest.raises(TypeError, match=message):
+        TwoTruckTraffic(**kw)

@@ -57,6 +57,23 @@ __all__ = ["ModalBridge"]
 _G3_X, _G3_W = np.polynomial.legendre.leggauss(3)
 
 
+def _check_mass_normalised(x, phi, m):
+    """Without ``modal_masses`` the shapes are taken as mass-normalised (1 kg): check it
+    against ``mass_per_length`` (refuse if not, naming the masses), or warn if it cannot be."""
+    import warnings
+    if m is None:
+        warnings.warn("ModalBridge: no modal_masses, so each shape is taken as mass-normalised "
+                      "(modal mass 1 kg); give modal_masses [kg], or mass_per_length to have "
+                      "this checked", UserWarning, stacklevel=4)
+        return
+    mm = np.trapezoid(np.broadcast_to(m, x.shape) * phi ** 2, x, axis=1)
+    if np.any(np.abs(mm - 1.0) > 0.01):
+        raise ValueError(f"ModalBridge: no modal_masses were given, so the shapes must be "
+                         f"mass-normalised (int m phi^2 dx = 1 kg), but with mass_per_length "
+                         f"they hold {np.array2string(mm, precision=4)} kg; pass "
+                         f"modal_masses=those values, or mass-normalised shapes")
+
+
 @dataclass(frozen=True, eq=False)
 class ModalBridge(BeamBridge):
     """A bridge defined by tabulated mode shapes (see the module docstring for the method).
@@ -151,6 +168,8 @@ class ModalBridge(BeamBridge):
             if np.any(m <= 0):
                 raise ValueError("mass_per_length must be > 0 kg/m")
             m = float(m) if m.ndim == 0 else _ro(m)
+        if self.modal_masses is None:       # issue #19: never take 1 kg modes silently
+            _check_mass_normalised(x, phi, m)
         L = float(x[-1])
         if self.supports is None:
             sup = np.array([0.0, L])

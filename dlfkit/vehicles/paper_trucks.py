@@ -146,10 +146,13 @@ class TruckAssumptions:
                    hi_open=True)
         V.in_range("fifth_wheel_fraction", self.fifth_wheel_fraction, 0.0, 1.5, lo_open=True)
         for name in ("tires_front_axle", "tires_other_axle"):
-            if int(getattr(self, name)) != getattr(self, name) or getattr(self, name) < 1:
-                raise ValueError(f"{name} must be a whole number >= 1")
-        t4 = tuple(int(v) for v in self.t4_axles)
-        if len(t4) != 3 or min(t4) < 1 or sum(t4) != 4:
+            # whole numbers only: True is not one tire, 2.5 tires are not 2
+            object.__setattr__(self, name, V.integer(name, getattr(self, name), 1))
+        if isinstance(self.t4_axles, (str, bytes)) or np.ndim(self.t4_axles) != 1:
+            raise TypeError(f"t4_axles must be 3 whole numbers >= 1 adding up to 4, got "
+                            f"{self.t4_axles!r}")
+        t4 = tuple(V.integer(f"t4_axles[{i}]", v, 1) for i, v in enumerate(self.t4_axles))
+        if len(t4) != 3 or sum(t4) != 4:
             raise ValueError(f"t4_axles must be 3 whole numbers >= 1 adding up to 4, got "
                              f"{self.t4_axles!r}")
         object.__setattr__(self, "t4_axles", t4)
@@ -275,6 +278,7 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
     susp = _suspensions(A, lay["positions"], lay["axles"], sprung)
     tires = _tires(A, lay["positions"], lay["axles"])
     tire_c = tuple(2.0 * A.tire_damping_ratio * np.sqrt(k * m) for k, m in zip(tires, axle_mass))
+    _check_tandem_spread(name, A, lay["axles"], lay["distances"])
     groups = _groups(A, lay["axles"], axle_mass, tires, tire_c)
     if name.startswith("S"):
         s = lay["distances"][0]
@@ -289,6 +293,20 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
                           tire_damping=tire_c)
     return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c,
                             lay["distances"], groups)
+
+
+def _check_tandem_spread(name, A: TruckAssumptions, axles, distances):
+    """Refuse a tandem spread that would put a group's axles on or past its neighbours'."""
+    if A.tandems == "lumped" or max(axles) == 1:
+        return                        # lumped groups have no spread (the value is unused)
+    # a tandem longer than the distance to a neighbouring group reaches past the middle of
+    # that wheelbase (two tandems d apart would meet): no truck is built so
+    limits = [d for i, d in enumerate(distances) if axles[i] > 1 or axles[i + 1] > 1]
+    if A.tandem_spread >= min(limits):
+        raise ValueError(f"tandem_spread {A.tandem_spread:g} m is too wide for the {name} "
+                         f"(axle groups {', '.join(f'{d:.3g}' for d in distances)} m apart): "
+                         f"it must be shorter than the wheelbase next to each tandem, "
+                         f"< {min(limits):.4g} m")
 
 
 def _groups(A: TruckAssumptions, axles, axle_mass, tires, tire_c):
