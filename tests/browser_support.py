@@ -364,8 +364,10 @@ class VoilaServer:
     on exit, whatever happened, SIGKILL after a grace period.
     """
 
-    def __init__(self, notebook: Path, log_path: Path, startup_timeout: float = 90.0):
+    def __init__(self, notebook: Path, log_path: Path, startup_timeout: float = 90.0,
+                 env: dict | None = None):
         import secrets
+        self.extra_env = dict(env or {})
         self.notebook = Path(notebook)
         self.log_path = Path(log_path)
         self.token = secrets.token_hex(16)
@@ -393,6 +395,7 @@ class VoilaServer:
         env.setdefault("OMP_NUM_THREADS", "1")
         env.setdefault("OPENBLAS_NUM_THREADS", "1")
         env["PYDEVD_DISABLE_FILE_VALIDATION"] = "1"
+        env.update(self.extra_env)
         return env
 
     def start(self) -> "VoilaServer":

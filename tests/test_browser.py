@@ -400,8 +400,8 @@ def test_live_dlf_widgets(browser, dlf_app):
     _wait_until(page, lambda: "S2," in _crossing_summary(page))
     bs.screenshot(page, "live-04-truck")
     assert contact_after["xs"][0] == 2, contact_after
-    _wait_until(page, lambda: float(weight.input_value()) == pytest.approx(15.26))
-    assert float(weight.input_value()) == pytest.approx(15.26)         # Table 2, S2 mean
+    _wait_until(page, lambda: float(weight.input_value()) == pytest.approx(15.3))
+    assert float(weight.input_value()) == pytest.approx(15.3)   # Table 2's S2 mean, 0.1 steps
     summary = _crossing_summary(page)
     assert "S2, 15.3 kips at 60.0 mph" in summary, summary
     assert bs.bokeh_sources(page)["deflection"] != after
@@ -608,7 +608,8 @@ def _crossing_page(browser, dlf_app, viewport=(1366, 768)):
 
 def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
     """Voilà at 1366x768, the panel's column narrowed to JupyterLab's with the file browser
-    open (emulated: :data:`JUPYTERLAB_OUTPUT_WIDTH`): both figures of a row are whole."""
+    open (emulated: :data:`JUPYTERLAB_OUTPUT_WIDTH`): every figure is whole, beside the
+    controls (issue #20: one column of figures there)."""
     page, watch = _crossing_page(browser, dlf_app)
     page.evaluate(NARROW_JS, JUPYTERLAB_OUTPUT_WIDTH)
     page.wait_for_timeout(1500)
@@ -624,8 +625,9 @@ def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
     for p in plots:
         assert p["left"] >= area["left"] - 1 and p["right"] <= area["right"] + 1, (p, area)
         assert p["width"] >= 300 and p["height"] > 100, p
-    first, second = plots[0], plots[1]
-    assert abs(first["top"] - second["top"]) < 2, "the first two figures sit side by side"
+    controls = page.locator(".dlf-controls").first.bounding_box()
+    assert all(p["left"] >= controls["x"] + controls["width"] - 1 for p in plots), (plots,
+                                                                                  controls)
     assert boxes["overflow"] <= 1, boxes
     legends = [p for p in _legends(page) if p["title"] in panel_titles]
     assert len(legends) == 3 and not [p for p in legends if p["inside"] or p["overlap"]], legends
@@ -633,8 +635,11 @@ def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
 
 
 def _entry(page, label):
-    return page.locator(".widget-hbox").filter(
-        has=page.locator(".widget-label", has_text=label)).locator(".dlf-entry input")
+    """The number box beside the slider labelled ``label`` (its own row, not the panel's)."""
+    cls = "contains(concat(' ', @class, ' '), ' {} ')".format
+    return page.locator(
+        f"xpath=//div[{cls('widget-hbox')}][div[{cls('widget-slider')}]/*[{cls('widget-label')}"
+        f" and contains(., '{label}')]]/div[{cls('dlf-entry')}]//input")
 
 
 def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
@@ -731,3 +736,91 @@ def test_report_legend_click_hides_its_own_line(browser, report_dir, title):
     _wait_until(page, lambda: not page.evaluate(LEGEND_ITEM_JS, title)["visible"][0], 5)
     after = page.evaluate(LEGEND_ITEM_JS, title)["visible"]
     assert after[0] is False and all(after[1:]), after
+
+
+
+# ================================================================================ issue #20
+#: JS: count the changes of the named ColumnDataSource's data from now on (window.__dlfChanges).
+COUNT_CHANGES_JS = r"""
+(name) => {
+  const B = window.Bokeh;
+  window.__dlfChanges = 0;
+  for (const d of B.documents) for (const m of d.all_models)
+    if (m.name === name && m.properties && m.properties.data)
+      m.properties.data.change.connect(() => { window.__dlfChanges += 1; });
+  window.__dlfBusySeen = 0;
+  new MutationObserver(() => { if (document.querySelector('.dlf-busy'))
+      window.__dlfBusySeen += 1; }).observe(document.body, {subtree: true,
+      attributes: true, attributeFilter: ['class'], childList: true});
+  return true;
+}
+"""
+
+
+def test_live_panel_latest_input_wins_beside_fig7(browser, dlf_app):
+    """At 1366x768 the speed slider and the whole of Fig 7 are on the screen together; five
+    quick key presses turn the panel busy at once and give one recompute, of the last value."""
+    page, watch = _crossing_page(browser, dlf_app)
+    page.evaluate("() => document.querySelector('.dlf-panel').scrollIntoView({block: 'start'})")
+    page.wait_for_timeout(500)
+    fig7 = [p for p in page.evaluate(BOXES_JS)["plots"]
+            if p["title"] == "Midspan deflection (Fig 7)"]
+    slider = _slider(page, "speed").first.bounding_box()
+    assert fig7 and slider, (fig7, slider)
+    f = fig7[0]
+    assert 0 <= f["top"] and f["top"] + f["height"] <= 768 and f["right"] <= 1366, f
+    assert 0 <= slider["y"] and slider["y"] + slider["height"] <= 768, slider
+    assert f["left"] >= slider["x"] + slider["width"], (f, slider)       # beside the controls
+    assert f["height"] >= 250 and f["width"] >= 600, f
+    page.evaluate(COUNT_CHANGES_JS, "deflection")
+    readout = _entry(page, "speed")
+    handle = _slider(page, "speed").locator(".noUi-handle")
+    handle.focus()
+    for _ in range(5):                                   # 55 -> 57.5 mph
+        handle.press("ArrowRight")
+    _wait_until(page, lambda: "57.5 mph" in _crossing_summary(page), timeout=60)
+    page.wait_for_timeout(1500)                           # anything still queued would land
+    bs.screenshot(page, "live20-latest-input")
+    assert float(readout.input_value()) == pytest.approx(57.5)
+    assert "57.5 mph" in _crossing_summary(page)
+    assert page.evaluate("() => window.__dlfBusySeen") > 0, "no busy state"
+    assert page.evaluate("() => window.__dlfChanges") == 1, "one recompute, of the last value"
+    assert "up to date" in page.locator(".dlf-status").inner_text()
+    _no_widget_errors(page, watch)
+
+
+FIRST_RUN_NOTEBOOK = {
+    "cells": [{"cell_type": "code", "execution_count": None, "id": "first-run",
+               "metadata": {}, "outputs": [],
+               "source": "from dlfkit.ui import panels, plotting\nplotting.notebook_output()\n"
+                         "panels.prepare_engine()\n"
+                         "crossing = panels.crossing_panel()\ncrossing.show()\n"}],
+    "metadata": {"kernelspec": {"display_name": "Python 3 (ipykernel)", "language": "python",
+                                "name": "python3"}},
+    "nbformat": 4, "nbformat_minor": 5}
+
+
+def test_first_run_on_a_fresh_install_says_it_compiles(browser, tmp_path):
+    """An empty compile cache (a fresh install): the panel is on the page with "compiling the
+    engine once" before the first crossing, then draws it and says "up to date"."""
+    import json
+    bs.require_module("voila", "pip install -e '.[test]'")
+    nb = tmp_path / "first_run.ipynb"
+    nb.write_text(json.dumps(FIRST_RUN_NOTEBOOK))
+    cache = tmp_path / "numba-cache"
+    cache.mkdir()
+    server = bs.VoilaServer(nb, tmp_path / "voila.log", env={"NUMBA_CACHE_DIR": str(cache)})
+    with server:
+        page, watch = browser.page()
+        page.set_viewport_size({"width": 1366, "height": 768})
+        page.goto(server.url, wait_until="load", timeout=120_000)
+        status = page.locator(".dlf-status")
+        status.first.wait_for(state="visible", timeout=120_000)
+        text = status.first.inner_text()
+        bs.screenshot(page, "live20-first-run")
+        assert "compiling the engine once" in text, text
+        assert _wait_until(page, lambda: "up to date" in status.first.inner_text(), 180), \
+            status.first.inner_text()
+        assert "DLF = " in _crossing_summary(page)
+        bs.screenshot(page, "live20-first-run-done")
+        _no_widget_errors(page, watch)

@@ -351,7 +351,7 @@ class Panel:
             what = "computing…" if not self._NEEDS_ENGINE or (
                 not self._pending_first and _engine_ready()) else \
                 f"{self._compile_text()}…"
-            text = f"<span class='dlf-busy-text' style='color:#8a5a00'>&#9203; {what}</span>"
+            text = f"<span class='dlf-busy-text' style='color:#8a5a00'>{what}</span>"
         elif self.message:
             text = f"<span class='dlf-message' style='color:#b00'>{html.escape(self.message)}</span>"
         elif self._error:

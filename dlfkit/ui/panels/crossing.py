@@ -7,6 +7,7 @@ import numpy as np
 from ...simulation import simulate
 from .. import plotting as P
 from .base import Panel, _decimate, _TruckWeight
+from .controls import _CHOICES
 
 __all__ = ["crossing_panel"]
 
@@ -109,11 +110,19 @@ class _CrossingPanel(_TruckWeight):
         s, m = self.summary, self._state
         q = self._RESPONSE_AXIS[self.settings.response][0]
         fv = ", ".join(f"{f:.2f}" for f in s["vehicle_frequencies"][:3])
+        span = f"{self._d(m['span'], 'length'):.1f} {self._u('length')}"
+        bridge = (f"{int(m['n_spans'])} continuous spans of {span}"
+                  if m.get("bridge_type") == "continuous" else f"a {span} span")
+        follower = ""
+        if m.get("second_truck", "none") != "none":
+            follower = (f", followed by a {m['second_truck']} of "
+                        f"{self._d(m['second_gross_weight'], 'force'):.1f} {self._u('force')} "
+                        f"{self._d(m['gap'], 'length'):.0f} {self._u('length')} behind")
+        response = dict((v, t) for t, v in _CHOICES["response"][1])[self.settings.response]
         return [f"{m['truck']}, {self._d(m['gross_weight'], 'force'):.1f} {self._u('force')} at "
-                f"{self._d(m['speed'], 'speed'):.1f} {self._u('speed')} on a "
-                f"{self._d(m['span'], 'length'):.1f} {self._u('length')} span "
-                f"(f1 = {s['f1']:.3f} Hz, α = v/(2 f1 L) = {s['alpha']:.3f})",
-                f"<b>DLF = {s['dlf']:.3f}</b> ({s['response']}) &nbsp; extreme dynamic "
+                f"{self._d(m['speed'], 'speed'):.1f} {self._u('speed')}{follower} on "
+                f"{bridge} (f1 = {s['f1']:.3f} Hz, α = v/(2 f1 L) = {s['alpha']:.3f})",
+                f"<b>DLF = {s['dlf']:.3f}</b> ({response}) &nbsp; extreme dynamic "
                 f"{self._d(s['max_dynamic'], q):.3f} {self._u(q)}, "
                 f"static {self._d(s['max_static'], q):.3f} "
                 f"{self._u(q)}; wheel lift-off: {'yes' if s['lifted_off'] else 'no'}",
