@@ -206,16 +206,17 @@ def _tables_03(tables, checked):
 def _tables_04(tables, checked):
     import dlfkit
     from dlfkit.data import load_table
-    t5 = _find(tables, "paper_mean", "paper_sd")               # Table 5 beside the paper's
+    t5 = _find(tables, "paper mean", "paper SD")               # Table 5 beside the paper's
     for truck, row in load_table("dlf").iterrows():
-        _check(t5, truck, "paper_mean", row["mean"], checked)
-        _check(t5, truck, "paper_sd", row["sd"], checked)
-    codes = _find(tables, "allowance", "factor")
+        _check(t5, truck, "paper mean", row["mean"], checked)
+        _check(t5, truck, "paper SD", row["sd"], checked)
+    factor = "factor 1 + allowance"
+    codes = _find(tables, "dynamic allowance", factor)
     bridge = dlfkit.Bridge.paper_example()
-    _check(codes, "aashto_standard", "factor",
+    _check(codes, "AASHTO Standard (Eq 1)", factor,
            1 + float(dlfkit.codes.aashto_standard_impact(bridge.span)), checked)
-    _check(codes, "aashto_lrfd", "factor", 1 + dlfkit.codes.aashto_lrfd_im(), checked)
-    _check(codes, "ohbdc_1983", "factor",
+    _check(codes, "AASHTO LRFD", factor, 1 + dlfkit.codes.aashto_lrfd_im(), checked)
+    _check(codes, "OHBDC 1983", factor,
            1 + float(dlfkit.codes.ohbdc_1983_dla(bridge.natural_frequencies[0])), checked)
 
 
@@ -513,6 +514,11 @@ def test_report_page_reads_like_a_document(browser, report_dir, name):
     assert page.locator("table.dlf-params").count() == (1 if declared else 0)
     assert "report_mode" not in text
     assert "np.float64(" not in text and "CrossingSettings(" not in text  # no raw reprs
+    # issue #20, report-wide: nothing on the page reads like a Python repr
+    from dlfkit.ui.tables import repr_artefacts
+    assert not repr_artefacts(text), f"{name}: {repr_artefacts(text)[:5]}"
+    width = page.evaluate("() => [document.documentElement.scrollWidth, window.innerWidth]")
+    assert width[0] <= width[1], f"{name}: the page scrolls sideways {width}"
     assert "$" not in page.inner_text(".jp-Notebook").replace("US$", ""), \
         f"{name}: TeX left unrendered"
 
@@ -548,12 +554,15 @@ def test_report_index_lists_headlines_and_times(browser, report_dir):
     page.set_viewport_size({"width": 1400, "height": 900})
     page.goto((report_dir / "index.html").as_uri(), wait_until="load")
     bs.screenshot(page, "report12-index")
+    from dlfkit.ui.tables import repr_artefacts
+    text = page.inner_text("body")
+    assert not repr_artefacts(text), repr_artefacts(text)[:5]
     t = bs.tables(page)[0]
     assert t.index == PAGES
     for n in PAGES:
         assert t.cell(n, "headline result").strip(), n
         assert float(t.cell(n, "time [s]")) > 0
-    assert "paper_mean" in t.cell("04_dynamic_load_factor", "headline result")  # Table 5
+    assert "paper mean" in t.cell("04_dynamic_load_factor", "headline result")  # Table 5
     assert "MathJax" not in page.inner_text("body")
     assert not watch.blocked and not watch.errors()
 

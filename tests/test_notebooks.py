@@ -146,6 +146,10 @@ def test_runs_with_small_parameters_in_report_mode(book, tmp_path, kernel_env):
     assert not [o for o in outputs if "application/vnd.jupyter.widget-view+json"
                 in o.get("data", {})]
     assert any("application/vnd.bokehjs_exec.v0+json" in o.get("data", {}) for o in outputs)
+    # issue #20: no output reads like a Python repr (a table is a formatted table)
+    from dlfkit.ui.tables import repr_artefacts
+    hits = repr_artefacts(report.visible_output_text(nb))
+    assert not hits, hits[:5]
 
 
 # ----------------------------------------------------------------------------- report

@@ -34,7 +34,7 @@ from pathlib import Path
 __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebooks",
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
            "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
-           "data_csv", "headline", "nbformat_output"]
+           "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
 PAPER_PARAMETERS = {
@@ -131,7 +131,11 @@ def current_env_kernel_manager():
     class CurrentEnvKernelSpecManager(KernelSpecManager):
         def get_kernel_spec(self, kernel_name):
             if kernel_name == "python3":
-                return KernelSpec(resource_dir=iks.RESOURCES, **iks.get_kernel_dict())
+                spec = iks.get_kernel_dict()
+                # the kernel's own start-up warnings (e.g. "running over TCP without
+                # encryption", on loopback) are not the report's business
+                spec["argv"] = [*spec["argv"], "--IPKernelApp.log_level=CRITICAL"]
+                return KernelSpec(resource_dir=iks.RESOURCES, **spec)
             return super().get_kernel_spec(kernel_name)
 
     class CurrentEnvKernelManager(AsyncKernelManager):
@@ -240,6 +244,15 @@ body:not(.dlf-show-code) .jp-CodeCell.celltag_parameters,
 body:not(.dlf-show-code) .jp-OutputPrompt,
 body:not(.dlf-show-code) .jp-InputPrompt { display: none; }
 body:not(.dlf-show-code) .jp-CodeCell.dlf-no-output { display: none; }
+table.dlf-table { border-collapse: collapse; margin: .4rem 0 1rem; font-size: 92%; }
+@media print {
+  nav.dlf-nav, #dlf-toggle-code, details.dlf-parameters summary::marker { display: none; }
+  body { background: #fff; }
+  .jp-OutputArea-output, .bk-Figure, .bk-Column, .bk-Row, table, figure, pre {
+    break-inside: avoid; page-break-inside: avoid; }
+  h1, h2, h3 { break-after: avoid; page-break-after: avoid; }
+  .jp-OutputArea-output { max-width: 100%; overflow: visible; }
+}
 </style>
 """
 _TOGGLE_JS = """
@@ -266,7 +279,8 @@ def _nav_bar(nav: dict) -> str:
     parts.append("<span class='dlf-spacer'></span>")
     for key, label in (("csv", "data (CSV)"), ("ipynb", "executed notebook")):
         if nav.get(key):
-            parts.append(f"<a class='dlf-{key}' href='{esc(nav[key])}'>{label}</a>")
+            parts.append(f"<a class='dlf-{key}' href='{esc(nav[key])}' "
+                         f"download='{esc(nav[key])}'>{label}</a>")
     parts.append("<button type='button' id='dlf-toggle-code' aria-pressed='false' "
                  "onclick='dlfToggleCode(this)'>show code</button></nav>")
     return "".join(parts)
@@ -321,6 +335,70 @@ def _share_bokehjs(nb, src: str) -> None:
                 continue
             keep.append(out)
         cell.outputs = keep
+
+
+def dedupe_bokehjs(nb) -> int:
+    """Keep one copy of BokehJS in an executed notebook: the first load output, for JupyterLab.
+
+    A load output holds BokehJS twice (``application/javascript`` for classic Jupyter and
+    ``application/vnd.bokehjs_load.v0+json`` for JupyterLab, megabytes each), and a later
+    ``output_notebook`` adds another; the executed notebook offered beside a page needs one.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        Changed in place.
+
+    Returns
+    -------
+    int
+        Outputs dropped.
+    """
+    seen, dropped = False, 0
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        keep = []
+        for out in cell.get("outputs", []):
+            data = out.get("data", {})
+            if "application/vnd.bokehjs_load.v0+json" in data:
+                if seen:
+                    dropped += 1
+                    continue
+                seen = True
+                if data.pop("application/javascript", None) is not None:
+                    dropped += 1       # the same BokehJS a second time, for classic Jupyter
+            keep.append(out)
+        cell.outputs = keep
+    return dropped
+
+
+def visible_output_text(nb) -> str:
+    """The text a reader sees of a notebook's outputs (HTML without tags, else plain text).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        An executed notebook.
+    """
+    parts = []
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        for out in cell.get("outputs", []):
+            data = out.get("data", {})
+            if out.get("output_type") == "stream":
+                parts.append("".join(out.get("text", "")))
+            elif "text/html" in data:
+                text = "".join(data["text/html"])
+                text = re.sub(r"<(script|style)\b.*?</\1>", " ", text, flags=re.S | re.I)
+                parts.append(html.unescape(re.sub(r"<[^>]+>", " ", text)))
+            elif "application/javascript" in data or "application/vnd.bokehjs_exec.v0+json" \
+                    in data or "application/vnd.bokehjs_load.v0+json" in data:
+                continue
+            elif "text/plain" in data:
+                parts.append("".join(data["text/plain"]))
+    return "\n".join(parts)
 
 
 def nbformat_output(html_text: str):
@@ -598,7 +676,8 @@ def _index_page(rows, meta) -> str:
         data = f"<a href='{esc(r['csv'])}'>csv</a>" if r.get("csv") else ""
         trs.append(f"<tr><td><a href='{esc(r['html'])}'>{esc(r['name'])}</a></td>"
                    f"<td>{esc(r['title'])}</td>"
-                   f"<td class='headline'>{r.get('headline', '')}</td><td>{status}</td>"
+                   f"<td class='headline'><div class='dlf-hl'>{r.get('headline', '')}</div></td>"
+                   f"<td>{status}</td>"
                    f"<td class='num'>{r['seconds']:.1f}</td><td><small>{params}</small></td>"
                    f"<td><a href='{esc(r['ipynb'])}'>ipynb</a> {data}</td></tr>")
     return f"""<!DOCTYPE html>
@@ -606,16 +685,24 @@ def _index_page(rows, meta) -> str:
 <title>dlfkit report</title>
 <style>
 body {{ font-family: system-ui, sans-serif; max-width: 84rem; margin: 2rem auto; color: #222;
-        padding: 0 1rem; }}
+        padding: 0 1rem; box-sizing: border-box; }}
+table.dlf-index {{ table-layout: fixed; }} table.dlf-index td {{ overflow-wrap: anywhere; }}
+td.headline div.dlf-hl {{ overflow-x: auto; max-width: 100%; }}
+td.headline table.dlf-table td, td.headline table.dlf-table th {{ overflow-wrap: normal;
+  white-space: nowrap; }}
+td.headline table.dlf-table {{ width: auto; }} td.headline caption {{ white-space: normal; }}
+table.dlf-index th:nth-child(1) {{ width: 11rem; }} table.dlf-index th:nth-child(2) {{ width: 14rem; }}
+table.dlf-index th:nth-child(4), table.dlf-index th:nth-child(5) {{ width: 4.5rem; }}
+table.dlf-index th:nth-child(6) {{ width: 12rem; }} table.dlf-index th:nth-child(7) {{ width: 6rem; }}
 table {{ border-collapse: collapse; width: 100%; }}
 td, th {{ border-bottom: 1px solid #ddd; padding: .4rem .6rem; text-align: left;
           vertical-align: top; }}
 td.num {{ text-align: right; }} .ok {{ color: #080; }} .bad {{ color: #b00; }}
 small {{ color: #555; }}
-td.headline {{ font-size: 85%; max-width: 40rem; overflow-x: auto; }}
-td:nth-child(2) {{ min-width: 12rem; }} td.headline table {{ border-collapse: collapse; }}
+td.headline {{ font-size: 85%; overflow-x: auto; }}
+td.headline table {{ border-collapse: collapse; }}
 td.headline td, td.headline th {{ padding: .1rem .4rem; border-bottom: 1px solid #eee; }}
-td.headline pre {{ white-space: pre-wrap; margin: 0; }}
+td.headline pre {{ white-space: pre-wrap; margin: 0; font: inherit; }}
 </style></head><body>
 <h1>dlfkit report</h1>
 <p>Hwang &amp; Nowak (1989), <i>Dynamic Analysis of Girder Bridges</i>, reproduced with dlfkit
@@ -750,6 +837,13 @@ def run_report(args) -> int:
             error = f"{type(exc).__name__}: {exc}".splitlines()[0]
             nb = nbformat.read(b, as_version=4) if not executed.exists() else \
                 nbformat.read(executed, as_version=4)
+        if dedupe_bokehjs(nb):
+            nbformat.write(nb, executed)
+        from ..ui.tables import repr_artefacts
+        reprs = repr_artefacts(visible_output_text(nb))
+        if reprs:
+            print(f"  {b.stem}: {len(reprs)} output(s) read like a Python repr, e.g. {reprs[0]}",
+                  flush=True)
         csv_name = f"{b.stem}.csv"
         (out / csv_name).write_text(data_csv(nb), encoding="utf-8")
         nav = {"prev": {"href": f"{plans[i - 1][0].stem}.html", "title": titles[i - 1]}

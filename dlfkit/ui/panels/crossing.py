@@ -96,7 +96,7 @@ class _CrossingPanel(_TruckWeight):
             names))
         P.set_units(self.figures["contact"], y_unit=self._u("force"))
         if self.profile is None:
-            x = np.array([r.front_axle_position[0], self.settings.span])
+            x = np.array([r.front_axle_position[0], self.bridge.length])   # every span
             z = np.zeros(2)
         else:
             x, z = self.profile.x, self.profile.elevation
