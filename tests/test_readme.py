@@ -53,3 +53,14 @@ def test_extending_example_runs_as_written():
     namespace = {}
     exec(compile(code, "README extending", "exec"), namespace)
     assert 0.9 < namespace["quarter"].dlf < 2.0
+
+
+def test_girder_bridges_block_runs_as_written(capsys):
+    code = _block("Girder bridges: the one-beam assumption put to the test", "python")
+    namespace = {}
+    exec(compile(code, "README girder bridges", "exec"), namespace)
+    d = namespace["run"].distribution()
+    assert d["static_share"].sum() == __import__("pytest").approx(1.0)
+    assert len(namespace["spec"].girder_summary()) == 5
+    assert "lrfd_one_lane" in capsys.readouterr().out
+    assert namespace["lrfd"]["lrfd_one_lane"].iloc[2] == __import__("pytest").approx(0.4117, abs=1e-4)

@@ -134,6 +134,66 @@ def single_crossing_times(repeats: int = 30) -> dict:
     return {k: np.array(v) for k, v in out.items()}
 
 
+def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
+                   seed: int = 1) -> dict:
+    """The girder bridge's speed: one T5 crossing on ``Grillage.paper_example()`` (5 girders,
+    20 modes) against the beam, and the four trucks' Monte Carlo on it.
+
+    The crossing is :func:`single_crossing_times`' (T5, 350 kN, 24.6 m/s, the same rough road,
+    the same truck each call, with histories), on the grillage in lane 0 with every girder's
+    mid-span moment, and on the paper's beam (5 modes, its midspan deflection). The Monte Carlo
+    runs S2, S3, T4 and T5 at ``n_weights`` x ``n_profiles`` each, centred in lane 0, every
+    girder's mid-span moment.
+
+    Parameters
+    ----------
+    repeats : int
+        Calls per crossing case [-].
+    n_weights, n_profiles : int
+        Monte Carlo size per truck [-].
+    seed : int
+        Root seed [-].
+
+    Returns
+    -------
+    dict
+        ``grillage_ms``, ``beam_ms`` (per call), ``monte_carlo_s`` and ``crossings``.
+    """
+    from .. import Bridge, RoadProfile, dlf_spectrum, simulate
+    from ..bridges import Grillage
+    from ..montecarlo import LateralPosition
+    from ..responses import Moment
+    from ..simulation import required_profile_range
+    from ..vehicles.paper_trucks import paper_truck
+
+    grillage, beam, speed = Grillage.paper_example(), Bridge.paper_example(), 24.6
+    resp = grillage.girder_responses(Moment(0.5 * grillage.length))
+    y = grillage.lane_centre(0)
+    truck = paper_truck("T5", 350e3)
+    lo, hi = required_profile_range(truck.length, beam.span, speed, 50.0)
+    profile = RoadProfile.from_psd(5e-6, 2.0, start=lo - 1, end=hi + 1, method="fft", seed=1)
+    cases = {"grillage": lambda: simulate(truck, grillage, speed, profile, responses=resp,
+                                          lateral_position=y),
+             "beam": lambda: simulate(truck, beam, speed, profile)}
+    out = {k: [] for k in cases}
+    for f in cases.values():
+        f()
+    for _ in range(repeats):
+        for k, f in cases.items():          # interleaved: the machine's drift hits both
+            t0 = time.perf_counter()
+            f()
+            out[k].append((time.perf_counter() - t0) * 1e3)
+    dlf_spectrum("S2", 1, 2, bridge=grillage, responses=resp, seed=seed, progress=False,
+                 lateral=LateralPosition.in_lane(0))
+    t0 = time.perf_counter()
+    for name in ("S2", "S3", "T4", "T5"):
+        dlf_spectrum(name, n_weights, n_profiles, bridge=grillage, responses=resp, seed=seed,
+                     progress=False, lateral=LateralPosition.in_lane(0))
+    mc = time.perf_counter() - t0
+    return {"grillage_ms": np.array(out["grillage"]), "beam_ms": np.array(out["beam"]),
+            "monte_carlo_s": mc, "crossings": 4 * n_weights * n_profiles}
+
+
 _COLD_CODE = """
 import json, time
 t0 = time.perf_counter()
@@ -248,6 +308,17 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     result.update({"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
                    "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb(),
                    "loop_s": loop_s, "gflops": gflops})
+    g = grillage_times(n_weights=n_weights, n_profiles=n_profiles, seed=seed)
+    ratio = np.median(g["grillage_ms"]) / np.median(g["beam_ms"])
+    print_fn(f"girder bridge (Grillage.paper_example(): 5 girders, 20 modes, truck in lane 0, "
+             f"every girder's mid-span moment): one T5 crossing with histories "
+             f"{_stats(g['grillage_ms'])}, the beam's (5 modes) {_stats(g['beam_ms'])}: "
+             f"{ratio:.2f}x (medians)")
+    print_fn(f"  Monte Carlo on it, 4 trucks x {n_weights} x {n_profiles} = {g['crossings']} "
+             f"crossings: {g['monte_carlo_s']:.2f} s")
+    result.update(grillage_one_crossing_ms=float(np.median(g["grillage_ms"])),
+                  beam_one_crossing_ms=float(np.median(g["beam_ms"])),
+                  grillage_ratio=float(ratio), grillage_monte_carlo_s=g["monte_carlo_s"])
     rows = []
     per = [_reference_comparison(spectra[t], reference_samples, bridge, rows) for t in spectra]
     per = [p for p in per if p is not None]

@@ -22,7 +22,7 @@ from .suspension import LeafSpring, LinearSuspension
 from ..units import FT, G, INCH, LB, LB_PER_IN
 from .axles import ARRANGEMENTS, AxleGroup
 from .inertia import body_pitch_inertia
-from .models import RigidTruck, TractorTrailer
+from .models import DEFAULT_TRACK_WIDTH, RigidTruck, TractorTrailer
 
 __all__ = ["TruckAssumptions", "paper_truck", "PAPER_TRUCKS", "truck_layout"]
 
@@ -99,6 +99,10 @@ class TruckAssumptions:
         Default 4.25 ft (1.30 m) [A], a usual tandem spacing; not used when lumped.
     tandem_load_sharing : float
         With ``tandems="independent"``: the equalizing link's share in [0, 1] [-]. Default 0 [A].
+    track_width : float
+        Left to right wheels of every axle [m], in [0, 3]; only a bridge with girders
+        (:class:`~dlfkit.bridges.Grillage`) reads it. Default 6 ft [A: the AASHTO design
+        truck's transverse wheel spacing].
     """
 
     suspension: str = "leaf"
@@ -125,6 +129,7 @@ class TruckAssumptions:
     tandems: str = "lumped"
     tandem_spread: float = 4.25 * FT
     tandem_load_sharing: float = 0.0
+    track_width: float = DEFAULT_TRACK_WIDTH
 
     def __post_init__(self):
         if self.suspension not in ("leaf", "linear"):
@@ -287,10 +292,11 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
         inertia = body_pitch_inertia(body, a1 * s, (1 - a1) * s, A.overhang_ratio * s, clip=True)
         if groups is not None:
             return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s,
-                              cg_fraction=a1, suspensions=susp, axle_groups=groups)
+                              cg_fraction=a1, suspensions=susp, axle_groups=groups,
+                              track_width=A.track_width)
         return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
                           axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires,
-                          tire_damping=tire_c)
+                          tire_damping=tire_c, track_width=A.track_width)
     return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c,
                             lay["distances"], groups)
 
@@ -349,7 +355,7 @@ def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c, distanc
     common = dict(tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1,
                   trailer_inertia=i2, tractor_wheelbase=s1, trailer_wheelbase=s2,
                   tractor_cg_fraction=a1, fifth_wheel_fraction=a3, trailer_cg_fraction=a5,
-                  suspensions=susp)
+                  suspensions=susp, track_width=A.track_width)
     if groups is not None:
         return TractorTrailer(**common, axle_groups=groups)
     return TractorTrailer(**common, axle_masses=axle_mass, tire_stiffness=tires,
