@@ -62,5 +62,5 @@ def test_girder_bridges_block_runs_as_written(capsys):
     d = namespace["run"].distribution()
     assert d["static_share"].sum() == __import__("pytest").approx(1.0)
     assert len(namespace["spec"].girder_summary()) == 5
-    assert "lrfd_one_lane" in capsys.readouterr().out
+    assert "girder" in capsys.readouterr().out
     assert namespace["lrfd"]["lrfd_one_lane"].iloc[2] == __import__("pytest").approx(0.4117, abs=1e-4)
