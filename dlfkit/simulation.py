@@ -905,7 +905,8 @@ def _wheel_path(bridge, lateral_position, systems, where):
         return bridge, None
     s0 = systems[0]
     for i, s in zip(where[1:], systems[1:]):
-        if not np.array_equal(s.contact_track, s0.contact_track):
+        if not (np.array_equal(s.contact_track, s0.contact_track)
+                and np.array_equal(s.contact_lateral, s0.contact_lateral)):
             raise ValueError(f"vehicle[{i}] has other track widths than vehicle[0]; a batch on "
                              "a bridge with girders holds vehicles of one track")
     n_veh = int(s0.contact_vehicle.max()) + 1
@@ -917,8 +918,8 @@ def _wheel_path(bridge, lateral_position, systems, where):
         raise ValueError(f"lateral_position must be one number or one per vehicle of the convoy "
                          f"({n_veh}) [m], got {y.size}")
     wheels = []
-    for v, t in zip(s0.contact_vehicle, s0.contact_track):
-        c = float(y[v])
+    for v, t, e in zip(s0.contact_vehicle, s0.contact_track, s0.contact_lateral):
+        c = float(y[v]) + float(e)            # the contact's wheel line (a 3-D truck's side)
         wheels.append((c - t / 2, c + t / 2) if t > 0 else (c,))
     bridge.check_wheels([w for pair in wheels for w in pair], "lateral_position")
     return bridge.wheel_path(wheels), tuple(float(v) for v in y)

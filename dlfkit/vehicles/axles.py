@@ -34,7 +34,7 @@ from ..units import G
 from .suspension import LeafSpring, LinearSuspension
 from .system import VehicleSystem
 
-__all__ = ["AxleGroup", "ARRANGEMENTS", "assemble", "lumped_groups"]
+__all__ = ["AxleGroup", "ARRANGEMENTS", "assemble", "assemble_3d", "Roll", "lumped_groups"]
 
 #: The axle-group arrangements.
 ARRANGEMENTS = ("lumped", "walking_beam", "independent")
@@ -62,6 +62,10 @@ class AxleGroup:
         How the axles move (module docstring). Default "lumped".
     load_sharing : float
         With ``"independent"``: the equalizing link's share ``lam`` in [0, 1] [-]. Default 0.
+    roll_inertia : float, optional
+        Roll inertia of the whole group (its axles and wheels) about the vehicle's centre line
+        [kg m^2], > 0; only a three-dimensional truck reads it. Default ``mass`` times the
+        truck's ``axle_roll_gyration`` squared.
     """
 
     mass: float
@@ -71,6 +75,7 @@ class AxleGroup:
     pitch_inertia: float = 0.0
     arrangement: str = "lumped"
     load_sharing: float = 0.0
+    roll_inertia: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "mass", V.positive("mass", self.mass, "kg"))
@@ -99,6 +104,9 @@ class AxleGroup:
                            V.in_range("load_sharing", self.load_sharing, 0.0, 1.0))
         if self.load_sharing and self.arrangement != "independent":
             raise ValueError("load_sharing applies to arrangement='independent' only")
+        if self.roll_inertia is not None:
+            object.__setattr__(self, "roll_inertia",
+                               V.positive("roll_inertia", self.roll_inertia, "kg m^2"))
 
     @property
     def n_axles(self) -> int:
@@ -231,6 +239,176 @@ def assemble(kind, body_names, body_mass, body_row, centres, sprung_loads, group
         tire_damping=np.array(ct)[order],
         leaf_matrix=np.array(leaf_rows).reshape(-1, n), leaf_friction=lf[:, 0],
         leaf_decay_length=lf[:, 1], leaf_initial=lf[:, 2])
+
+
+@dataclass(frozen=True)
+class Roll:
+    """What a three-dimensional truck adds to the planar one (see :func:`assemble_3d`).
+
+    Parameters
+    ----------
+    body_inertias : tuple of float
+        Roll inertia of each rigid body (the truck; or the tractor and the trailer) [kg m^2].
+    body_of_group : tuple of int
+        Which body carries each axle group.
+    track_width : float
+        Left to right tire centres of every axle [m].
+    suspension_spread : float
+        Left to right springs of every group [m].
+    axle_roll_gyration : float
+        Roll radius of gyration of a group without its own ``roll_inertia`` [m].
+    couplings : tuple
+        ``(body_a, body_b, stiffness [N m/rad])``: roll springs between bodies (a fifth wheel).
+    """
+
+    body_inertias: tuple
+    body_of_group: tuple
+    track_width: float
+    suspension_spread: float
+    axle_roll_gyration: float
+    couplings: tuple = ()
+
+
+def assemble_3d(kind, body_names, body_mass, body_row, centres, sprung_loads, groups,
+                suspensions, group_names, roll: Roll) -> VehicleSystem:
+    """A three-dimensional vehicle: :func:`assemble`'s, plus roll, left and right.
+
+    Every rigid body gets a roll DOF and every axle one (a walking beam also the opposite
+    pitch of its left and right beams); every group's suspension is a left and a right spring
+    ``suspension_spread`` apart, every axle a left and a right tire ``track_width`` apart, each
+    with half the group's or axle's rates, damping, leaf friction and static load (a leaf
+    spring per side keeps Fancher's law). A point at lateral offset ``e`` (positive to the
+    right, +y) of a body or an axle moves by ``z + e phi``. Contacts come left then right for
+    each axle, the left ones on track (lane) 0 and the right ones on track 1, each one wheel
+    line at ``-+ track_width / 2`` from the centre line (``contact_lateral``). For motion
+    symmetric about the centre line the roll DOFs stay at rest and the vehicle is the planar
+    one of :func:`assemble` (docs/model.md §2.8).
+
+    Parameters
+    ----------
+    kind, body_names, body_mass, body_row, centres, sprung_loads, groups, suspensions,
+    group_names
+        As :func:`assemble`.
+    roll : Roll
+        The roll inertias, geometry and couplings.
+    """
+    nb = len(body_names)
+    n_bodies = len(roll.body_inertias)
+    names = list(body_names) + [f"roll_{b}" for b in (
+        ("body",) if n_bodies == 1 else ("tractor", "trailer")[:n_bodies])]
+    broll = {b: nb + b for b in range(n_bodies)}
+    blocks = []
+    for g, name in zip(groups, group_names):
+        blocks.append(len(names))
+        if g.arrangement == "lumped" or g.n_axles == 1:
+            names += [f"axle_{name}", f"axle_{name}_roll"]
+        elif g.arrangement == "walking_beam":
+            names += [f"axle_{name}", f"axle_{name}_pitch", f"axle_{name}_roll",
+                      f"axle_{name}_pitch_lr"]
+        else:
+            for j in range(g.n_axles):
+                names += [f"axle_{name}_{j + 1}", f"axle_{name}_{j + 1}_roll"]
+    n = len(names)
+    M = np.zeros((n, n))
+    M[:nb, :nb] = body_mass
+    for b, inertia in enumerate(roll.body_inertias):
+        M[broll[b], broll[b]] = inertia
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    for a, b, k in roll.couplings:
+        r = np.zeros(n); r[broll[a]], r[broll[b]] = 1.0, -1.0
+        K += k * np.outer(r, r)
+    contacts, offsets, W, kt, ct, lane, lateral = [], [], [], [], [], [], []
+    leaf_rows, leaf = [], []
+    sides = (-1.0, 1.0)
+    et, es = 0.5 * roll.track_width, 0.5 * roll.suspension_spread
+
+    def spring(row, s, share):
+        nonlocal K, C
+        K += share * s.stiffness * np.outer(row, row)
+        C += share * s.damping * np.outer(row, row)
+        if isinstance(s, LeafSpring):
+            leaf_rows.append(row)
+            leaf.append((share * s.friction, s.decay_length,
+                         share * s.initial_friction * s.friction))
+
+    def body_at(gi, x, e):
+        r = np.zeros(n)
+        r[:nb] = body_row(gi, x)
+        r[broll[roll.body_of_group[gi]]] += e
+        return r
+
+    def contact(row, x, load, k, c, side):
+        contacts.append(row); offsets.append(x); W.append(0.5 * load)
+        kt.append(0.5 * k); ct.append(0.5 * c)
+        lane.append(0 if side < 0 else 1); lateral.append(side * et)
+
+    for gi, (g, i0, xc, S, s) in enumerate(zip(groups, blocks, centres, sprung_loads,
+                                               suspensions)):
+        e = np.array(g.axle_offsets)
+        load = S + g.mass * G
+        i_roll = g.roll_inertia if g.roll_inertia is not None else \
+            g.mass * roll.axle_roll_gyration ** 2
+        if g.arrangement == "lumped" or g.n_axles == 1:
+            M[i0, i0], M[i0 + 1, i0 + 1] = g.mass, i_roll
+            for side in sides:
+                row = np.zeros(n); row[i0], row[i0 + 1] = 1.0, side * et
+                contact(row, xc, load, g.tire_stiffness * g.n_axles,
+                        g.tire_damping * g.n_axles, side)
+            for side in sides:
+                susp = np.zeros(n); susp[i0], susp[i0 + 1] = 1.0, side * es
+                spring(susp - body_at(gi, xc, side * es), s, 0.5)
+        elif g.arrangement == "walking_beam":
+            M[i0, i0], M[i0 + 1, i0 + 1] = g.mass, g.pitch_inertia
+            M[i0 + 2, i0 + 2], M[i0 + 3, i0 + 3] = i_roll, g.pitch_inertia
+            k = np.full(g.n_axles, g.tire_stiffness)
+            A = np.array([[k.sum(), (k * e).sum()], [(k * e).sum(), (k * e * e).sum()]])
+            yth = np.linalg.lstsq(A, [load, 0.0], rcond=None)[0]
+            for j in range(g.n_axles):
+                for side in sides:
+                    # the side's beam pitches by theta + side * theta_lr
+                    row = np.zeros(n)
+                    row[i0], row[i0 + 1], row[i0 + 2], row[i0 + 3] = \
+                        1.0, e[j], side * et, side * e[j]
+                    contact(row, xc + e[j], k[j] * (yth[0] + e[j] * yth[1]), g.tire_stiffness,
+                            g.tire_damping, side)
+            for side in sides:
+                susp = np.zeros(n); susp[i0], susp[i0 + 2] = 1.0, side * es
+                spring(susp - body_at(gi, xc, side * es), s, 0.5)
+        else:
+            na = g.n_axles
+            d = {side: [] for side in sides}
+            for j in range(na):
+                a = i0 + 2 * j
+                M[a, a], M[a + 1, a + 1] = g.mass / na, i_roll / na
+                for side in sides:
+                    row = np.zeros(n); row[a], row[a + 1] = 1.0, side * et
+                    contact(row, xc + e[j], load / na, g.tire_stiffness, g.tire_damping, side)
+                for side in sides:
+                    dj = np.zeros(n); dj[a], dj[a + 1] = 1.0, side * es
+                    d[side].append(dj - body_at(gi, xc + e[j], side * es))
+            see = float((e * e).sum())
+            for side in sides:
+                dd = np.array(d[side])
+                rock = (e[:, None] * dd).sum(axis=0)
+                for j in range(na):
+                    row = dd[j] - (g.load_sharing * e[j] / see * rock if see > 0 else 0.0)
+                    spring(row, s, 0.5 / na)
+    for row, k, c in zip(contacts, kt, ct):         # the tires, on a rigid road
+        K += k * np.outer(row, row)
+        C += c * np.outer(row, row)
+    offsets = np.array(offsets)
+    order = np.argsort(offsets, kind="stable")
+    first = offsets[order[0]]
+    lf = np.array(leaf, dtype=float).reshape(-1, 3)
+    return VehicleSystem(
+        kind=kind + "3D", dof_names=tuple(names), mass=M, stiffness=K, damping=C,
+        contact_matrix=np.array(contacts)[order], axle_offsets=offsets[order] - first,
+        static_loads=np.array(W)[order], tire_stiffness=np.array(kt)[order],
+        tire_damping=np.array(ct)[order],
+        leaf_matrix=np.array(leaf_rows).reshape(-1, n), leaf_friction=lf[:, 0],
+        leaf_decay_length=lf[:, 1], leaf_initial=lf[:, 2],
+        contact_lane=np.array(lane)[order], contact_lateral=np.array(lateral)[order])
 
 
 def check_suspension(name, s):

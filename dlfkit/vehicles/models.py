@@ -29,17 +29,32 @@ import pandas as pd
 
 from .. import _validate as V
 from ..units import FT, G
-from .axles import AxleGroup, assemble, check_suspension, lumped_groups
+from .axles import AxleGroup, Roll, assemble, assemble_3d, check_suspension, lumped_groups
 from .system import VehicleSystem
 
 __all__ = ["MovingForce", "SprungMass", "RigidTruck", "TractorTrailer", "Convoy",
-           "DEFAULT_TRACK_WIDTH", "MAX_TRACK_WIDTH"]
+           "DEFAULT_TRACK_WIDTH", "MAX_TRACK_WIDTH", "MODELS", "DEFAULT_BODY_ROLL_GYRATION",
+           "DEFAULT_AXLE_ROLL_GYRATION", "DEFAULT_SUSPENSION_SPREAD",
+           "DEFAULT_FIFTH_WHEEL_ROLL_STIFFNESS"]
 
 #: Default track width of a truck, 6 ft [m] [A: the AASHTO design truck's transverse wheel
 #: spacing; docs/model.md §5.5].
 DEFAULT_TRACK_WIDTH = 6.0 * FT
 #: Widest track accepted [m]: road vehicles are at most 2.6 m wide.
 MAX_TRACK_WIDTH = 3.0
+#: Truck models: in the vertical plane (the paper's), or with roll, left and right wheels.
+MODELS = ("planar", "3d")
+#: Roll radius of gyration of a truck body about its centre line [m] [A: of the order of a
+#: third of a 2.44 m body's width and height; docs/model.md §2.8].
+DEFAULT_BODY_ROLL_GYRATION = 0.8
+#: Roll radius of gyration of an axle with its wheels [m] [A: the wheels' mass at about the
+#: tire centres, the axle beam inside them].
+DEFAULT_AXLE_ROLL_GYRATION = 0.6
+#: Left to right suspension springs of an axle [m] [A: leaf-spring seats of a truck axle].
+DEFAULT_SUSPENSION_SPREAD = 1.0
+#: Roll stiffness of the fifth wheel between tractor and trailer [N m/rad] [A: a standard,
+#: non-oscillating fifth wheel, of the order of 10 MN m/rad].
+DEFAULT_FIFTH_WHEEL_ROLL_STIFFNESS = 1.0e7
 
 
 def _tuple_of(name, values, n, check):
@@ -218,6 +233,19 @@ class RigidTruck(_Vehicle):
         Distance across between the left and right wheels (tire centres) of every axle [m], in
         [0, 3]; each wheel carries half the axle load. Default 6 ft (1.829 m) [A: the AASHTO
         design truck's wheel spacing]. Only a :class:`~dlfkit.bridges.Grillage` reads it.
+    model : {"planar", "3d"}
+        In the vertical plane (the paper's, default), or three-dimensional: the body and each
+        axle also roll, every group has a left and a right spring ``suspension_spread`` apart
+        and every axle a left and a right tire ``track_width`` apart, each with half the
+        group's values (docs/model.md §2.8).
+    roll_inertia : float, optional
+        Body roll inertia about its centre line [kg m^2], > 0 (``model="3d"``). Default
+        ``body_mass`` times 0.8 m squared [A].
+    suspension_spread : float
+        Left to right springs [m], in (0, 3] (``model="3d"``). Default 1.0 m [A].
+    axle_roll_gyration : float
+        Roll radius of gyration of a group without its own ``roll_inertia`` [m], > 0.
+        Default 0.6 m [A].
     """
 
     body_mass: float
@@ -230,6 +258,10 @@ class RigidTruck(_Vehicle):
     tire_damping: tuple = (0.0, 0.0)
     axle_groups: tuple | None = None
     track_width: float = DEFAULT_TRACK_WIDTH
+    model: str = "planar"
+    roll_inertia: float | None = None
+    suspension_spread: float = DEFAULT_SUSPENSION_SPREAD
+    axle_roll_gyration: float = DEFAULT_AXLE_ROLL_GYRATION
 
     def __post_init__(self):
         object.__setattr__(self, "body_mass", V.positive("body_mass", self.body_mass, "kg"))
@@ -241,6 +273,7 @@ class RigidTruck(_Vehicle):
                                                            0.0, 1.0, lo_open=True, hi_open=True))
         _check_groups(self, 2)
         _check_track(self)
+        _check_roll(self, ("roll_inertia",))
 
     def body_mass_matrix(self) -> np.ndarray:
         """Body mass matrix in ``(y1, y2)`` (docs/model.md §2.2, symmetric form of Eq 4) [kg]."""
@@ -255,10 +288,15 @@ class RigidTruck(_Vehicle):
         """Compile to a :class:`VehicleSystem`: DOFs ``(y1, y2)`` then each group's own."""
         a1, s = self.cg_fraction, self.axle_spacing
         sprung = self.body_mass * G * np.array([1.0 - a1, a1])
-        return dataclasses.replace(assemble(
-            "RigidTruck", ("body_front", "body_rear"), self.body_mass_matrix(),
-            lambda g, x: np.array([1.0 - x / s, x / s]), (0.0, s), sprung, self.axle_groups,
-            self.suspensions, ("front", "rear")), contact_track=self.track_width)
+        args = ("RigidTruck", ("body_front", "body_rear"), self.body_mass_matrix(),
+                lambda g, x: np.array([1.0 - x / s, x / s]), (0.0, s), sprung, self.axle_groups,
+                self.suspensions, ("front", "rear"))
+        if self.model == "3d":
+            inertia = self.roll_inertia or self.body_mass * DEFAULT_BODY_ROLL_GYRATION ** 2
+            return assemble_3d(*args, roll=Roll((inertia,), (0, 0), self.track_width,
+                                                self.suspension_spread,
+                                                self.axle_roll_gyration))
+        return dataclasses.replace(assemble(*args), contact_track=self.track_width)
 
 
 @dataclass(frozen=True)
@@ -318,6 +356,12 @@ class TractorTrailer(_Vehicle):
     tire_damping: tuple = (0.0, 0.0, 0.0)
     axle_groups: tuple | None = None
     track_width: float = DEFAULT_TRACK_WIDTH
+    model: str = "planar"
+    tractor_roll_inertia: float | None = None
+    trailer_roll_inertia: float | None = None
+    fifth_wheel_roll_stiffness: float = DEFAULT_FIFTH_WHEEL_ROLL_STIFFNESS
+    suspension_spread: float = DEFAULT_SUSPENSION_SPREAD
+    axle_roll_gyration: float = DEFAULT_AXLE_ROLL_GYRATION
 
     def __post_init__(self):
         for name, unit in (("tractor_mass", "kg"), ("trailer_mass", "kg"),
@@ -334,6 +378,9 @@ class TractorTrailer(_Vehicle):
         object.__setattr__(self, "fifth_wheel_fraction", a3)
         _check_groups(self, 3)
         _check_track(self)
+        _check_roll(self, ("tractor_roll_inertia", "trailer_roll_inertia"))
+        object.__setattr__(self, "fifth_wheel_roll_stiffness", V.positive(
+            "fifth_wheel_roll_stiffness", self.fifth_wheel_roll_stiffness, "N m/rad"))
 
     def body_mass_matrix(self) -> np.ndarray:
         """Body mass matrix in ``(y1, y2, y3)`` (Eq 7's c1..c6) [kg]."""
@@ -376,10 +423,17 @@ class TractorTrailer(_Vehicle):
             f = (x - xk) / s2
             return (1.0 - f) * kingpin + f * np.array([0.0, 0.0, 1.0])
 
-        return dataclasses.replace(assemble(
-            "TractorTrailer", ("tractor_front", "tractor_rear", "trailer"),
-            self.body_mass_matrix(), body_row, (0.0, s1, xk + s2), sprung, self.axle_groups,
-            self.suspensions, ("front", "drive", "trailer")), contact_track=self.track_width)
+        args = ("TractorTrailer", ("tractor_front", "tractor_rear", "trailer"),
+                self.body_mass_matrix(), body_row, (0.0, s1, xk + s2), sprung, self.axle_groups,
+                self.suspensions, ("front", "drive", "trailer"))
+        if self.model == "3d":
+            k2 = DEFAULT_BODY_ROLL_GYRATION ** 2
+            inertias = (self.tractor_roll_inertia or self.tractor_mass * k2,
+                        self.trailer_roll_inertia or self.trailer_mass * k2)
+            return assemble_3d(*args, roll=Roll(
+                inertias, (0, 0, 1), self.track_width, self.suspension_spread,
+                self.axle_roll_gyration, ((0, 1, self.fifth_wheel_roll_stiffness),)))
+        return dataclasses.replace(assemble(*args), contact_track=self.track_width)
 
 
 def _check_track(vehicle) -> None:
@@ -387,6 +441,22 @@ def _check_track(vehicle) -> None:
     vehicle's axle)."""
     object.__setattr__(vehicle, "track_width", V.in_range(
         "track_width", vehicle.track_width, 0.0, MAX_TRACK_WIDTH, unit="m"))
+
+
+def _check_roll(vehicle, inertias) -> None:
+    """Validate ``model`` and the roll parameters of a truck."""
+    if vehicle.model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {vehicle.model!r}")
+    for name in inertias:
+        if getattr(vehicle, name) is not None:
+            object.__setattr__(vehicle, name, V.positive(name, getattr(vehicle, name), "kg m^2"))
+    object.__setattr__(vehicle, "suspension_spread", V.in_range(
+        "suspension_spread", vehicle.suspension_spread, 0.0, MAX_TRACK_WIDTH, lo_open=True,
+        unit="m"))
+    object.__setattr__(vehicle, "axle_roll_gyration", V.positive(
+        "axle_roll_gyration", vehicle.axle_roll_gyration, "m"))
+    if vehicle.model == "3d" and vehicle.track_width <= 0:
+        raise ValueError("track_width must be > 0 m for model='3d' (a left and a right wheel)")
 
 
 def _check_groups(vehicle, n: int) -> None:
@@ -429,12 +499,15 @@ class Convoy(_Vehicle):
         Front vehicle first.
     spacing : sequence of float
         ``d_i``: from the front axle of vehicle ``i`` to the front axle of vehicle ``i + 1``
-        behind it [m], one fewer than ``vehicles``; each must exceed vehicle ``i``'s length
-        (front to last axle), or the vehicles would overlap.
+        behind it [m], >= 0, one fewer than ``vehicles``. Two vehicles in one lane may not
+        overlap (the follower's front axle behind the leader's last); side by side in two
+        lanes they may (0: front axles abreast).
     lanes : sequence of int, optional
-        The lane (road profile) of each vehicle, from 0: trucks in two lanes over one girder
-        line each run on their own profile (give ``simulate`` one profile per lane). Default
-        all in lane 0.
+        The lane (road profile) of each vehicle, from 0: trucks in two lanes each run on their
+        own profile (give ``simulate`` one profile per lane; a three-dimensional truck in lane
+        ``l`` runs the two tracks ``2 l`` and ``2 l + 1``). Default all in lane 0. On a bridge
+        with girders, place the vehicles across with ``simulate(lateral_position=...)``, one
+        value per vehicle.
     """
 
     vehicles: tuple
@@ -453,15 +526,23 @@ class Convoy(_Vehicle):
         if d.size != len(vs) - 1:
             raise ValueError(f"spacing needs {len(vs) - 1} values (one per following vehicle), "
                              f"got {d.size}")
-        for i, (gap, v) in enumerate(zip(d, vs[:-1])):
-            if gap <= v.length:
-                raise ValueError(f"spacing[{i}] = {gap:g} m must exceed vehicles[{i}]'s length "
-                                 f"{v.length:g} m (front to last axle): the vehicles would "
-                                 "overlap")
         lanes = (0,) * len(vs) if self.lanes is None else tuple(self.lanes)
         if len(lanes) != len(vs) or any(isinstance(x, bool) or int(x) != x or x < 0
                                         for x in lanes):
             raise ValueError(f"lanes must be {len(vs)} whole numbers >= 0, got {self.lanes!r}")
+        if np.any(d < 0):
+            raise ValueError(f"spacing must be >= 0 m (vehicle i + 1's front axle at or behind "
+                             f"vehicle i's), got {tuple(d.tolist())}")
+        front = np.concatenate([[0.0], np.cumsum(d)])
+        for i in range(len(vs)):
+            for j in range(i + 1, len(vs)):
+                # vehicles in one lane may not overlap; side by side in two lanes they may
+                if lanes[i] == lanes[j] and front[j] - front[i] <= vs[i].length:
+                    raise ValueError(
+                        f"vehicles[{i}] and vehicles[{j}] overlap in lane {int(lanes[i])}: "
+                        f"vehicles[{j}]'s front axle is {front[j] - front[i]:g} m behind "
+                        f"vehicles[{i}]'s, which is {vs[i].length:g} m long; raise spacing or "
+                        "put them in different lanes")
         object.__setattr__(self, "vehicles", vs)
         object.__setattr__(self, "spacing", tuple(float(x) for x in d))
         object.__setattr__(self, "lanes", tuple(int(x) for x in lanes))
@@ -488,6 +569,7 @@ class Convoy(_Vehicle):
                 r = np.zeros(n); r[sl] = row; leaf_rows.append(r)
             at += s.n_dof
         cat = lambda name: np.concatenate([getattr(s, name) for s in systems])
+        width = max(int(s.contact_lane.max()) + 1 for s in systems)
         return VehicleSystem(
             kind="Convoy[" + ",".join(s.kind for s in systems) + "]", dof_names=tuple(names),
             mass=M, stiffness=K, damping=C, contact_matrix=np.array(contacts).reshape(len(contacts), n),
@@ -499,6 +581,7 @@ class Convoy(_Vehicle):
             leaf_initial=cat("leaf_initial"),
             contact_vehicle=np.concatenate([np.full(s.n_contacts, i)
                                             for i, s in enumerate(systems)]),
-            contact_lane=np.concatenate([np.full(s.n_contacts, lane)
+            # a three-dimensional vehicle runs two tracks: its lane's own pair
+            contact_lane=np.concatenate([lane * width + s.contact_lane
                                          for s, lane in zip(systems, self.lanes)]),
-            contact_track=cat("contact_track"))
+            contact_track=cat("contact_track"), contact_lateral=cat("contact_lateral"))

@@ -22,7 +22,9 @@ from .suspension import LeafSpring, LinearSuspension
 from ..units import FT, G, INCH, LB, LB_PER_IN
 from .axles import ARRANGEMENTS, AxleGroup
 from .inertia import body_pitch_inertia
-from .models import DEFAULT_TRACK_WIDTH, RigidTruck, TractorTrailer
+from .models import (DEFAULT_AXLE_ROLL_GYRATION, DEFAULT_BODY_ROLL_GYRATION,
+                     DEFAULT_FIFTH_WHEEL_ROLL_STIFFNESS, DEFAULT_SUSPENSION_SPREAD,
+                     DEFAULT_TRACK_WIDTH, MODELS, RigidTruck, TractorTrailer)
 
 __all__ = ["TruckAssumptions", "paper_truck", "PAPER_TRUCKS", "truck_layout"]
 
@@ -103,6 +105,19 @@ class TruckAssumptions:
         Left to right wheels of every axle [m], in [0, 3]; only a bridge with girders
         (:class:`~dlfkit.bridges.Grillage`) reads it. Default 6 ft [A: the AASHTO design
         truck's transverse wheel spacing].
+    model : {"planar", "3d"}
+        The paper's planar trucks (default [P]) or three-dimensional ones: roll of the bodies
+        and axles, left and right springs and tires with half the values each (docs/model.md
+        §2.8).
+    body_roll_gyration : float
+        Roll radius of gyration of each body about its centre line [m] (``model="3d"``).
+        Default 0.8 m [A].
+    axle_roll_gyration : float
+        Roll radius of gyration of each axle group [m]. Default 0.6 m [A].
+    suspension_spread : float
+        Left to right suspension springs [m]. Default 1.0 m [A].
+    fifth_wheel_roll_stiffness : float
+        Tractor-trailer roll coupling [N m/rad]. Default 10 MN m/rad [A].
     """
 
     suspension: str = "leaf"
@@ -130,8 +145,17 @@ class TruckAssumptions:
     tandem_spread: float = 4.25 * FT
     tandem_load_sharing: float = 0.0
     track_width: float = DEFAULT_TRACK_WIDTH
+    model: str = "planar"
+    body_roll_gyration: float = DEFAULT_BODY_ROLL_GYRATION
+    axle_roll_gyration: float = DEFAULT_AXLE_ROLL_GYRATION
+    suspension_spread: float = DEFAULT_SUSPENSION_SPREAD
+    fifth_wheel_roll_stiffness: float = DEFAULT_FIFTH_WHEEL_ROLL_STIFFNESS
 
     def __post_init__(self):
+        if self.model not in MODELS:
+            raise ValueError(f"model must be one of {MODELS}, got {self.model!r}")
+        if not (isinstance(self.body_roll_gyration, (int, float)) and self.body_roll_gyration > 0):
+            raise ValueError(f"body_roll_gyration must be > 0 m, got {self.body_roll_gyration!r}")
         if self.suspension not in ("leaf", "linear"):
             raise ValueError(f"suspension must be 'leaf' or 'linear', got {self.suspension!r}")
         if self.single_unit_rear not in ("mid", "rear"):
@@ -293,12 +317,28 @@ def paper_truck(name: str, gross_weight, assumptions: TruckAssumptions | None = 
         if groups is not None:
             return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s,
                               cg_fraction=a1, suspensions=susp, axle_groups=groups,
-                              track_width=A.track_width)
+                              **_roll_args(A, body))
         return RigidTruck(body_mass=body, pitch_inertia=inertia, axle_spacing=s, cg_fraction=a1,
                           axle_masses=axle_mass, suspensions=susp, tire_stiffness=tires,
-                          tire_damping=tire_c, track_width=A.track_width)
+                          tire_damping=tire_c, **_roll_args(A, body))
     return _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c,
                             lay["distances"], groups)
+
+
+def _roll_args(A: TruckAssumptions, *masses) -> dict:
+    """The track and, for ``model="3d"``, the roll inertias of the bodies (one mass: a rigid
+    truck; two: tractor and trailer) and the roll geometry, for the truck models."""
+    out = {"track_width": A.track_width, "model": A.model}
+    if A.model == "3d":
+        k2 = A.body_roll_gyration ** 2
+        names = ("roll_inertia",) if len(masses) == 1 else ("tractor_roll_inertia",
+                                                            "trailer_roll_inertia")
+        out.update({n: m * k2 for n, m in zip(names, masses)})
+        out.update(suspension_spread=A.suspension_spread,
+                   axle_roll_gyration=A.axle_roll_gyration)
+        if len(masses) == 2:
+            out["fifth_wheel_roll_stiffness"] = A.fifth_wheel_roll_stiffness
+    return out
 
 
 def _check_tandem_spread(name, A: TruckAssumptions, axles, distances):
@@ -355,7 +395,7 @@ def _tractor_trailer(name, W, A, sprung, axle_mass, susp, tires, tire_c, distanc
     common = dict(tractor_mass=w1 / G, trailer_mass=w2 / G, tractor_inertia=i1,
                   trailer_inertia=i2, tractor_wheelbase=s1, trailer_wheelbase=s2,
                   tractor_cg_fraction=a1, fifth_wheel_fraction=a3, trailer_cg_fraction=a5,
-                  suspensions=susp, track_width=A.track_width)
+                  suspensions=susp, **_roll_args(A, w1 / G, w2 / G))
     if groups is not None:
         return TractorTrailer(**common, axle_groups=groups)
     return TractorTrailer(**common, axle_masses=axle_mass, tire_stiffness=tires,

@@ -52,6 +52,10 @@ class VehicleSystem:
         Which vehicle of a convoy each contact belongs to (all 0 for one vehicle).
     contact_lane : numpy.ndarray of int
         Which lane (road profile) each contact runs on (all 0 for one vehicle).
+    contact_lateral : numpy.ndarray
+        Lateral offset of each contact's wheel line from the vehicle's centre line [m],
+        positive to the right (+y); all zero for a planar vehicle, ``-+ track / 2`` for the
+        left and right wheels of a three-dimensional one.
     contact_track : numpy.ndarray
         Track width of each contact [m]: its axle load is shared equally by two wheels this far
         apart across the deck, centred on the vehicle's centre line (0: one wheel line, all
@@ -79,6 +83,7 @@ class VehicleSystem:
     contact_vehicle: np.ndarray | None = None
     contact_lane: np.ndarray | None = None
     contact_track: np.ndarray | None = None
+    contact_lateral: np.ndarray | None = None
     contact_dof: np.ndarray | None = None
     leaf_body_dof: np.ndarray | None = None
     leaf_axle_dof: np.ndarray | None = None
@@ -113,6 +118,9 @@ class VehicleSystem:
         track = np.zeros(nc) if self.contact_track is None else \
             np.broadcast_to(np.asarray(self.contact_track, float), (nc,)).copy()
         object.__setattr__(self, "contact_track", track)
+        lat = np.zeros(nc) if self.contact_lateral is None else \
+            np.broadcast_to(np.asarray(self.contact_lateral, float), (nc,)).copy()
+        object.__setattr__(self, "contact_lateral", lat)
 
     @property
     def n_dof(self) -> int:
