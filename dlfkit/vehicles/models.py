@@ -339,6 +339,16 @@ class TractorTrailer(_Vehicle):
     track_width : float
         Distance across between the left and right wheels of every axle [m], in [0, 3]. Default
         6 ft (1.829 m) [A: the AASHTO design truck's wheel spacing].
+    model : {"planar", "3d"}
+        In the vertical plane (default) or three-dimensional (see :class:`RigidTruck`).
+    tractor_roll_inertia, trailer_roll_inertia : float, optional
+        Roll inertias of the bodies about the centre line [kg m^2], > 0. Default each mass times
+        0.8 m squared [A].
+    fifth_wheel_roll_stiffness : float
+        Roll stiffness between tractor and trailer at the fifth wheel [N m/rad], > 0. Default
+        10 MN m/rad [A].
+    suspension_spread, axle_roll_gyration : float
+        As :class:`RigidTruck` [m].
     """
 
     tractor_mass: float
