@@ -27,7 +27,7 @@ from .vehicles.models import Convoy
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 
 __all__ = ["VehicleFamily", "paper_family", "TwoTruckTraffic", "DEFAULT_GAP_MEAN",
-           "DEFAULT_GAP_RANGE"]
+           "DEFAULT_GAP_RANGE", "SideBySideTraffic", "DEFAULT_SIDE_OFFSET_RANGE"]
 
 #: Mean clear gap between a truck and the one following it [m] [A]: about 0.8 s at 55 mph,
 #: closely following traffic, the kind that puts two trucks on a span at once.
@@ -147,6 +147,139 @@ def paper_family(name: str, assumptions: TruckAssumptions | None = None) -> Vehi
     return VehicleFamily(name, _PaperFactory(name, assumptions or TruckAssumptions()),
                          row.mean_kips * KIP, row.sd_kips * KIP, row.min_kips * KIP,
                          row.max_kips * KIP)
+
+
+#: Range of the longitudinal offset between two trucks side by side (the second truck's
+#: front axle behind the first's; negative: ahead) [m] [A: uniform over about a truck length
+#: either way, so that both are on a short span together in most events].
+DEFAULT_SIDE_OFFSET_RANGE = (-10.0, 10.0)
+#: Spawn-key slot of side-by-side events (apart from the two-truck events' _KEY_TRAFFIC).
+_KEY_SIDE = 5
+
+
+@dataclass(frozen=True)
+class SideBySideTraffic:
+    """Multiple-presence events on a bridge with girders: a second truck in the adjacent lane.
+
+    Each Monte Carlo crossing is run again with a second truck beside it: its type drawn from
+    ``mix`` (Table 1 [P]), its weight from its Table 2 row [P], the longitudinal offset of its
+    front axle uniform on ``offset_range`` [A], and both trucks' lateral positions drawn from
+    the run's ``lateral`` distribution in their own lanes (the second in the lane next to the
+    first's, on the side of the deck's axis) [A]. Each event's draws come from its crossing's
+    ``SeedSequence``, so events are the same on any executor.
+
+    Parameters
+    ----------
+    mix : dict, optional
+        Second truck type -> frequency of occurrence (any scale); default Table 1 [P].
+    offset_range : (float, float)
+        Its front axle behind the first's [m] (negative: ahead), uniform. Default
+        :data:`DEFAULT_SIDE_OFFSET_RANGE` [A].
+    """
+
+    mix: dict | None = None
+    offset_range: tuple = DEFAULT_SIDE_OFFSET_RANGE
+
+    def __post_init__(self):
+        base = TwoTruckTraffic(mix=self.mix)            # the same checks of the mix
+        object.__setattr__(self, "mix", base.mix)
+        o = self.offset_range
+        if isinstance(o, (str, bytes)) or np.ndim(o) != 1 or len(o) != 2:
+            raise TypeError(f"offset_range must be two numbers (low, high) [m], got {o!r}")
+        lo = V.as_float("offset_range[0]", o[0], "a distance [m]")
+        hi = V.as_float("offset_range[1]", o[1], "a distance [m]")
+        if hi < lo or max(abs(lo), abs(hi)) > 100.0:
+            raise ValueError(f"offset_range must be (low, high) with low <= high, within "
+                             f"+-100 m, got {self.offset_range}")
+        object.__setattr__(self, "offset_range", (lo, hi))
+
+    @property
+    def longest_offset(self) -> float:
+        """The largest distance between the two front axles [m]."""
+        return max(abs(v) for v in self.offset_range)
+
+    def other_lane(self, bridge, lane: int) -> int:
+        """The lane of the second truck: next to ``lane``, towards the deck's axis.
+
+        Parameters
+        ----------
+        bridge : Grillage
+            The bridge (its lanes).
+        lane : int
+            The first truck's lane.
+        """
+        n = len(bridge.lane_centres)
+        if n < 2:
+            raise ValueError(f"side-by-side events need two lanes; this roadway has {n}")
+        centre = bridge.lane_centre(lane)
+        return lane + 1 if (centre <= 0 and lane + 1 < n) or lane == 0 else lane - 1
+
+    def draw(self, seed: int, weight_index, profile_index) -> dict:
+        """Second truck type, weight [N], offset [m] and a uniform number for its lateral
+        position of each crossing ``(i, j)``.
+
+        Parameters
+        ----------
+        seed : int
+            The run's root seed.
+        weight_index, profile_index : array_like of int
+            The crossings.
+        """
+        types = list(self.mix)
+        p = np.array([self.mix[k] for k in types], float)
+        cum = np.cumsum(p / p.sum())
+        t2 = load_table("gross_weight")
+        from scipy.special import ndtr, ndtri
+        lo, hi = self.offset_range
+        out = {"side_truck": [], "side_weight_n": [], "side_offset_m": [], "side_u": [],
+               "side_seed": []}
+        for i, j in zip(np.asarray(weight_index), np.asarray(profile_index)):
+            ss = np.random.SeedSequence(seed, spawn_key=(_KEY_SIDE, int(i), int(j)))
+            u = np.random.default_rng(ss).random(4)
+            k = types[min(int(np.searchsorted(cum, u[0], side="right")), len(types) - 1)]
+            row = t2.loc[k]
+            a, b = ndtr((row.min_kips - row.mean_kips) / row.sd_kips), \
+                ndtr((row.max_kips - row.mean_kips) / row.sd_kips)
+            w = (row.mean_kips + row.sd_kips * ndtri(a + u[1] * (b - a))) * KIP
+            out["side_truck"].append(k)
+            out["side_weight_n"].append(float(w))
+            out["side_offset_m"].append(float(lo + u[2] * (hi - lo)))
+            out["side_u"].append(float(u[3]))
+            out["side_seed"].append(int(ss.generate_state(1)[0]))
+        return out
+
+    def convoy(self, first, side_type: str, side_weight: float, offset: float,
+               assumptions: TruckAssumptions | None = None):
+        """The two trucks of one event and which of them is in the first truck's lane.
+
+        Parameters
+        ----------
+        first : vehicle model
+            The crossing's truck.
+        side_type : str
+            Paper truck type of the second truck.
+        side_weight : float
+            Its gross weight [N].
+        offset : float
+            Its front axle behind the first's [m] (negative: ahead).
+        assumptions : TruckAssumptions, optional
+            For building the second truck.
+
+        Returns
+        -------
+        tuple
+            The :class:`~dlfkit.vehicles.Convoy` (the leading truck first, lanes 0 and 1
+            for the first and the second truck) and whether the first truck leads.
+        """
+        second = paper_truck(side_type, side_weight, assumptions)
+        if offset >= 0:
+            return Convoy((first, second), (offset,), lanes=(0, 1)), True
+        return Convoy((second, first), (-offset,), lanes=(1, 0)), False
+
+    def to_dict(self) -> dict:
+        """Its parameters, for stored results."""
+        return {"kind": "side_by_side", "mix": dict(self.mix),
+                "offset_range": list(self.offset_range)}
 
 
 @dataclass(frozen=True)

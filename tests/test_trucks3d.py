@@ -129,3 +129,34 @@ def _fields(truck):
     out = {f.name: getattr(truck, f.name) for f in dataclasses.fields(truck)}
     out.update(axle_masses=None, tire_stiffness=None)        # its groups hold them
     return out
+
+
+def test_side_by_side_monte_carlo(deck):
+    """Multiple presence: each crossing again with a second truck in the adjacent lane; the
+    events are batch-invariant and each is the convoy simulated alone."""
+    from dlfkit.montecarlo import LateralPosition
+    from dlfkit.traffic import SideBySideTraffic
+    resp = deck.girder_responses(Moment(15.24))
+    tr = SideBySideTraffic()
+    kw = dict(bridge=deck, responses=resp, seed=2, lateral=LateralPosition.wander(0, 0.2),
+              traffic=tr, progress=False)
+    a = dlfkit.dlf_spectrum("T5", 2, 2, **kw)
+    b = dlfkit.dlf_spectrum("T5", 2, 2, batch_size=1, **kw)
+    fa = a.to_frame()
+    assert fa.equals(b.to_frame())
+    lane1 = deck.lane_centre(1)
+    room = 0.5 * (deck.lane_width - paper_truck("T5", 2e5).track_width)
+    assert np.all(np.abs(fa["side_lateral_m"] - lane1) <= room)
+    assert set(fa["side_truck"]) <= {"S2", "S3", "T4", "T5"}
+    assert np.all(np.abs(fa["side_offset_m"]) <= 10.0)
+    s = a.girder_summary(events="side_by_side")
+    assert s["static_share"].sum() == pytest.approx(1.0, abs=1e-12)
+    # the pair's static moment exceeds the single truck's on every girder near lane 1
+    for g in (1, 2, 3):
+        assert np.all(fa[f"static_pair_moment@15.24m:G{g}"] > fa[f"static_moment@15.24m:G{g}"])
+    assert a.summary()["side_by_side_mean"] == pytest.approx(fa["dlf_side_by_side"].mean())
+    with pytest.raises(ValueError, match="needs a bridge with girders"):
+        dlfkit.dlf_spectrum("T5", 1, 1, traffic=tr, progress=False)
+    narrow = Grillage.paper_example(n_girders=3)                # a 20 ft roadway: one lane
+    with pytest.raises(ValueError, match="need two lanes"):
+        dlfkit.dlf_spectrum("T5", 1, 1, bridge=narrow, traffic=tr, progress=False)

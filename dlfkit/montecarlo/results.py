@@ -71,7 +71,16 @@ class SpectrumResult:
             "min": d.min(), "p05": np.percentile(d, 5), "p50": np.percentile(d, 50),
             "p95": np.percentile(d, 95), "max": d.max(),
             "lift_off_fraction": float(self.frame["lift_off"].mean()),
-            **self._two_truck_summary(), **self._girder_entries()}, name=self.params["truck"])
+            **self._two_truck_summary(), **self._side_summary(), **self._girder_entries()},
+            name=self.params["truck"])
+
+    def _side_summary(self) -> dict:
+        if "dlf_side_by_side" not in self.frame:
+            return {}
+        d = self.frame["dlf_side_by_side"].to_numpy()
+        return {"side_by_side_mean": d.mean(),
+                "side_by_side_sd": d.std(ddof=1) if d.size > 1 else 0.0,
+                "side_by_side_p95": np.percentile(d, 95), "side_by_side_max": d.max()}
 
     def _girder_entries(self) -> dict:
         """Mean, sd and 95th percentile of each girder response's DLF (``mean:moment@15.24m:G0``)."""
@@ -79,7 +88,7 @@ class SpectrumResult:
             return {}
         out = {}
         for c in self.frame.columns:
-            if c.startswith("dlf_") and ":G" in c:
+            if c.startswith("dlf_") and ":G" in c and not c.startswith("dlf_pair_"):
                 d = self.frame[c].to_numpy()
                 name = c[4:]
                 out[f"mean:{name}"] = d.mean()
@@ -87,7 +96,7 @@ class SpectrumResult:
                 out[f"p95:{name}"] = np.percentile(d, 95)
         return out
 
-    def girder_summary(self, small_share: float = 0.05) -> pd.DataFrame:
+    def girder_summary(self, small_share: float = 0.05, events: str = "single") -> pd.DataFrame:
         """Per girder: its DLF's statistics and its mean static share of the section's total.
 
         Needs a run on a :class:`~dlfkit.bridges.Grillage` with a response asked of every girder
@@ -98,6 +107,9 @@ class SpectrumResult:
         small_share : float
             A girder whose mean static share is below this in size is flagged
             ``small_static`` (its DLF is a ratio of small numbers) [-]. Default 0.05 [A].
+        events : {"single", "side_by_side"}
+            The single trucks (default) or the side-by-side events of
+            ``traffic=SideBySideTraffic()`` (the pair's DLF of each girder).
 
         Returns
         -------
@@ -107,10 +119,14 @@ class SpectrumResult:
             the crossings), ``small_static``.
         """
         import re
+        if events not in ("single", "side_by_side"):
+            raise ValueError(f"events must be 'single' or 'side_by_side', got {events!r}")
+        pre = "" if events == "single" else "pair_"
         groups = {}
         for c in self.frame.columns:
-            m = re.fullmatch(r"dlf_(.+):G(\d+)", c)
-            if m and f"static_{m.group(1)}:G{m.group(2)}" in self.frame:
+            m = re.fullmatch(rf"dlf_{pre}(.+):G(\d+)", c)
+            if m and not (pre == "" and m.group(1).startswith("pair_")) \
+                    and f"static_{pre}{m.group(1)}:G{m.group(2)}" in self.frame:
                 groups.setdefault(m.group(1), []).append(int(m.group(2)))
         if not groups:
             raise ValueError("girder_summary() needs a run on a bridge with girders with a "
@@ -118,11 +134,11 @@ class SpectrumResult:
         rows = []
         for name, girders in groups.items():
             girders = sorted(girders)
-            static = np.stack([self.frame[f"static_{name}:G{g}"].to_numpy() for g in girders],
-                              axis=1)
+            static = np.stack([self.frame[f"static_{pre}{name}:G{g}"].to_numpy()
+                               for g in girders], axis=1)
             share = (static / static.sum(axis=1, keepdims=True)).mean(axis=0)
             for k, g in enumerate(girders):
-                d = self.frame[f"dlf_{name}:G{g}"].to_numpy()
+                d = self.frame[f"dlf_{pre}{name}:G{g}"].to_numpy()
                 rows.append({"response": name, "girder": g, "count": d.size, "mean": d.mean(),
                              "sd": d.std(ddof=1) if d.size > 1 else 0.0,
                              "p05": np.percentile(d, 5), "p50": np.percentile(d, 50),

@@ -21,7 +21,7 @@ from .. import _validate as V
 from ..bridges import BeamBridge, Bridge
 from ..road import RoadProfile
 from ..simulation import largest_time_step, required_profile_range, simulate
-from ..traffic import TwoTruckTraffic, VehicleFamily, paper_family
+from ..traffic import SideBySideTraffic, TwoTruckTraffic, VehicleFamily, paper_family
 from ..vehicles.paper_trucks import PAPER_TRUCKS
 from .lateral import LateralPosition, lateral_positions
 from .options import SpectrumOptions
@@ -77,7 +77,11 @@ def _run_batch(task: dict) -> dict:
     t2 = time.perf_counter()
     out = _crossings(task, trucks, profiles)
     t3 = time.perf_counter()
-    events = _two_truck_events(task, trucks, profiles) if task.get("traffic") else {}
+    if isinstance(task.get("traffic"), SideBySideTraffic):
+        events = _side_by_side_events(task, trucks, profiles, out.pop("_lateral"))
+    else:
+        out.pop("_lateral", None)
+        events = _two_truck_events(task, trucks, profiles) if task.get("traffic") else {}
     t4 = time.perf_counter()
     out.update({"events": events,
                 "timing": {"trucks": t1 - t0, "profiles": t2 - t1, "crossings": t3 - t2,
@@ -125,6 +129,63 @@ def _crossings(task, trucks, profiles) -> dict:
     out["dlf_by_response"] = per
     if y is not None:
         out["dlf_by_response"]["lateral_position_m"] = y
+    out["_lateral"] = y
+    return out
+
+
+def _lane_of(bridge, lat: LateralPosition, y: float) -> int:
+    """The lane a crossing's truck is in: its distribution's, or the nearest for a position."""
+    if lat.kind != "fixed":
+        return lat.lane
+    return int(np.argmin(np.abs(np.asarray(bridge.lane_centres) - y)))
+
+
+def _side_by_side_events(task, trucks, profiles, y) -> dict:
+    """Each crossing again with a second truck in the adjacent lane (multiple presence): the
+    second truck's road is its own profile of the crossing's spectrum (its own seed) [A]."""
+    opt, bridge, part = task["options"], task["bridge"], task["part"]
+    tr: SideBySideTraffic = task["traffic"]
+    lat: LateralPosition = task["lateral"]
+    resp = task.get("responses")
+    ev = tr.draw(task["seed"], part["weight_index"], part["profile_index"])
+    n = len(part)
+    names = [] if resp is None else [r.name for r in resp]
+    out = {"side_truck": np.array(ev["side_truck"], dtype=object),
+           "side_weight_n": np.array(ev["side_weight_n"]),
+           "side_offset_m": np.array(ev["side_offset_m"]), "side_lateral_m": np.empty(n),
+           "dlf_side_by_side": np.empty(n),
+           **{f"dlf_pair_{m}": np.empty(n) for m in names},
+           **{f"static_pair_{m}": np.empty(n) for m in names}}
+    lo, hi = required_profile_range(task["vehicle_length"], bridge.length, opt.speed,
+                                    opt.approach_length)
+    batch = profiles.as_batch()
+    for r in range(n):
+        lane2 = tr.other_lane(bridge, _lane_of(bridge, lat, float(y[r])))
+        other = LateralPosition(kind="lane" if lat.kind == "fixed" else lat.kind, lane=lane2,
+                                sd=lat.sd)
+        y2 = float(other.sample(bridge, task["track_width"], [ev["side_seed"][r]])[0])
+        row = part.iloc[r]
+        p1 = RoadProfile(profiles.x, batch[r])            # the crossing's own road
+        p2 = RoadProfile.from_psd(float(row["a_m3"]), float(row["n"]), start=lo - 1.0,
+                                  end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
+                                  convention=opt.convention, method="fft",
+                                  seed=int(ev["side_seed"][r]),
+                                  fade_in_length=opt.fade_in_length)
+        convoy, first_leads = tr.convoy(trucks[r], ev["side_truck"][r], ev["side_weight_n"][r],
+                                        ev["side_offset_m"][r], opt.assumptions)
+        system = convoy.system()
+        tracks = int(system.contact_lane.max()) + 1
+        per_lane = tracks // 2                     # 1 for planar trucks, 2 for 3-D ones
+        roads = [p1] * per_lane + [p2] * per_lane
+        res = simulate(convoy, bridge, opt.speed, roads,
+                       lateral_position=(float(y[r]), y2) if first_leads else (y2, float(y[r])),
+                       approach_length=opt.approach_length, dt=opt.dt, lift_off=opt.lift_off,
+                       history=False, responses=resp)
+        out["side_lateral_m"][r] = y2
+        out["dlf_side_by_side"][r] = res.dlf_all[0]
+        for rr in res.responses if resp is not None else ():
+            out[f"dlf_pair_{rr.name}"][r] = rr.dlf_all[0]
+            out[f"static_pair_{rr.name}"][r] = rr.static_extreme[0]
     return out
 
 
@@ -151,9 +212,6 @@ def _two_truck_events(task, trucks, profiles) -> dict:
             convoys = [tr.convoy(trucks[r], kind, ev["follower_weight_n"][r], ev["gap_m"][r],
                                  opt.assumptions) for r in rows]
             prof = RoadProfile(profiles.x, batch[rows] if len(rows) > 1 else batch[rows[0]])
-            if task.get("lateral") is not None:
-                raise ValueError("traffic= (two-truck events) is not yet combined with a bridge "
-                                 "with girders")
             res = simulate(convoys if len(rows) > 1 else convoys[0], bridge, opt.speed, prof,
                            approach_length=opt.approach_length, dt=opt.dt,
                            lift_off=opt.lift_off, history=False,
@@ -228,12 +286,16 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         Bridge responses (:mod:`dlfkit.responses`); the frame gets a column ``dlf_<name>`` for
         each, and ``max_dynamic_m``, ``max_static_m``, ``dlf`` are the first one's (in its
         unit). Default the paper's midspan deflection, without extra columns.
-    traffic : TwoTruckTraffic, optional
+    traffic : TwoTruckTraffic or SideBySideTraffic, optional
         Also run each crossing as a two-truck event, a following truck (type from Table 1's
         mix, weight from Table 2, a random gap) on the same deck; the frame gets
         ``follower_truck``, ``follower_weight_n``, ``gap_m`` and ``dlf_two_truck`` (against the
         pair's own static curve), and ``summary()`` the events' statistics. The decks then
         cover the longest pair, so the single-truck DLFs differ from a run without traffic.
+        On a bridge with girders, ``SideBySideTraffic()`` runs each crossing again with a
+        second truck in the adjacent lane (multiple presence): ``side_truck``,
+        ``side_weight_n``, ``side_offset_m``, ``side_lateral_m``, ``dlf_side_by_side`` and,
+        per response, ``dlf_pair_<name>`` and ``static_pair_<name>``.
     lateral : float or LateralPosition, optional
         On a bridge with girders (:class:`~dlfkit.bridges.Grillage`): where each truck's centre
         line runs across the deck, a position [m from the bridge axis] or a
@@ -262,9 +324,9 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
                          f"VehicleFamily, got {truck!r}")
     else:
         family = None
-    if traffic is not None and not isinstance(traffic, TwoTruckTraffic):
-        raise TypeError(f"traffic must be a dlfkit.traffic.TwoTruckTraffic, got "
-                        f"{type(traffic).__name__}")
+    if traffic is not None and not isinstance(traffic, (TwoTruckTraffic, SideBySideTraffic)):
+        raise TypeError(f"traffic must be a dlfkit.traffic.TwoTruckTraffic or "
+                        f"SideBySideTraffic, got {type(traffic).__name__}")
     n_weights = V.integer("n_weights", n_weights, 1)
     n_profiles = V.integer("n_profiles", n_profiles, 1)
     batch_size = V.integer("batch_size", batch_size, 1, 1_000_000)
@@ -294,9 +356,13 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
                          f"{type(bridge).__name__} is one beam")
     if lat is None and hasattr(bridge, "lane_centres"):
         lat = LateralPosition.fixed(0.0)
-    if lat is not None and traffic is not None:
-        raise ValueError("traffic= (two-truck events) is not yet combined with a bridge with "
-                         "girders; run the single trucks, or the events on a beam")
+    if lat is not None and isinstance(traffic, TwoTruckTraffic):
+        raise ValueError("traffic=TwoTruckTraffic() (a follower in the same lane) is not yet "
+                         "combined with a bridge with girders; use SideBySideTraffic() there, "
+                         "or run the following trucks on a beam")
+    if isinstance(traffic, SideBySideTraffic) and lat is None:
+        raise ValueError("traffic=SideBySideTraffic() needs a bridge with girders (dlfkit."
+                         "bridges.Grillage): two trucks side by side need a deck with lanes")
     extra = [] if resp is None else [f"dlf_{r.name}" for r in resp]
     if lat is not None:
         extra = extra + ([] if resp is None else [f"static_{r.name}" for r in resp]) \
@@ -313,7 +379,12 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     track = float(np.max(first.system().contact_track)) if lat is not None else 0.0
     if lat is not None:
         lat.check(bridge, track)
-    if traffic is not None:    # the deck under the longest pair
+    if isinstance(traffic, SideBySideTraffic):       # the second truck may lead or trail
+        length += traffic.longest_offset + max(
+            paper_family(k, opt.assumptions).build(paper_family(k).weight_mean).length
+            for k in traffic.mix)
+        traffic.other_lane(bridge, lat.lane if lat.kind != "fixed" else 0)   # two lanes?
+    elif traffic is not None:    # the deck under the longest pair
         length += traffic.longest_gap + max(
             paper_family(k, opt.assumptions).build(paper_family(k).weight_mean).length
             for k in traffic.mix)
@@ -373,7 +444,14 @@ def _run_rows(base, draws, params, extra, batch_size, executor, progress, partia
             "max_static_m": np.empty(n), "dlf": np.empty(n), "lift_off": np.empty(n, bool),
             **{c: np.empty(n) for c in extra},
             **({"follower_truck": np.empty(n, dtype=object), "follower_weight_n": np.empty(n),
-                "gap_m": np.empty(n), "dlf_two_truck": np.empty(n)} if traffic else {})}
+                "gap_m": np.empty(n), "dlf_two_truck": np.empty(n)}
+               if isinstance(traffic, TwoTruckTraffic) else {}),
+            **({"side_truck": np.empty(n, dtype=object), "side_weight_n": np.empty(n),
+                "side_offset_m": np.empty(n), "side_lateral_m": np.empty(n),
+                "dlf_side_by_side": np.empty(n),
+                **{f"{k}_pair_{r.name}": np.empty(n) for r in (base["responses"] or ())
+                   for k in ("dlf", "static")}}
+               if isinstance(traffic, SideBySideTraffic) else {})}
     filled = np.zeros(n, bool)
     for r0, r1, f in done:
         if r1 > n or filled[r0:r1].any():
