@@ -64,6 +64,8 @@ COHERENCE_MODELS = ("isotropic", "isotropic-band")
 _TRACK_KEY = 0x747261636B
 #: Largest negative Cholesky pivot accepted as rounding of a singular coherence matrix [-].
 _PIVOT_TOL = 1e-9
+_NOT_PSD = ("coherence: the tracks' coherence matrix is not positive semi-definite (no surface "
+            "has these coherences); check the coherence model against the offsets")
 #: Gauss-Legendre points per panel of the band-limited coherence quadrature.
 _GL_POINTS = 16
 #: Relative tolerance on the track offsets' steps for the tracks to count as equally spaced.
@@ -210,12 +212,14 @@ def _cholesky_rows(rho_of_pair, n_tracks: int, shape) -> list:
             for m in range(l):
                 acc -= L[j][m] * L[l][m]
             piv = L[l][l]
-            L[j][l] = np.divide(acc, piv, out=np.zeros(shape), where=piv > _PIVOT_TOL)
+            zero = piv <= _PIVOT_TOL
+            # track l repeats earlier tracks there: C_jl must then follow from them exactly
+            if np.any(zero & (np.abs(acc) > math.sqrt(_PIVOT_TOL))):
+                raise ValueError(_NOT_PSD)
+            L[j][l] = np.divide(acc, piv, out=np.zeros(shape), where=~zero)
         d = 1.0 - sum(L[j][m] ** 2 for m in range(j))
         if np.any(d < -_PIVOT_TOL):
-            raise ValueError("coherence: the tracks' coherence matrix is not positive "
-                             "semi-definite (no surface has these coherences); check the "
-                             "coherence model against the offsets")
+            raise ValueError(_NOT_PSD)
         L[j][j] = np.sqrt(np.maximum(d, 0.0))
     return L
 
@@ -623,12 +627,12 @@ class ParallelTracks:
                              f"strictly increasing, got {x[k - 1] / x_unit:g} then "
                              f"{x[k] / x_unit:g}")
         if _uniform_step(x) is None:
-            step = (x[-1] - x[0]) / steps.size
-            k = int(np.argmax(np.abs(steps - step))) + 1
+            tol = _road._UNIFORM_RTOL * steps[0] + 8.0 * np.finfo(float).eps * np.abs(x).max()
+            k = int(np.flatnonzero(np.abs(steps - steps[0]) > tol)[0]) + 1
             raise ValueError(f"{path}: line {first_line + k}, column {x_column!r}: step "
-                             f"{steps[k - 1] / x_unit:g} differs from the mean step "
-                             f"{step / x_unit:g}: the tracks must share one uniformly spaced "
-                             f"x (resample first)")
+                             f"{steps[k - 1] / x_unit:g} differs from the first step "
+                             f"{steps[0] / x_unit:g}: the tracks must share one uniformly "
+                             f"spaced x (resample first)")
         z = np.array(z)
         groups = [_BATCH_COLUMN.match(c) for c in cols]
         if track_columns is None and all(groups) and len(cols) > 1:
