@@ -27,10 +27,9 @@ For ``G = a gamma^-n`` at every frequency this is
 filter along the track [A]; ``coherence="isotropic-band"`` instead makes the surface's every
 line exactly band-limited (then ``rho`` depends on ``gamma_b``).
 
-Generation [S: the spectral representation of a multivariate process, as in two-track road
-generators (e.g. Rill, "Road Vehicle Dynamics", listing 2.2, in rserban/terrain_generation)]:
-track 0 is exactly :meth:`RoadProfile.from_psd` (same amplitudes, the same phases for the same
-seed); the components of track ``j`` are ``A_k sum_l L_jl(gamma_k) exp(-i theta_lk)``, with
+Generation [R: the spectral representation of correlated processes, Shinozuka & Deodatis
+1991]: track 0 is exactly :meth:`RoadProfile.from_psd` (same amplitudes, the same phases for the
+same seed); the components of track ``j`` are ``A_k sum_l L_jl(gamma_k) exp(-i theta_lk)``, with
 ``theta_l`` independent uniform phases and ``L`` the lower Cholesky factor of the coherence
 matrix ``C_ij = rho(gamma, |y_i - y_j|)``, so every track has the PSD and every pair the
 coherence asked for.
@@ -410,9 +409,6 @@ class ParallelTracks:
             Element ``i`` is track ``i``, driven by the contacts whose ``contact_lane`` is ``i``.
         """
         return list(self.tracks)
-
-    def __len__(self) -> int:
-        return self.n_tracks
 
     def __repr__(self) -> str:
         return (f"ParallelTracks(n_tracks={self.n_tracks}, n_profiles={self.n_profiles}, "

@@ -109,12 +109,13 @@ def test_band_limited_surface():
     band = isotropic_coherence(g, B, N, gamma_range=BAND)
     # independent quadrature of rho = -int G'(m) J0(2 pi b sqrt(m^2 - g^2)) dm / G + jump term
     def ref(gam):
-        f = lambda m: N * m ** (-N - 1) * scipy.special.j0(2 * np.pi * B * math.sqrt(m * m - gam * gam))
-        body = scipy.integrate.quad(f, gam, gb, limit=400)[0]
-        return (body + gb**-N * scipy.special.j0(2 * np.pi * B * math.sqrt(gb**2 - gam**2))) / gam**-N
+        j0 = lambda m: scipy.special.j0(2 * np.pi * B * math.sqrt(m * m - gam * gam))
+        body = scipy.integrate.quad(lambda m: N * m ** (-N - 1) * j0(m), gam, gb, limit=400)[0]
+        return (body + gb**-N * j0(gb)) / gam**-N
     np.testing.assert_allclose(band, [ref(v) for v in g], rtol=0, atol=1e-9)
-    # at low gamma the cut far above hardly matters: within the jump term r^-n of the power law
-    assert abs(band[0] - isotropic_coherence(0.06, B, N)) < (gb / 0.06) ** -N
+    # the cut changes rho by less than 2 (gamma/gamma_b)^n (two terms, each at most r^-n)
+    pure = isotropic_coherence(g, B, N)
+    assert np.all(np.abs(band - pure) < 2 * (g / gb) ** N)
     # spacing 0 is 1; at gamma_b every line's content is along the track: coherence 1; NaN above
     np.testing.assert_allclose(isotropic_coherence(g, 0.0, N, gamma_range=BAND), 1.0, atol=1e-12)
     assert isotropic_coherence(gb, B, N, gamma_range=BAND) == pytest.approx(1.0, abs=1e-12)
@@ -153,6 +154,29 @@ def test_tracks_have_the_isotropic_coherence(spacing, n):
     assert np.all(np.abs(zscore) < 4.5), np.abs(zscore).max()      # ~200 bins, 4.5 sigma
     # the sampling error is what it is said to be: mean z^2 ~ 1 (chi^2 over ~200 bins)
     assert 0.6 < np.mean(zscore**2) < 1.5
+
+
+def test_band_limited_surface_generates_its_coherence():
+    tr = ParallelTracks.from_psd(A, N, track_spacing=B, start=0.0, end=LENGTH, dx=DX,
+                                 method="fft", n_profiles=NPROF, seed=77,
+                                 coherence="isotropic-band")
+    gamma, rho_hat = tr.coherence_estimate(nperseg=NPERSEG)
+    sel = (gamma >= 2 * BAND[0]) & (gamma <= 2.9)
+    rho = isotropic_coherence(gamma[sel], B, N, gamma_range=BAND)
+    k = welch_dof(tr.x.size, NPERSEG, NPROF)
+    # the same 4.5-sigma sampling bound as the power-law surface, up to gamma_b, where this
+    # model's rho oscillates (-0.2 .. 0.3 at 2.8-2.95 c/m) and returns to 1
+    assert np.all(np.abs(rho_hat[sel] - rho) < 4.5 * (1 - rho**2) / math.sqrt(2 * k))
+
+
+def test_per_profile_spectra_and_seeds():
+    a, n = np.array([A, 3 * A]), np.array([1.5, 2.5])
+    kw = dict(track_spacing=B, start=0.0, end=30.0, method="fft")
+    both = ParallelTracks.from_psd(a, n, n_profiles=2, seed=[3, 4], **kw)
+    for i in range(2):   # each row has its own spectrum and coherence, as if made alone
+        alone = ParallelTracks.from_psd(a[i], n[i], seed=[3, 4][i], **kw)
+        np.testing.assert_allclose(both.elevations[:, i], alone.elevations, rtol=0,
+                                   atol=1e-12 * alone.elevations.std())
 
 
 def test_magnitude_squared_coherence_is_scipys():
@@ -377,3 +401,10 @@ KW = dict(start=0.0, end=10.0)
 def test_bad_input_names_the_parameter(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+def test_numbers_quoted_in_the_model_document():
+    # docs/model.md §3.6: n = 1.92, b = 1.8 m
+    rho = isotropic_coherence([0.05, 0.1, 0.2, 0.5], B, N)
+    np.testing.assert_allclose(rho, [0.79, 0.53, 0.22, 0.01], atol=0.006)
+    assert isotropic_coherence(0.108, B, N) == pytest.approx(0.5, abs=0.002)
