@@ -8,15 +8,16 @@ SI units throughout (N, m, kg, s); see :mod:`dlfkit.units` for conversions at th
 
 __version__ = "0.2.0"
 
-from . import bridges, codes, responses, units, vehicles
+from . import bridges, codes, responses, tracks, units, vehicles
 from .bridges import Bridge, cantieni_frequency
 from .montecarlo import SpectrumOptions, SpectrumResult, dlf_spectrum, mixture_summary, traffic_mix
 from .results import SimulationResult
 from .road import RoadProfile
 from .simulation import simulate
+from .tracks import ParallelTracks
 from .vehicles import TruckAssumptions, paper_truck
 
 __all__ = ["Bridge", "RoadProfile", "simulate", "SimulationResult", "cantieni_frequency",
            "dlf_spectrum", "SpectrumResult", "SpectrumOptions", "traffic_mix", "mixture_summary",
            "paper_truck", "TruckAssumptions", "bridges", "responses", "vehicles", "codes",
-           "units", "__version__"]
+           "units", "ParallelTracks", "tracks", "__version__"]
