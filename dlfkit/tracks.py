@@ -338,7 +338,9 @@ class ParallelTracks:
         try:
             z = finite_array("elevations", self.elevations, ndim=(2, 3))
         except TypeError:
-            lengths = [np.shape(t)[-1] if np.ndim(t) else 0 for t in self.elevations]
+            lengths = _ragged_lengths(self.elevations)
+            if lengths is None:
+                raise
             raise ValueError(f"elevations: every track must have len(x) = {x.size} points, "
                              f"got tracks of {lengths} points (tracks of different "
                              f"lengths)") from None
@@ -871,6 +873,18 @@ class ParallelTracks:
                             gamma_range=gamma_range, convention="one-sided", method=method,
                             n_profiles=n_profiles, seed=seed, n_tracks=n_tracks,
                             offsets=offsets, coherence=coherence)
+
+
+def _ragged_lengths(value):
+    """Points per track of a list of 1-D tracks of unequal lengths, else None."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+        return None
+    try:
+        tracks = [np.asarray(t, dtype=float) for t in value]
+    except (TypeError, ValueError):
+        return None
+    lengths = [t.shape[-1] if t.ndim else 0 for t in tracks]
+    return lengths if len(set(lengths)) > 1 else None
 
 
 def _csv_column(df: pd.DataFrame, col: str, path, first_line: int) -> np.ndarray:
