@@ -106,7 +106,7 @@ def _band_coherence(gamma: np.ndarray, b: float, n: float, gamma_b: float) -> np
     (s ~ 1) and its oscillation (period 2 pi / z).
     """
     gamma = np.asarray(gamma, dtype=float)
-    out = np.full(gamma.shape, np.nan)
+    out = np.where(gamma == 0.0, 1.0, np.nan)      # gamma -> 0: the band's end is infinitely far
     inside = (gamma > 0.0) & (gamma <= gamma_b)
     g = gamma[inside]
     if g.size == 0:
@@ -151,7 +151,9 @@ def isotropic_coherence(gamma, track_spacing, n, gamma_range=None):
     gamma_range : (float, float), optional
         Band ``(gamma_a, gamma_b)`` [cycles/m] of every line of the surface.  Only ``gamma_b``
         matters (the coherence at ``gamma`` depends on the spectrum above ``gamma`` only);
-        the result is NaN above ``gamma_b``, and it may dip below 0 just under ``gamma_b``.
+        the result is NaN above ``gamma_b``, and it may dip below 0 just under ``gamma_b``
+        (the sharp cut).  Quadrature on up to 4000 panels of 16 points, enough while
+        ``gamma_b / gamma + 2 b gamma_b`` stays below about 4000.
         Default None: the power law at every frequency.
 
     Returns
