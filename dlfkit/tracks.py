@@ -49,7 +49,7 @@ import scipy.fft
 import scipy.special
 
 from dlfkit import road as _road
-from dlfkit._validate import as_float, finite_array, in_range, nonnegative, positive
+from dlfkit._validate import finite_array, in_range, nonnegative, positive
 from dlfkit.road import DEFAULT_GAMMA_RANGE, ISO8608_CLASSES, RoadProfile, coefficient_per_cycle
 
 __all__ = ["ParallelTracks", "isotropic_coherence", "COHERENCE_MODELS"]

@@ -14,7 +14,7 @@ import scipy.integrate
 import scipy.signal
 import scipy.special
 
-from dlfkit.road import RoadProfile, psd_estimate
+from dlfkit.road import RoadProfile
 from dlfkit.tracks import ParallelTracks, isotropic_coherence
 from dlfkit.units import CM2_PER_CYCLE_PER_M
 
