@@ -46,9 +46,20 @@ MAX_BATCH_SAMPLES = 50_000_000
 
 
 def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
-                     vehicle_length: float) -> RoadProfile:
-    """The road profiles of some crossings, each from its own seed, faded in at the start."""
+                     vehicle_length: float, track_spacing: float | None = None):
+    """The road profiles of some crossings, each from its own seed, faded in at the start.
+
+    With ``track_spacing`` (a three-dimensional truck), two coherent wheel tracks that far
+    apart (:class:`dlfkit.tracks.ParallelTracks`; its first track is the one-track profile).
+    """
     lo, hi = required_profile_range(vehicle_length, bridge.length, opt.speed, opt.approach_length)
+    if track_spacing is not None:
+        from ..tracks import ParallelTracks
+        return ParallelTracks.from_psd(
+            part["a_m3"].to_numpy(), part["n"].to_numpy(), track_spacing=track_spacing,
+            start=lo - 1.0, end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
+            convention=opt.convention, method="fft", n_profiles=len(part),
+            seed=[int(s) for s in part["profile_seed"]], fade_in_length=opt.fade_in_length)
     # Each profile from its own seed: the draws do not depend on how crossings are batched.
     prof = RoadProfile.from_psd(part["a_m3"].to_numpy(), part["n"].to_numpy(), start=lo - 1.0,
                                 end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
@@ -73,7 +84,8 @@ def _run_batch(task: dict) -> dict:
         built[w] = family.build(w)
     trucks = [built[w] for w in part["gross_weight_n"]]
     t1 = time.perf_counter()
-    profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"])
+    profiles = _sample_profiles(part, opt, bridge, task["vehicle_length"],
+                                task.get("track_spacing"))
     t2 = time.perf_counter()
     out = _crossings(task, trucks, profiles)
     t3 = time.perf_counter()
@@ -105,7 +117,7 @@ def _crossings(task, trucks, profiles) -> dict:
         y = lat.sample(bridge, task["track_width"], part["profile_seed"].to_numpy())
         values, inverse = np.unique(y, return_inverse=True)
         groups = [(float(v), np.flatnonzero(inverse == k)) for k, v in enumerate(values)]
-    batch = profiles.as_batch() if len(groups) > 1 else None
+    batch = _rows_of(profiles) if len(groups) > 1 else None
     cols = {"max_dynamic": np.empty(n), "max_static": np.empty(n), "lift_off": np.empty(n, bool)}
     names = [] if resp is None else [r.name for r in resp]
     per = {f"dlf_{m}": np.empty(n) for m in names}
@@ -113,10 +125,10 @@ def _crossings(task, trucks, profiles) -> dict:
         per.update({f"static_{m}": np.empty(n) for m in names})
     for pos, rows in groups:
         if batch is None:
-            tr, prof = trucks, profiles
+            tr, prof = trucks, _as_road(profiles)
         else:
             tr = [trucks[r] for r in rows]
-            prof = RoadProfile(profiles.x, batch[rows] if rows.size > 1 else batch[rows[0]])
+            prof = batch(rows)
         res = simulate(tr if len(tr) > 1 else tr[0], bridge, opt.speed, prof,
                        lateral_position=pos, **kw)
         cols["max_dynamic"][rows], cols["max_static"][rows] = res.max_dynamic, res.max_static
@@ -131,6 +143,23 @@ def _crossings(task, trucks, profiles) -> dict:
         out["dlf_by_response"]["lateral_position_m"] = y
     out["_lateral"] = y
     return out
+
+
+def _as_road(profiles):
+    """What simulate takes: a RoadProfile, or the tracks' lanes of a three-dimensional truck."""
+    return profiles.as_lanes() if hasattr(profiles, "as_lanes") else profiles
+
+
+def _rows_of(profiles):
+    """``rows -> road`` of some of the batch's crossings (one RoadProfile, or one per track)."""
+    lanes = profiles.as_lanes() if hasattr(profiles, "as_lanes") else [profiles]
+    batches = [(p.x, p.as_batch()) for p in lanes]
+
+    def pick(rows):
+        rows = np.atleast_1d(rows)
+        out = [RoadProfile(x, b[rows] if rows.size > 1 else b[rows[0]]) for x, b in batches]
+        return out if hasattr(profiles, "as_lanes") else out[0]
+    return pick
 
 
 def _lane_of(bridge, lat: LateralPosition, y: float) -> int:
@@ -158,25 +187,29 @@ def _side_by_side_events(task, trucks, profiles, y) -> dict:
            **{f"static_pair_{m}": np.empty(n) for m in names}}
     lo, hi = required_profile_range(task["vehicle_length"], bridge.length, opt.speed,
                                     opt.approach_length)
-    batch = profiles.as_batch()
+    pick = _rows_of(profiles)
+    spacing = task.get("track_spacing")
     for r in range(n):
         lane2 = tr.other_lane(bridge, _lane_of(bridge, lat, float(y[r])))
         other = LateralPosition(kind="lane" if lat.kind == "fixed" else lat.kind, lane=lane2,
                                 sd=lat.sd)
         y2 = float(other.sample(bridge, task["track_width"], [ev["side_seed"][r]])[0])
         row = part.iloc[r]
-        p1 = RoadProfile(profiles.x, batch[r])            # the crossing's own road
-        p2 = RoadProfile.from_psd(float(row["a_m3"]), float(row["n"]), start=lo - 1.0,
-                                  end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
-                                  convention=opt.convention, method="fft",
-                                  seed=int(ev["side_seed"][r]),
-                                  fade_in_length=opt.fade_in_length)
+        first_road = pick([r])                          # the crossing's own road (or tracks)
+        # the second truck's: the same spectrum, its own seed [A]
+        second = dict(start=lo - 1.0, end=hi + 1.0, dx=opt.dx, gamma_range=opt.gamma_range,
+                      convention=opt.convention, method="fft", seed=int(ev["side_seed"][r]),
+                      fade_in_length=opt.fade_in_length)
+        if spacing is not None:
+            from ..tracks import ParallelTracks
+            second_road = ParallelTracks.from_psd(float(row["a_m3"]), float(row["n"]),
+                                                  track_spacing=spacing, **second).as_lanes()
+        else:
+            second_road = RoadProfile.from_psd(float(row["a_m3"]), float(row["n"]), **second)
         convoy, first_leads = tr.convoy(trucks[r], ev["side_truck"][r], ev["side_weight_n"][r],
                                         ev["side_offset_m"][r], opt.assumptions)
-        system = convoy.system()
-        tracks = int(system.contact_lane.max()) + 1
-        per_lane = tracks // 2                     # 1 for planar trucks, 2 for 3-D ones
-        roads = [p1] * per_lane + [p2] * per_lane
+        as_list = lambda road: list(road) if isinstance(road, list) else [road]
+        roads = as_list(first_road) + as_list(second_road)      # lanes 0 and 1
         res = simulate(convoy, bridge, opt.speed, roads,
                        lateral_position=(float(y[r]), y2) if first_leads else (y2, float(y[r])),
                        approach_length=opt.approach_length, dt=opt.dt, lift_off=opt.lift_off,
@@ -376,7 +409,13 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     draws = _Draws(truck, n_weights, n_profiles, seed, opt, family)
     first = family.build(draws.rows(0, 1)["gross_weight_n"].iloc[0])
     length = first.length
-    track = float(np.max(first.system().contact_track)) if lat is not None else 0.0
+    first_system = first.system()
+    track = float(np.max(first_system.contact_track)) if lat is not None else 0.0
+    # a three-dimensional truck runs two coherent tracks, its track width apart
+    spacing = None
+    if int(first_system.contact_lane.max()) == 1 and np.any(first_system.contact_lateral):
+        spacing = float(np.ptp(first_system.contact_lateral))
+        track = spacing
     if lat is not None:
         lat.check(bridge, track)
     if isinstance(traffic, SideBySideTraffic):       # the second truck may lead or trail
@@ -419,7 +458,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     # What every batch's task carries besides its rows (plain data, so it pickles).
     base = {"truck": truck, "bridge": bridge, "options": opt, "vehicle_length": length,
             "responses": resp, "family": family, "traffic": traffic, "seed": seed,
-            "lateral": lat, "track_width": track}
+            "lateral": lat, "track_width": track, "track_spacing": spacing}
     if out is None:
         return _run_rows(base, draws, params, extra, batch_size, executor, progress)
     with _lock(out):            # one process at a time on one out (RunLockedError otherwise)
