@@ -36,7 +36,7 @@ DOCUMENTED = {
                              "seed", "report_mode"},
     "06_girder_bridges": {"n_girders", "girder_spacing_ft", "truck", "gross_weight_kips",
                           "speed_mph", "n_lateral", "n_weights", "n_profiles", "wander_sd_m",
-                          "seed", "report_mode"},
+                          "wander_sds", "seed", "report_mode"},
 }
 
 #: Small, fast parameters that still exercise every code path (and some non-defaults).
@@ -52,7 +52,7 @@ SMALL = {
                              "spans_ft": [80, 100], "iso_classes": ["A", "C"]},
     "06_girder_bridges": {"n_girders": 4, "girder_spacing_ft": 9.0, "truck": "S3",
                           "gross_weight_kips": 40.0, "n_lateral": 3, "n_weights": 2,
-                          "n_profiles": 2},
+                          "n_profiles": 2, "wander_sds": [0.2]},
 }
 
 BOOKS = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
