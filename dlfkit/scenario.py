@@ -169,6 +169,13 @@ class CrossingSettings:
         The truck's centre line across the grillage's deck [m from the bridge axis]. Default 0.
     grillage_modes : int
         Modes of the grillage, 4 to 40. Default 20 [A].
+    truck_model : {"planar", "3d"}
+        The paper's planar trucks, or three-dimensional ones that roll, on two coherent wheel
+        tracks (:class:`dlfkit.tracks.ParallelTracks`). Default "planar" [P].
+    second_beside : bool
+        On a grillage: the second truck runs beside the first, in the next lane (12 ft over),
+        its front axle ``gap`` behind the first's, on a road of its own (the next seed)
+        [A]; else it follows in the same lane. Default False.
     """
 
     truck: str = "T5"
@@ -208,6 +215,8 @@ class CrossingSettings:
     girder: int = -1
     lateral_position: float = 0.0
     grillage_modes: int = 20
+    truck_model: str = "planar"
+    second_beside: bool = False
 
     def __post_init__(self):
         if self.truck not in PAPER_TRUCKS:
@@ -261,6 +270,14 @@ class CrossingSettings:
                            _number("lateral_position", self.lateral_position))
         if not self.girder_spacing > 0:
             raise ValueError(f"girder_spacing must be > 0 m, got {self.girder_spacing}")
+        if self.truck_model not in ("planar", "3d"):
+            raise ValueError(f"truck_model must be 'planar' or '3d', got {self.truck_model!r}")
+        if not isinstance(self.second_beside, (bool, np.bool_)):
+            raise TypeError(f"second_beside must be True or False, got {self.second_beside!r}")
+        object.__setattr__(self, "second_beside", bool(self.second_beside))
+        if self.second_beside and self.bridge_type != "grillage":
+            raise ValueError("second_beside=True needs bridge_type='grillage' (trucks side by "
+                             "side need a deck with lanes)")
         object.__setattr__(self, "second_gross_weight",
                            _number("second_gross_weight", self.second_gross_weight))
         object.__setattr__(self, "gap", _number("gap", self.gap))
@@ -299,10 +316,12 @@ class CrossingSettings:
                  f"truck = dlfkit.paper_truck({r(self.truck)}, {r(self.gross_weight)}"
                  f"{truck_kw})  # gross weight [N]"]
         if self.second_truck != "none":
+            follow = (f"({r(self.gap)},), lanes=(0, 1))  # beside, front axle to front axle [m]"
+                      if self.second_beside else
+                      f"(truck.length + {r(self.gap)},))  # front axle to front axle [m]")
             lines += [f"second = dlfkit.paper_truck({r(self.second_truck)}, "
                       f"{r(self.second_gross_weight)}{truck_kw})",
-                      f"truck = dlfkit.vehicles.Convoy((truck, second), "
-                      f"(truck.length + {r(self.gap)},))  # front axle to front axle [m]"]
+                      f"truck = dlfkit.vehicles.Convoy((truck, second), {follow}"]
         lines.append(f"bridge = dlfkit.Bridge.from_span({r(self.span)}, {r(self.mass_per_length)}, "
                      f"damping_ratio={r(self.damping_ratio)}, n_modes={r(self.n_modes)})"
                      "  # span [m], mass [kg/m]")
@@ -323,7 +342,10 @@ class CrossingSettings:
         girder = "" if resp.girder is None else f", girder={resp.girder}"
         lines.append(f"response = dlfkit.responses.{type(resp).__name__}({r(resp.x)}{girder})")
         lo, hi = self.profile_range()
-        if self.roughness == "smooth":
+        beside = self.second_beside and self.second_truck != "none"
+        if self.roughness != "smooth" and (self.truck_model == "3d" or beside):
+            lines += self._roads_code(lo, hi, beside)
+        elif self.roughness == "smooth":
             lines.append("road = None  # a smooth deck")
         elif self.roughness == "iso":
             lines.append(f"road = dlfkit.RoadProfile.iso8608({r(self.iso_class)}, "
@@ -340,11 +362,45 @@ class CrossingSettings:
         lines += [f"result = dlfkit.simulate(truck, bridge, {r(self.speed)}, road, "
                   f"approach_length={r(self.approach_length)}, dt={r(dt)},\n"
                   "                         responses=response"
-                  + (f", lateral_position={r(self.lateral_position)}"
+                  + (f", lateral_position={r(self.lateral())}"
                      if self.bridge_type == "grillage" else "")
                   + ")  # speed [m/s], [m], [s]",
                   'print(f"DLF = {result.dlf:.4f}")']
         return "\n".join(lines) + "\n"
+
+    def _roads_code(self, lo, hi, beside) -> list:
+        """to_code's lines for a list of lanes (3-D tracks, a second truck's own road)."""
+        r = repr
+        lines = ["road = []"]
+        for k in range(2 if beside else 1):
+            seed = self.seed + k
+            if self.truck_model == "planar":
+                if self.roughness == "iso":
+                    expr = (f"[dlfkit.RoadProfile.iso8608({r(self.iso_class)}, start={r(lo - 1.0)}, "
+                            f"end={r(hi + 1.0)}, n_profiles=1, seed={r(seed)})"
+                            f".faded_in({r(self.fade_in_length)})]")
+                else:
+                    expr = (f"[dlfkit.RoadProfile.from_psd({r(self.psd_coefficient())}, {r(self.n)}, "
+                            f"start={r(lo - 1.0)}, end={r(hi + 1.0)},\n"
+                            f"    gamma_range={r(self.gamma_range)}, convention={r(self.convention)}, "
+                            f"method='fft', n_profiles=1, seed={r(seed)},\n"
+                            f").faded_in({r(self.fade_in_length)})]")
+            else:
+                spacing = r(self.assumptions().track_width)
+                if self.roughness == "iso":
+                    expr = (f"dlfkit.tracks.ParallelTracks.iso8608({r(self.iso_class)}, "
+                            f"track_spacing={spacing}, start={r(lo - 1.0)}, end={r(hi + 1.0)}, "
+                            f"n_profiles=1, seed={r(seed)}).faded_in({r(self.fade_in_length)})"
+                            ".as_lanes()")
+                else:
+                    expr = (f"dlfkit.tracks.ParallelTracks.from_psd({r(self.psd_coefficient())}, "
+                            f"{r(self.n)}, track_spacing={spacing},\n"
+                            f"    start={r(lo - 1.0)}, end={r(hi + 1.0)}, "
+                            f"gamma_range={r(self.gamma_range)}, convention={r(self.convention)},\n"
+                            f"    method='fft', n_profiles=1, seed={r(seed)},\n"
+                            f").faded_in({r(self.fade_in_length)}).as_lanes()  # two wheel tracks")
+            lines.append(f"road += {expr}")
+        return lines
 
     def to_frame(self, units: str = "US") -> pd.DataFrame:
         """The settings as a table: name, value in display units, unit.
@@ -416,8 +472,14 @@ class CrossingSettings:
                 "pier_moment": Moment(float(b.supports[1]))}[self.response]
 
     def lateral(self):
-        """The truck's lateral position for :func:`dlfkit.simulate` [m] (None on a beam)."""
-        return self.lateral_position if self.bridge_type == "grillage" else None
+        """The trucks' lateral positions for :func:`dlfkit.simulate` [m] (None on a beam): the
+        second truck beside the first 12 ft over, towards the deck's axis."""
+        if self.bridge_type != "grillage":
+            return None
+        if self.second_beside and self.second_truck != "none":
+            y = self.lateral_position
+            return (y, y + 12.0 * FT if y <= 0 else y - 12.0 * FT)
+        return self.lateral_position
 
     def assumptions(self) -> TruckAssumptions:
         """The truck assumptions these settings override."""
@@ -427,7 +489,7 @@ class CrossingSettings:
             "spring_rate_front": self.spring_rate_front,
             "spring_rate_drive": self.spring_rate_drive,
             "spring_rate_trailer": self.spring_rate_trailer, "tandems": self.tandems,
-            **self.extra_assumptions})
+            "model": self.truck_model, **self.extra_assumptions})
 
     def vehicle(self, gross_weight: float | None = None):
         """The paper truck of these settings, followed by ``second_truck`` if any (a Convoy).
@@ -442,6 +504,8 @@ class CrossingSettings:
         if self.second_truck == "none":
             return first
         second = paper_truck(self.second_truck, self.second_gross_weight, self.assumptions())
+        if self.second_beside:
+            return Convoy((first, second), (self.gap,), lanes=(0, 1))
         return Convoy((first, second), (first.length + self.gap,))
 
     def profile_range(self, vehicle=None) -> tuple[float, float]:
@@ -506,6 +570,38 @@ class CrossingSettings:
         """
         return time_step(bridge or self.bridge(), vehicle or self.vehicle())
 
+    def roads(self):
+        """The road as :func:`dlfkit.simulate` takes it: None (smooth), the profile, or a list
+        of lanes - a 3-D truck's two coherent wheel tracks (the first the profile itself), and
+        a second truck beside it on its own road (the next seed)."""
+        if self.roughness == "smooth":
+            return None
+        beside = self.second_beside and self.second_truck != "none"
+        if self.truck_model == "planar" and not beside:
+            return self.profiles()
+        out = []
+        for k in range(2 if beside else 1):
+            if self.truck_model == "planar":
+                out.append(self.profiles(seed=self.seed + k))
+            else:
+                out += self._tracks(self.seed + k).as_lanes()
+        return out
+
+    def _tracks(self, seed):
+        from .tracks import ParallelTracks
+        lo, hi = self.profile_range()
+        spacing = self.assumptions().track_width
+        if self.roughness == "iso":
+            t = ParallelTracks.iso8608(self.iso_class, track_spacing=spacing, start=lo - 1.0,
+                                       end=hi + 1.0, n_profiles=1, seed=seed)
+        else:
+            t = ParallelTracks.from_psd(self.psd_coefficient(), self.n, track_spacing=spacing,
+                                        start=lo - 1.0, end=hi + 1.0,
+                                        gamma_range=self.gamma_range,
+                                        convention=self.convention, method="fft",
+                                        n_profiles=1, seed=seed)
+        return t.faded_in(self.fade_in_length)
+
     def simulate(self, *, history: bool = True):
         """One crossing with these settings (:func:`dlfkit.simulate`).
 
@@ -515,7 +611,7 @@ class CrossingSettings:
             Keep the time histories (default True).
         """
         b, v = self.bridge(), self.vehicle()
-        return simulate(v, b, self.speed, self.profiles(), approach_length=self.approach_length,
+        return simulate(v, b, self.speed, self.roads(), approach_length=self.approach_length,
                         dt=self.time_step(b, v), history=history,
                         responses=self.response_spec(b), lateral_position=self.lateral())
 

@@ -160,3 +160,20 @@ def test_side_by_side_monte_carlo(deck):
     narrow = Grillage.paper_example(n_girders=3)                # a 20 ft roadway: one lane
     with pytest.raises(ValueError, match="need two lanes"):
         dlfkit.dlf_spectrum("T5", 1, 1, bridge=narrow, traffic=tr, progress=False)
+
+
+@pytest.mark.parametrize("kw", [dict(truck_model="3d", girder=1, lateral_position=-3.6),
+                                dict(second_truck="S3", second_beside=True, gap=2.0, girder=2,
+                                     lateral_position=-3.6576),
+                                dict(truck_model="3d", second_truck="T4", second_beside=True,
+                                     gap=3.0, roughness="iso", lateral_position=-3.6576)])
+def test_workbench_3d_and_side_by_side_copy_as_code(kw):
+    """The crossing settings with 3-D trucks and a second truck beside: copy-as-code gives
+    the same DLF, bit for bit."""
+    from dlfkit.scenario import CrossingSettings
+    s = CrossingSettings(bridge_type="grillage", **kw)
+    ns = {}
+    exec(s.to_code(), ns)
+    assert ns["result"].dlf == s.simulate().dlf
+    with pytest.raises(ValueError, match="second_beside=True needs bridge_type='grillage'"):
+        CrossingSettings(second_truck="S3", second_beside=True)

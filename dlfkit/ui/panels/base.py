@@ -557,6 +557,8 @@ class Panel:
             return m.get("bridge_type", "simple") != "grillage"
         if key in ("second_gross_weight", "gap"):
             return m.get("second_truck", "none") != "none"
+        if key == "second_beside":
+            return m.get("second_truck", "none") != "none" and m.get("bridge_type") == "grillage"
         return True
 
     def _sync_applies(self) -> None:

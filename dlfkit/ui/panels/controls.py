@@ -74,6 +74,10 @@ _CHOICES = {
                             ("independent axles", "independent")], "dropdown"),
     "second_truck": ("follower", [("none", "none")] + [(t, t) for t in PAPER_TRUCKS],
                      "dropdown"),
+    "truck_model": ("truck model", [("planar (paper)", "planar"), ("3-D, two wheel tracks", "3d")],
+                    "toggle"),
+    "second_beside": ("second truck", [("follows, same lane", False),
+                                       ("beside, next lane", True)], "toggle"),
 }
 _INTS = {"n_modes": ("bridge modes", 1, 10), "seed": ("seed", 0, 999_999),
          "n_spans": ("spans", 2, 5), "n_girders": ("girders", 2, 10),
@@ -135,7 +139,12 @@ HELP = {
                 "[P]"),
     "second_truck": ("a second truck following in the same lane (a two-truck event)", "[A]"),
     "second_gross_weight": ("gross weight of the second truck", "[A]"),
-    "gap": ("clear gap from the first truck's last axle to the second's front axle", "[A]"),
+    "gap": ("clear gap from the first truck's last axle to the second's front axle (beside: "
+            "its front axle behind the first's)", "[A]"),
+    "truck_model": ("the paper's planar trucks, or 3-D ones that roll on two coherent wheel "
+                    "tracks (left and right springs and tires)", "[A]"),
+    "second_beside": ("on a grillage: the second truck beside the first in the next lane, or "
+                      "following it in the same lane", "[A]"),
 }
 _PLAIN_UNITS = ("-", "")
 #: SI units in error messages and their display quantity (see :meth:`Panel.display_message`).

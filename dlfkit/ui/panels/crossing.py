@@ -15,8 +15,8 @@ __all__ = ["crossing_panel"]
 class _CrossingPanel(_TruckWeight):
     _TITLE = "Truck crossing (Figs 6-7)"
     _TABS = {
-        "vehicle": ["truck", "gross_weight", "speed", "tandems", "second_truck",
-                    "second_gross_weight", "gap"],
+        "vehicle": ["truck", "gross_weight", "speed", "tandems", "truck_model", "second_truck",
+                    "second_gross_weight", "gap", "second_beside"],
         "bridge": ["bridge_type", "n_spans", "span", "damping_ratio", "n_modes", "response",
                    "n_girders", "girder_spacing", "girder", "lateral_position",
                    "grillage_modes"],
@@ -84,7 +84,7 @@ class _CrossingPanel(_TruckWeight):
         self.bridge = s.bridge()
         self.vehicle = s.vehicle()
         self.profile = s.profiles()
-        self.result = simulate(self.vehicle, self.bridge, s.speed, self.profile,
+        self.result = simulate(self.vehicle, self.bridge, s.speed, s.roads(),
                                approach_length=s.approach_length,
                                dt=s.time_step(self.bridge, self.vehicle),
                                responses=s.response_spec(self.bridge),
@@ -163,9 +163,13 @@ class _CrossingPanel(_TruckWeight):
         if s.get("lateral") is None:
             return []
         who = "the whole cross-section" if s["girder"] < 0 else f"girder {s['girder']}"
-        return [f"{self._state['n_girders']} girders; truck centre line "
-                f"{self._d(s['lateral'], 'length'):+.2f} {self._u('length')} from the bridge "
-                f"axis; response of {who}"]
+        ys = np.atleast_1d(s["lateral"])
+        where = " and ".join(f"{self._d(y, 'length'):+.2f}" for y in ys)
+        trucks = "truck centre line" if ys.size == 1 else "the trucks' centre lines (side by side)"
+        model = "3-D trucks on two wheel tracks" if self._state.get("truck_model") == "3d" \
+            else "planar trucks"
+        return [f"{self._state['n_girders']} girders; {trucks} {where} {self._u('length')} "
+                f"from the bridge axis; {model}; response of {who}"]
 
 
 def crossing_panel(units: str = "US", **settings) -> Panel:
