@@ -157,7 +157,8 @@ def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
     Returns
     -------
     dict
-        ``grillage_ms``, ``beam_ms`` (per call), ``monte_carlo_s`` and ``crossings``.
+        ``grillage_ms``, ``grillage_3d_ms`` (the T5 in 3-D on two coherent wheel tracks),
+        ``beam_ms`` (per call), ``monte_carlo_s`` and ``crossings``.
     """
     from .. import Bridge, RoadProfile, dlf_spectrum, simulate
     from ..bridges import Grillage
@@ -172,8 +173,14 @@ def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
     truck = paper_truck("T5", 350e3)
     lo, hi = required_profile_range(truck.length, beam.span, speed, 50.0)
     profile = RoadProfile.from_psd(5e-6, 2.0, start=lo - 1, end=hi + 1, method="fft", seed=1)
+    truck3d = paper_truck("T5", 350e3, model="3d")
+    from ..tracks import ParallelTracks
+    tracks = ParallelTracks.from_psd(5e-6, 2.0, track_spacing=truck3d.track_width,
+                                     start=lo - 1, end=hi + 1, method="fft", seed=1).as_lanes()
     cases = {"grillage": lambda: simulate(truck, grillage, speed, profile, responses=resp,
                                           lateral_position=y),
+             "grillage_3d": lambda: simulate(truck3d, grillage, speed, tracks, responses=resp,
+                                             lateral_position=y),
              "beam": lambda: simulate(truck, beam, speed, profile)}
     out = {k: [] for k in cases}
     for f in cases.values():
@@ -191,6 +198,7 @@ def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
                      progress=False, lateral=LateralPosition.in_lane(0))
     mc = time.perf_counter() - t0
     return {"grillage_ms": np.array(out["grillage"]), "beam_ms": np.array(out["beam"]),
+            "grillage_3d_ms": np.array(out["grillage_3d"]),
             "monte_carlo_s": mc, "crossings": 4 * n_weights * n_profiles}
 
 
@@ -314,11 +322,16 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
              f"every girder's mid-span moment): one T5 crossing with histories "
              f"{_stats(g['grillage_ms'])}, the beam's (5 modes) {_stats(g['beam_ms'])}: "
              f"{ratio:.2f}x (medians)")
+    r3 = np.median(g["grillage_3d_ms"]) / np.median(g["grillage_ms"])
+    print_fn(f"  the same T5 in 3-D on two wheel tracks: {_stats(g['grillage_3d_ms'])}: "
+             f"{r3:.2f}x the planar T5 on the grillage (medians)")
     print_fn(f"  Monte Carlo on it, 4 trucks x {n_weights} x {n_profiles} = {g['crossings']} "
              f"crossings: {g['monte_carlo_s']:.2f} s")
     result.update(grillage_one_crossing_ms=float(np.median(g["grillage_ms"])),
                   beam_one_crossing_ms=float(np.median(g["beam_ms"])),
-                  grillage_ratio=float(ratio), grillage_monte_carlo_s=g["monte_carlo_s"])
+                  grillage_ratio=float(ratio), grillage_monte_carlo_s=g["monte_carlo_s"],
+                  grillage_3d_one_crossing_ms=float(np.median(g["grillage_3d_ms"])),
+                  grillage_3d_ratio=float(r3))
     rows = []
     per = [_reference_comparison(spectra[t], reference_samples, bridge, rows) for t in spectra]
     per = [p for p in per if p is not None]
