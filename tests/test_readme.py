@@ -64,3 +64,11 @@ def test_girder_bridges_block_runs_as_written(capsys):
     assert len(namespace["spec"].girder_summary()) == 5
     assert "girder" in capsys.readouterr().out
     assert namespace["lrfd"]["lrfd_one_lane"].iloc[2] == __import__("pytest").approx(0.4117, abs=1e-4)
+
+
+def test_three_dimensional_block_runs_as_written(capsys):
+    code = _block("Trucks in three dimensions, two wheel tracks, trucks side by side", "python")
+    namespace = {}
+    exec(compile(code, "README 3-D trucks", "exec"), namespace)
+    assert len(namespace["both"].responses) == 5
+    assert all(1.0 < r.dlf < 3.0 for r in namespace["run"].responses[:3])
