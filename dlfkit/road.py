@@ -427,6 +427,18 @@ def _readonly(arr: np.ndarray) -> np.ndarray:
     return out
 
 
+def _csv_numbers(df: pd.DataFrame, column, path) -> np.ndarray:
+    """A column of a CSV table as finite floats, or an error naming file, line and column."""
+    raw = df[column]
+    vals = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+    bad = np.flatnonzero(~np.isfinite(vals))
+    if bad.size:
+        i = int(bad[0])
+        what = "is empty" if pd.isna(raw.iloc[i]) else f"= {raw.iloc[i]!r} is not a finite number"
+        raise ValueError(f"{path}, line {i + 2}, column {column!r} {what}")
+    return vals
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class RoadProfile:
     """One or a batch of road profiles sampled on a common grid.
@@ -656,7 +668,12 @@ class RoadProfile:
         elevation_unit = positive("elevation_unit", elevation_unit, "m per file unit")
         # pandas >= 3 parses floats exactly by default (and deprecates the option).
         kw = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
-        df = pd.read_csv(path, **kw)
+        try:
+            df = pd.read_csv(path, **kw)
+        except FileNotFoundError:
+            raise FileNotFoundError(f"{path}: no such file") from None
+        except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+            raise ValueError(f"{path} is not a readable CSV table ({exc})") from None
         if x_column == "x" and "x" not in df.columns and "x_m" in df.columns:
             x_column = "x_m"
         if x_column not in df.columns:
@@ -672,12 +689,16 @@ class RoadProfile:
         if missing or not cols:
             raise ValueError(f"elevation_columns {missing or cols!r} not found among the "
                              f"columns of {path}: {list(df.columns)}")
-        try:
-            z = df[cols].to_numpy(dtype=float).T      # one row per profile
-        except ValueError:
-            raise ValueError(f"elevation_columns {cols!r} must hold numbers only") from None
+        x = _csv_numbers(df, x_column, path)
+        z = np.stack([_csv_numbers(df, c, path) for c in cols])      # one row per profile
+        bad = np.flatnonzero(np.diff(x) <= 0)
+        if bad.size:          # the line of the file (header = line 1), not an array index
+            i = int(bad[0]) + 1
+            raise ValueError(f"{path}, line {i + 2}, column {x_column!r}: x = {float(x[i])!r} "
+                             f"is not above the line before ({float(x[i - 1])!r}); x must "
+                             f"increase strictly")
         z = z[0] if z.shape[0] == 1 else z
-        return cls(df[x_column].to_numpy(dtype=float) * x_unit, z * elevation_unit)
+        return cls(x * x_unit, z * elevation_unit)
 
     # ---- constructors ----------------------------------------------------------------------
 

@@ -169,3 +169,41 @@ def test_two_truck_traffic_names_its_bad_argument(kw, message):
     from dlfkit.traffic import TwoTruckTraffic
     with pytest.raises(TypeError, match=message):
         TwoTruckTraffic(**kw)
+
+
+# ------------------------------------------------------------------ raw errors, named errors
+@pytest.mark.parametrize("text, message", [
+    ("x,z\n0,0\n1,abc\n2,0\n", r"p\.csv, line 3, column 'z' = 'abc' is not a finite number"),
+    ("x,z\n0,0\n1,\n2,0\n", r"p\.csv, line 3, column 'z' is empty"),
+    ("x,z\n0,0\n2,0\n1,0\n", r"p\.csv, line 4, column 'x': x = 1\.0 is not above"),
+    ("", r"p\.csv is not a readable CSV table"),
+])
+def test_road_profile_csv_errors_name_file_line_and_column(tmp_path, text, message):
+    p = tmp_path / "p.csv"
+    p.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        RoadProfile.from_csv(p)
+
+
+def test_a_damaged_calibration_result_is_named(tmp_path):
+    import json
+    from dlfkit.calibration import CalibrationResult
+    p = tmp_path / "r.json"
+    p.write_text(json.dumps({"format": "dlfkit-calibration-1", "best": {}}))
+    with pytest.raises(ValueError, match=r"r\.json: the calibration result lacks its "
+                                         r"'parameters' entry"):
+        CalibrationResult.load(p)
+
+
+def test_executor_shut_down_or_unable_to_pickle_is_named(monkeypatch):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
+    ex = ThreadPoolExecutor(1)
+    ex.shutdown()
+    with pytest.raises(ValueError, match="executor: it has been shut down"):
+        dlf_spectrum("S2", 1, 1, executor=ex, progress=False)
+    fam = VehicleFamily("anon", lambda w: paper_truck("S2", w), 1.5e5, 1e4, 1e5, 2e5)
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with pytest.raises(TypeError, match=r"process pool cannot send the factory of 'anon'"):
+            dlf_spectrum(fam, 1, 1, executor=pool, progress=False)

@@ -31,6 +31,13 @@ class _OptionError(ValueError):
     """A bad option value; the message starts with the option as the user typed it."""
 
 
+def _ignore_sigint():
+    """Process-pool workers ignore Ctrl-C: the main process stops them and says what was kept
+    (each worker would otherwise print its own KeyboardInterrupt traceback)."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _check(args, attr, unit="", lo=None, hi=None, *, lo_open=False, why=""):
     """Check a numeric option in the unit the user typed it; return it."""
     option = "--" + attr.replace("_", "-")
@@ -144,7 +151,8 @@ def _spectrum(args) -> int:
             from concurrent.futures import ProcessPoolExecutor
             # spawn: forked workers die once the kernel's threads run here (README, "Which executors are safe")
             executor = stack.enter_context(ProcessPoolExecutor(
-                args.workers, mp_context=multiprocessing.get_context("spawn")))
+                args.workers, mp_context=multiprocessing.get_context("spawn"),
+                initializer=_ignore_sigint))
         spec = dlfkit.dlf_spectrum(args.truck, args.weights, args.profiles, seed=args.seed,
                                    options=opt, executor=executor, batch_size=args.batch_size,
                                    progress=not args.quiet, out=args.out or None,

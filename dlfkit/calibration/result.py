@@ -168,6 +168,16 @@ class CalibrationResult:
         if not isinstance(doc, dict) or doc.get("format") != _FORMAT:
             raise ValueError(f"{path} is not a dlfkit calibration result (format "
                              f"{_FORMAT!r})")
+        try:
+            return cls._from_doc(doc)
+        except KeyError as exc:
+            raise ValueError(f"{path}: the calibration result lacks its {exc} entry (damaged "
+                             f"or edited)") from None
+        except (TypeError, ValueError, AttributeError) as exc:
+            raise ValueError(f"{path}: the calibration result is damaged ({exc})") from None
+
+    @classmethod
+    def _from_doc(cls, doc: dict) -> "CalibrationResult":
         params = [Parameter.from_dict(d) for d in doc["parameters"]]
         by = {p.name: p for p in params}
         best = {k: tuple(v) if isinstance(v, list) else v for k, v in doc["best"].items()}

@@ -242,6 +242,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         raise ValueError("resume=True needs out= (the file of the run to finish)")
     out = None if out is None else check_output_path(out, "out")
     family = family or paper_family(truck, opt.assumptions)
+    _check_executor(executor, family)
     truck = family.name
     # Axle spacings do not depend on the weight: one truck gives the profile extent.
     draws = _Draws(truck, n_weights, n_profiles, seed, opt, family)
@@ -449,10 +450,13 @@ def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, le
                          f"batch: lower batch_size or raise dx")
 
 
-def _check_executor(executor):
-    """Refuse what is not an Executor, and process pools that fork (README, "Which executors are safe")."""
+def _check_executor(executor, family=None):
+    """Refuse what is not an Executor, a pool already shut down, process pools that fork
+    (README, "Which executors are safe") and a factory a process pool cannot pickle."""
     if executor is None:
         return
+    if getattr(executor, "_shutdown_thread", False) or getattr(executor, "_shutdown", False):
+        raise ValueError("executor: it has been shut down; give one that can still run work")
     if not isinstance(executor, Executor):
         raise TypeError("executor must be a concurrent.futures.Executor (for Dask: "
                         "client.get_executor())")
@@ -460,6 +464,14 @@ def _check_executor(executor):
     if isinstance(executor, ProcessPoolExecutor):
         ctx = getattr(executor, "_mp_context", None)
         method = ctx.get_start_method() if ctx is not None else None
+        if family is not None:
+            import pickle
+            try:   # a process pool pickles every task; a lambda fails only in the first one
+                pickle.dumps(family.factory)
+            except (pickle.PicklingError, AttributeError, TypeError) as exc:
+                raise TypeError(f"executor: a process pool cannot send the factory of "
+                                f"{family.name!r} to its workers ({exc}); use a module-level "
+                                f"function or class, or executor=None") from None
         if method == "fork":
             raise ValueError(
                 "executor: a ProcessPoolExecutor that forks dies (BrokenProcessPool) once the "
@@ -483,9 +495,17 @@ def _execute(tasks, executor, finished, window: int | None = None):
     if window is None:
         window = 2 * max(1, int(getattr(executor, "_max_workers", 0) or os.cpu_count() or 1))
     pending = {}
+
+    def submit(t):
+        try:
+            return executor.submit(_run_batch, t)
+        except RuntimeError as exc:       # "cannot schedule new futures after shutdown"
+            raise RuntimeError(f"executor: cannot run batches on it ({exc}); give an "
+                               f"executor that is not shut down") from None
+
     try:
         for t in tasks:
-            pending[executor.submit(_run_batch, t)] = t
+            pending[submit(t)] = t
             while len(pending) >= window:
                 done, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for f in done:
