@@ -207,3 +207,14 @@ def test_executor_shut_down_or_unable_to_pickle_is_named(monkeypatch):
     with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
         with pytest.raises(TypeError, match=r"process pool cannot send the factory of 'anon'"):
             dlf_spectrum(fam, 1, 1, executor=pool, progress=False)
+
+
+def test_wheels_flying_on_nearly_every_crossing_warn_with_the_iri(monkeypatch):
+    def flying(task):
+        k = len(task["part"])
+        return {"max_dynamic": np.full(k, 2.0), "max_static": np.ones(k), "events": {},
+                "dlf_by_response": {}, "lift_off": np.ones(k, bool), "timing": {}}
+    monkeypatch.setattr(mc.spectrum, "_run_batch", flying)
+    with pytest.warns(mc.LiftOffWarning, match=r"100% of the crossings lifted a wheel.*median "
+                                               r"IRI [\d.]+ m/km; roughness_scale 40"):
+        dlf_spectrum("S2", 5, 2, progress=False, roughness_scale=40.0)

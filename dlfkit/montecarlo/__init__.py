@@ -27,8 +27,8 @@ from .mix import _occurrence, mixture_summary, table5, traffic_mix  # noqa: F401
 from .options import DEFAULT_SPEED, MAX_SPEED, SpectrumOptions
 from .results import SpectrumResult, probability_paper
 from .sampling import REJECTION_MIN_MASS, sample_gross_weights, sample_roughness
-from .spectrum import (MAX_BATCH_SAMPLES, MAX_CROSSINGS, MAX_STEPS_PER_CROSSING, MAX_TABLE_BYTES,
-                       dlf_spectrum)
+from .spectrum import (LIFT_OFF_WARNING, MAX_BATCH_SAMPLES, MAX_CROSSINGS, MAX_STEPS_PER_CROSSING,
+                       MAX_TABLE_BYTES, LiftOffWarning, dlf_spectrum)
 from .store import SUFFIXES, check_output_path
 # Private names other dlfkit modules, scripts and tests reach through the package, kept where
 # they were before the split. Patch them in their module (e.g. ``montecarlo.spectrum._run_batch``
@@ -46,4 +46,5 @@ __all__ = [
     "sample_gross_weights", "sample_roughness", "probability_paper", "DEFAULT_SPEED",
     "SpectrumOptions", "check_output_path", "MAX_CROSSINGS", "MAX_STEPS_PER_CROSSING",
     "MAX_BATCH_SAMPLES", "MAX_SPEED", "SUFFIXES", "MAX_TABLE_BYTES", "REJECTION_MIN_MASS",
+    "LiftOffWarning", "LIFT_OFF_WARNING",
 ]

@@ -30,7 +30,7 @@ from ..runstore import DamagedRunError, UnidentifiableError, describe, fingerpri
 from .store import _Partial, _lock, _read_batch, _same_run, check_output_path
 
 __all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH_SAMPLES',
-           'MAX_TABLE_BYTES']
+           'MAX_TABLE_BYTES', 'LiftOffWarning', 'LIFT_OFF_WARNING']
 
 #: Most crossings one spectrum may hold [-]. Draws and crossings stream batch by batch, so only
 #: the returned frame grows with the run: about 81 bytes a crossing, 1.6 GB at this limit.
@@ -362,7 +362,38 @@ def _run_rows(base, draws, params, extra, batch_size, executor, progress, partia
     result = SpectrumResult(_frame(truck, cols), params, timing)
     if partial is not None:
         partial.finish(result)
+    _warn_if_wheels_fly(result, base["options"])
     return result
+
+
+class LiftOffWarning(UserWarning):
+    """Nearly every crossing of a spectrum lifted a wheel: the decks are rougher than roads."""
+
+
+#: Share of crossings with lift-off above which :func:`dlf_spectrum` warns [-] (the literal
+#: per-cycle reading of Table 4 gives 91-100 %, docs/calibration.md).
+LIFT_OFF_WARNING = 0.9
+
+
+def _warn_if_wheels_fly(result: SpectrumResult, opt: SpectrumOptions) -> None:
+    """Say so when wheels fly on most crossings, with the median IRI of the decks sampled."""
+    lift = result.frame["lift_off"].to_numpy()
+    if lift.size < 5 or lift.mean() < LIFT_OFF_WARNING:
+        return
+    import warnings
+    per = result.frame.drop_duplicates("weight_index").iloc[:20]
+    try:       # one 300 m deck per sampled (a, n), as the calibration scores plausibility
+        decks = RoadProfile.from_psd(per["a_m3"].to_numpy(), per["n"].to_numpy(), start=0.0,
+                                     end=300.0, dx=0.025, gamma_range=opt.gamma_range,
+                                     convention=opt.convention, method="fft",
+                                     n_profiles=len(per), seed=0)
+        iri = f"median IRI {float(np.median(np.atleast_1d(decks.iri()))):.1f} m/km"
+    except ValueError:
+        iri = "IRI unknown"
+    warnings.warn(f"{lift.mean():.0%} of the crossings lifted a wheel off the deck: the decks "
+                  f"sampled ({iri}; roughness_scale {opt.roughness_scale:g}, psd_frequency "
+                  f"{opt.psd_frequency!r}) are rougher than a road a truck drives on, and the "
+                  f"DLFs are those of wheels hitting the deck", LiftOffWarning, stacklevel=4)
 
 
 def _frame(truck, cols) -> pd.DataFrame:
