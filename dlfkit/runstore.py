@@ -65,9 +65,9 @@ def describe(obj, where: str = "configuration"):
 
     Numbers are exact (floats by ``float.hex``, a whole float as its int), arrays by dtype,
     shape and the SHA-256 of their bytes, dataclasses by their type and every field given at
-    construction (derived fields follow from those), mappings by sorted keys, module-level
-    functions and classes by module and qualified name, ``functools.partial`` by its function
-    and arguments.
+    construction (derived fields follow from those), other objects by their type and whole
+    ``__dict__``, mappings by sorted keys, module-level functions and classes by module and
+    qualified name, ``functools.partial`` by its function and arguments.
 
     Parameters
     ----------
@@ -124,6 +124,12 @@ def describe(obj, where: str = "configuration"):
         return {"dataclass": t["callable"],
                 "fields": {f.name: describe(getattr(obj, f.name), f"{where}.{f.name}")
                            for f in dataclasses.fields(obj) if f.init}}
+    state = getattr(obj, "__dict__", None)
+    if isinstance(state, dict) and not isinstance(obj, types.ModuleType):
+        # a plain object (a user's bridge class, say) by its type and its whole state
+        t = _callable_name(type(obj), where)
+        return {"object": t["callable"],
+                "state": {k: describe(v, f"{where}.{k}") for k, v in sorted(state.items())}}
     raise UnidentifiableError(
         f"{where}: cannot identify a {type(obj).__module__}.{type(obj).__qualname__} for a "
         f"kept or resumed run (only numbers, text, arrays, dataclasses and module-level "

@@ -134,6 +134,11 @@ def test_a_lambda_factory_cannot_be_kept_but_runs_without_out(tmp_path):
     assert not list(tmp_path.iterdir())                 # refused before anything was written
 
 
+class _Plain:
+    def __init__(self, f):
+        self.f = f
+
+
 def test_describe_refuses_closures_and_unknown_objects():
     def inner(w):
         return w
@@ -141,6 +146,10 @@ def test_describe_refuses_closures_and_unknown_objects():
         describe(inner, "factory")
     with pytest.raises(UnidentifiableError, match="cannot identify"):
         describe(object(), "thing")
+    # a plain object by its type and state; a state holding a lambda cannot be identified
+    assert describe(_Plain(1.0)) != describe(_Plain(2.0))
+    with pytest.raises(UnidentifiableError, match=r"thing\.f: .*lambda"):
+        describe(_Plain(lambda: 1), "thing")
     assert describe(2.0) == describe(2) and describe(0.1) != describe(0.1 + 1e-17 + 1e-16)
     x = np.arange(4.0)
     y = x.copy()
