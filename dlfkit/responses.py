@@ -242,5 +242,11 @@ def as_responses(responses, bridge) -> tuple:
         r.check(bridge)
     names = [r.name for r in out]
     if len(set(names)) != len(names):
-        raise ValueError(f"responses are repeated: {names}")
+        i, j = next((i, j) for i in range(len(out)) for j in range(i) if names[i] == names[j])
+        if out[i] == out[j]:
+            raise ValueError(f"responses are repeated: {names}")
+        # issue #19: two responses a few um apart are not "repeated"; their column names clash
+        raise ValueError(f"responses[{j}] and responses[{i}] ({out[j]!r}, {out[i]!r}) are "
+                         f"different but share the column name {names[i]!r} (positions to 4 "
+                         f"significant digits): move one at least 0.05 % of x away")
     return out

@@ -218,3 +218,11 @@ def test_wheels_flying_on_nearly_every_crossing_warn_with_the_iri(monkeypatch):
     with pytest.warns(mc.LiftOffWarning, match=r"100% of the crossings lifted a wheel.*median "
                                                r"IRI [\d.]+ m/km; roughness_scale 40"):
         dlf_spectrum("S2", 5, 2, progress=False, roughness_scale=40.0)
+
+
+def test_two_responses_micrometres_apart_are_not_called_repeated(paper_bridge):
+    from dlfkit.responses import Deflection
+    with pytest.raises(ValueError, match=r"are different but share the column name"):
+        paper_bridge.check_responses([Deflection(10.0), Deflection(10.00004)])
+    with pytest.raises(ValueError, match="repeated"):
+        paper_bridge.check_responses([Deflection(10.0), Deflection(10.0)])
