@@ -224,7 +224,11 @@ class TwoTruckTraffic:
             a, b = ((row.min_kips - row.mean_kips) / row.sd_kips,
                     (row.max_kips - row.mean_kips) / row.sd_kips)
             w = stats.truncnorm.ppf(u[1], a, b, loc=row.mean_kips, scale=row.sd_kips) * KIP
-            gap = -self.gap_mean * np.log(e_lo - u[2] * (e_lo - e_hi))
+            if e_lo > 1e-300:
+                gap = -self.gap_mean * np.log(e_lo - u[2] * (e_lo - e_hi))
+            else:   # exp(-lo / mean) underflows: the same inverse CDF, measured from lo
+                gap = lo - self.gap_mean * np.log1p(
+                    -u[2] * -np.expm1(-(hi - lo) / self.gap_mean))
             out["follower_truck"].append(k)
             out["follower_weight_n"].append(float(w))
             out["gap_m"].append(float(gap))

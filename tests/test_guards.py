@@ -226,3 +226,9 @@ def test_two_responses_micrometres_apart_are_not_called_repeated(paper_bridge):
         paper_bridge.check_responses([Deflection(10.0), Deflection(10.00004)])
     with pytest.raises(ValueError, match="repeated"):
         paper_bridge.check_responses([Deflection(10.0), Deflection(10.0)])
+
+
+def test_a_tiny_gap_mean_draws_finite_gaps_inside_the_range():
+    from dlfkit.traffic import TwoTruckTraffic
+    gaps = TwoTruckTraffic(gap_mean=1e-3).draw(0, np.arange(20), np.zeros(20, int))["gap_m"]
+    assert np.isfinite(gaps).all() and min(gaps) >= 5.0 and max(gaps) < 5.1   # was inf
