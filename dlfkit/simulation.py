@@ -50,7 +50,7 @@ from .vehicles.system import VehicleSystem
 __all__ = ["simulate", "DEFAULT_DT", "DEFAULT_APPROACH_LENGTH", "MAX_BRIDGE_OMEGA_DT",
            "MAX_VEHICLE_OMEGA_DT", "MAX_STEPS", "MAX_HISTORY_BYTES", "ROAD_SPEED_RANGE",
            "MODAL_METHODS", "SpeedWarning", "required_profile_range", "largest_time_step",
-           "engine_is_compiled", "warm_up"]
+           "engine_is_compiled", "warm_up", "MAX_TABLE_BYTES"]
 
 #: Default time step [s] [P: "the time step used is 0.001 sec"].
 DEFAULT_DT = 0.001
@@ -70,6 +70,8 @@ MAX_VEHICLE_OMEGA_DT = 0.5
 MAX_STEPS = 2_000_000
 #: Most memory the time histories of one call may take [bytes]; ``history=False`` needs none.
 MAX_HISTORY_BYTES = 2 * 1024**3
+#: Most bytes the mode tables of one call may take [B], checked before they are built.
+MAX_TABLE_BYTES = 2 * 1024**3
 #: Speeds of road traffic [m/s]: a truck outside 0.1-45 m/s (0.2-100 mph) gets a SpeedWarning.
 ROAD_SPEED_RANGE = (0.1, 45.0)
 #: How the bridge responses are formed from the modes.
@@ -766,6 +768,15 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
 
     x_front0 = -approach_length
     geoms, g_of_vehicle = _geometries(st["offs"])
+    # issue #19: size the mode tables (shapes and slopes at every half-step and contact, each
+    # briefly held twice) before building them: a 200-mode beam would ask for tens of GB
+    table_bytes = 32.0 * geoms.shape[0] * (2 * n_steps + 1) * geoms.shape[1] * bridge.n_modes
+    if table_bytes > MAX_TABLE_BYTES:
+        raise ValueError(f"the mode tables of this crossing ({bridge.n_modes} modes x "
+                         f"{geoms.shape[1]} contacts x {2 * n_steps + 1:,} half-steps) would take "
+                         f"{table_bytes / 1024**3:,.1f} GiB (limit MAX_TABLE_BYTES "
+                         f"{MAX_TABLE_BYTES / 1024**3:g} GiB): keep fewer modes, raise dt or "
+                         f"the speed, or shorten the approach")
     phi, vphi, infl_k, infl, coef, corr, deck = _bridge_tables(
         bridge, resp, geoms, x_front0, speed, dt, n_steps, modal_method)
     t = np.arange(nt) * dt

@@ -232,3 +232,9 @@ def test_a_tiny_gap_mean_draws_finite_gaps_inside_the_range():
     from dlfkit.traffic import TwoTruckTraffic
     gaps = TwoTruckTraffic(gap_mean=1e-3).draw(0, np.arange(20), np.zeros(20, int))["gap_m"]
     assert np.isfinite(gaps).all() and min(gaps) >= 5.0 and max(gaps) < 5.1   # was inf
+
+
+def test_simulate_sizes_its_mode_tables_before_building_them():
+    with pytest.raises(ValueError, match=r"mode tables of this crossing \(200 modes .* GiB "
+                                         r"\(limit MAX_TABLE_BYTES"):
+        dlfkit.simulate(paper_truck("T5", 3e5), BEAM200, 24.6, None, dt=9e-6)

@@ -20,7 +20,8 @@ import pandas as pd
 from .. import _validate as V
 from ..bridges import BeamBridge, Bridge
 from ..road import RoadProfile
-from ..simulation import largest_time_step, required_profile_range, simulate
+# MAX_TABLE_BYTES: the engine's limit, checked here before any crossing of a run
+from ..simulation import MAX_TABLE_BYTES, largest_time_step, required_profile_range, simulate
 from ..traffic import TwoTruckTraffic, VehicleFamily, paper_family
 from ..vehicles.paper_trucks import PAPER_TRUCKS
 from .options import SpectrumOptions
@@ -37,9 +38,6 @@ __all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH
 MAX_CROSSINGS = 20_000_000
 #: Most time steps one crossing may take [-] (distance driven / speed / dt).
 MAX_STEPS_PER_CROSSING = 2_000_000
-#: Most bytes the engine's mode tables of one crossing call may take [B] (checked before any
-#: is built: a 200-mode beam at the time step it needs would otherwise ask for tens of GB).
-MAX_TABLE_BYTES = 2 * 1024**3
 #: Most road-profile samples one batch may hold [-] (batch_size x profile points, 8 bytes each).
 MAX_BATCH_SAMPLES = 50_000_000
 
