@@ -788,6 +788,10 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
     static_ext = _static_extremes(bridge, resp, st["offs"], st["W"], front, static)
     for r, spec in enumerate(resp):
         if not np.all(np.abs(static_ext[:, r]) > 0):
+            if speed * dt > 0.5 * L:    # issue #19: the grid steps over the deck, not a support
+                raise ValueError(f"at speed={speed:g} m/s and dt={dt:g} s the axles advance "
+                                 f"{speed * dt:g} m a step, and the deck is {L:g} m long: the "
+                                 f"time grid barely sees them on it; lower the speed or dt")
             raise ValueError(f"responses: {spec.name} stays zero under the static loads (at a "
                              "support?), so it has no DLF; move it off the support")
     q0 = _initial_state(st, elev, px0, pdx, vidx, pidx, x_front0)

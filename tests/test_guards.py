@@ -238,3 +238,12 @@ def test_simulate_sizes_its_mode_tables_before_building_them():
     with pytest.raises(ValueError, match=r"mode tables of this crossing \(200 modes .* GiB "
                                          r"\(limit MAX_TABLE_BYTES"):
         dlfkit.simulate(paper_truck("T5", 3e5), BEAM200, 24.6, None, dt=9e-6)
+
+
+def test_a_speed_far_too_high_is_not_blamed_on_a_support(paper_bridge):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", dlfkit.simulation.SpeedWarning)
+        with pytest.raises(ValueError, match=r"advance 50 m a step.*lower the speed or dt"):
+            dlfkit.simulate(paper_truck("S2", 1.5e5), paper_bridge, 5e4, None,
+                            approach_length=1.0)
