@@ -247,3 +247,15 @@ def test_a_speed_far_too_high_is_not_blamed_on_a_support(paper_bridge):
         with pytest.raises(ValueError, match=r"advance 50 m a step.*lower the speed or dt"):
             dlfkit.simulate(paper_truck("S2", 1.5e5), paper_bridge, 5e4, None,
                             approach_length=1.0)
+
+
+def test_modal_csv_errors_name_file_line_and_column(tmp_path):
+    from dlfkit.bridges import ModalBridge
+    p = tmp_path / "m.csv"
+    p.write_text("x_m,mode_1\nfrequency_hz,2.0\n0,0\n5,abc\n10,0\n")
+    with pytest.raises(ValueError, match=r"m\.csv, line 4, column 'mode_1': 'abc' is not a "
+                                         r"number"):
+        ModalBridge.from_csv(p)
+    p.write_text("x_m,mode_1\nfrequency_hz,x\n0,0\n5,1\n10,0\n")
+    with pytest.raises(ValueError, match=r"line 2, column 'mode_1': 'x'"):
+        ModalBridge.from_csv(p)

@@ -57,6 +57,15 @@ __all__ = ["ModalBridge"]
 _G3_X, _G3_W = np.polynomial.legendre.leggauss(3)
 
 
+def _cell(path, line, column, text) -> float:
+    """One number of a modes CSV, or an error naming file, line and column (issue #19)."""
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError(f"path {path!s}, line {line}, column {column!r}: {text!r} is not a "
+                         f"number") from None
+
+
 def _check_mass_normalised(x, phi, m):
     """Without ``modal_masses`` the shapes are taken as mass-normalised (1 kg): check it
     against ``mass_per_length`` (refuse if not, naming the masses), or warn if it cannot be."""
@@ -285,11 +294,13 @@ class ModalBridge(BeamBridge):
                 if key not in ("frequency_hz", "modal_mass_kg"):
                     raise ValueError(f"path {path!s}, line {k}: unknown row label {key!r} "
                                      "(allowed: frequency_hz, modal_mass_kg)") from None
-                labelled[key] = [float(r[i]) for i in mode_cols]
+                if len(r) <= max(mode_cols):
+                    raise ValueError(f"path {path!s}, line {k}: expected {len(head)} values")
+                labelled[key] = [_cell(path, k, head[i], r[i]) for i in mode_cols]
                 continue
             if len(r) < len(head):
                 raise ValueError(f"path {path!s}, line {k}: expected {len(head)} values")
-            grid.append([float(c) for c in r[:len(head)]])
+            grid.append([_cell(path, k, h, c) for h, c in zip(head, r[:len(head)])])
         g = np.array(grid, dtype=float)
         if g.ndim != 2 or g.shape[0] == 0:
             raise ValueError(f"path {path!s}: no grid rows")
