@@ -25,7 +25,7 @@ from .result import CalibrationResult, _json_default
 from .sensitivity import _jacobian, _screen_sensitivity
 from .targets import _target_items, read_target
 
-__all__ = ['calibrate', 'FINAL_SPACING']
+__all__ = ['calibrate', 'FINAL_SPACING', 'MIN_RUNS_BEFORE_STOP']
 
 #: Least RMS normalised distance between two candidates of the final run [-].
 FINAL_SPACING = 0.1
@@ -112,13 +112,24 @@ def calibrate(target, parameters, *, budget: int = 100, seed: int = 0, trucks=No
         result written to ``result.json``.
     resume : bool
         Continue the run of ``out`` (same arguments, so the same points): evaluated candidates
-        are read back, not run again.
+        are read back, not run again. Refused (:mod:`dlfkit.runstore` errors) when
+        ``run.json`` is missing or holds other arguments (the bridge's and options' full
+        definitions included), when an evaluation is damaged, foreign or not finite, and
+        while another process holds the folder.
     progress : bool, optional
         Progress bar (tqdm); None shows one outside pytest.
 
     Returns
     -------
     CalibrationResult
+
+    Raises
+    ------
+    ValueError
+        Before the first run, for a target no spectrum can have (:func:`read_target`), a
+        choice or range end the options or bridge refuse, a range on a field of choices, all
+        weights zero; during the search, once more than half of at least
+        :data:`MIN_RUNS_BEFORE_STOP` candidates failed (the first reason named).
     """
     from .. import _validate as V
     t = read_target(target)

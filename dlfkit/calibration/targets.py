@@ -43,6 +43,14 @@ def read_target(target) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Indexed by truck, the statistics and SE columns as floats.
+
+    Raises
+    ------
+    ValueError
+        Naming truck, column and value (and the file) for a cell that is not a number or a
+        statistic no spectrum can have: a mean outside [1, 3], an SD outside [0, 2], a
+        lift-off fraction outside [0, 1], a percentile outside [0.5, 5], percentiles of a
+        truck out of order.
     """
     where = ""                # the file, in messages about its cells
     if isinstance(target, (str, os.PathLike)):

@@ -178,7 +178,8 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     resume : bool
         Finish the unfinished run of ``out`` (same arguments): only the missing batches run
         and the result equals an uninterrupted run bit for bit. If ``out`` is already
-        complete it is loaded and returned. Default False.
+        complete it is loaded and returned. Only the same configuration is resumed, compared
+        by the fingerprints of its full definitions (:mod:`dlfkit.runstore`). Default False.
     responses : Response or sequence of Response, optional
         Bridge responses (:mod:`dlfkit.responses`); the frame gets a column ``dlf_<name>`` for
         each, and ``max_dynamic_m``, ``max_static_m``, ``dlf`` are the first one's (in its
@@ -201,6 +202,15 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     KeyboardInterrupt
         On Ctrl-C, after the finished batches are on disk (with ``out``); the message says how
         to resume.
+    dlfkit.runstore.RunMismatchError
+        On resume, when the kept run (or the finished ``out``) has another configuration;
+        the message names the part that differs.
+    dlfkit.runstore.DamagedRunError
+        On resume, for a kept batch that is damaged, renamed, foreign, edited or not finite.
+    dlfkit.runstore.UnidentifiableError
+        With ``out``, for a configuration that cannot be identified (a lambda factory).
+    dlfkit.runstore.RunLockedError
+        With ``out``, while another process holds the same run.
     """
     if isinstance(truck, VehicleFamily):
         family = truck

@@ -473,6 +473,14 @@ def audit_sizes():
         run_case(g, f"ContinuousBeam {n_modes} modes at the dt its error advises", "bounded", "",
                  beam, T_SLOW)
 
+    for n_modes in (100, 200):
+        def direct(n_modes=n_modes):
+            b = ContinuousBeam(spans=(30.0, 30.0), flexural_rigidity=2e10, mass_per_length=8e3,
+                               n_modes=n_modes)
+            dlfkit.simulate(paper_truck("T5", 3e5), b, 24.6, None, dt=advised_dt(b))
+        run_case(g, f"simulate: ContinuousBeam {n_modes} modes at the advised dt", "bounded", "",
+                 direct, T_SLOW)
+
     def dx_case(dx):
         def fn():
             dlfkit.RoadProfile.from_psd(1e-6, 2.0, start=0.0, end=2000.0, dx=dx,
@@ -764,6 +772,30 @@ def audit_errors():
         with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
             dlfkit.dlf_spectrum(fam, 1, 1, executor=pool, progress=False)
     run_case(g, "a lambda factory on a spawn pool", "refuse", "factory", lambda_pool, T_SLOW)
+
+    for mean in (1e-3, 1e-4):
+        def gaps(mean=mean):
+            g_ = TwoTruckTraffic(gap_mean=mean).draw(0, np.arange(10), np.zeros(10, int))
+            assert np.isfinite(g_["gap_m"]).all(), "a gap is not finite"
+        run_case(g, f"TwoTruckTraffic(gap_mean={mean:g}) draws", "accept", "", gaps)
+    for speed in (5e4, 1e5):
+        def fast(speed=speed):
+            dlfkit.simulate(paper_truck("S2", 1.5e5), dlfkit.Bridge.paper_example(), speed, None,
+                            approach_length=1.0)
+        run_case(g, f"simulate at {speed:g} m/s (the grid steps over the deck)", "refuse",
+                 "step", fast)
+    for text in ("x_m,mode_1\nfrequency_hz,2.0\n0,0\n5,abc\n10,0\n",
+                 "x_m,mode_1\nfrequency_hz,x\n0,0\n5,1\n10,0\n"):
+        def modal_csv(text=text):
+            f = TMP / f"m{_n[0]}.csv"
+            _n[0] += 1
+            f.write_text(text)
+            ModalBridge.from_csv(f)
+        run_case(g, f"ModalBridge.from_csv of {text!r}", "refuse", "line", modal_csv)
+    for d in (4e-5, 1e-4):
+        run_case(g, f"two deflections {d * 1e3:g} mm apart", "refuse", "share",
+                 lambda d=d: dlfkit.Bridge.paper_example().check_responses(
+                     [Deflection(10.0), Deflection(10.0 + d)]))
 
     for scale in (150.0, 400.0):
         def flying(scale=scale):
