@@ -169,3 +169,93 @@ def test_two_truck_traffic_names_its_bad_argument(kw, message):
     from dlfkit.traffic import TwoTruckTraffic
     with pytest.raises(TypeError, match=message):
         TwoTruckTraffic(**kw)
+
+
+# ------------------------------------------------------------------ raw errors, named errors
+@pytest.mark.parametrize("text, message", [
+    ("x,z\n0,0\n1,abc\n2,0\n", r"p\.csv, line 3, column 'z' = 'abc' is not a finite number"),
+    ("x,z\n0,0\n1,\n2,0\n", r"p\.csv, line 3, column 'z' is empty"),
+    ("x,z\n0,0\n2,0\n1,0\n", r"p\.csv, line 4, column 'x': x = 1\.0 is not above"),
+    ("", r"p\.csv is not a readable CSV table"),
+])
+def test_road_profile_csv_errors_name_file_line_and_column(tmp_path, text, message):
+    p = tmp_path / "p.csv"
+    p.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        RoadProfile.from_csv(p)
+
+
+def test_a_damaged_calibration_result_is_named(tmp_path):
+    import json
+    from dlfkit.calibration import CalibrationResult
+    p = tmp_path / "r.json"
+    p.write_text(json.dumps({"format": "dlfkit-calibration-1", "best": {}}))
+    with pytest.raises(ValueError, match=r"r\.json: the calibration result lacks its "
+                                         r"'parameters' entry"):
+        CalibrationResult.load(p)
+
+
+def test_executor_shut_down_or_unable_to_pickle_is_named(monkeypatch):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+    monkeypatch.setattr(mc.spectrum, "_run_batch", _no_engine)
+    ex = ThreadPoolExecutor(1)
+    ex.shutdown()
+    with pytest.raises(ValueError, match="executor: it has been shut down"):
+        dlf_spectrum("S2", 1, 1, executor=ex, progress=False)
+    fam = VehicleFamily("anon", lambda w: paper_truck("S2", w), 1.5e5, 1e4, 1e5, 2e5)
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        with pytest.raises(TypeError, match=r"process pool cannot send the factory of 'anon'"):
+            dlf_spectrum(fam, 1, 1, executor=pool, progress=False)
+
+
+def test_wheels_flying_on_nearly_every_crossing_warn_with_the_iri(monkeypatch):
+    def flying(task):
+        k = len(task["part"])
+        return {"max_dynamic": np.full(k, 2.0), "max_static": np.ones(k), "events": {},
+                "dlf_by_response": {}, "lift_off": np.ones(k, bool), "timing": {}}
+    monkeypatch.setattr(mc.spectrum, "_run_batch", flying)
+    with pytest.warns(mc.LiftOffWarning, match=r"100% of the crossings lifted a wheel.*median "
+                                               r"IRI [\d.]+ m/km; roughness_scale 40"):
+        dlf_spectrum("S2", 5, 2, progress=False, roughness_scale=40.0)
+
+
+def test_two_responses_micrometres_apart_are_not_called_repeated(paper_bridge):
+    from dlfkit.responses import Deflection
+    with pytest.raises(ValueError, match=r"are different but share the column name"):
+        paper_bridge.check_responses([Deflection(10.0), Deflection(10.00004)])
+    with pytest.raises(ValueError, match="repeated"):
+        paper_bridge.check_responses([Deflection(10.0), Deflection(10.0)])
+
+
+def test_a_tiny_gap_mean_draws_finite_gaps_inside_the_range():
+    from dlfkit.traffic import TwoTruckTraffic
+    gaps = TwoTruckTraffic(gap_mean=1e-3).draw(0, np.arange(20), np.zeros(20, int))["gap_m"]
+    assert np.isfinite(gaps).all() and min(gaps) >= 5.0 and max(gaps) < 5.1   # was inf
+
+
+def test_simulate_sizes_its_mode_tables_before_building_them():
+    with pytest.raises(ValueError, match=r"mode tables of this crossing \(200 modes .* GiB "
+                                         r"\(limit MAX_TABLE_BYTES"):
+        dlfkit.simulate(paper_truck("T5", 3e5), BEAM200, 24.6, None, dt=9e-6)
+
+
+def test_a_speed_far_too_high_is_not_blamed_on_a_support(paper_bridge):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", dlfkit.simulation.SpeedWarning)
+        with pytest.raises(ValueError, match=r"advance 50 m a step.*lower the speed or dt"):
+            dlfkit.simulate(paper_truck("S2", 1.5e5), paper_bridge, 5e4, None,
+                            approach_length=1.0)
+
+
+def test_modal_csv_errors_name_file_line_and_column(tmp_path):
+    from dlfkit.bridges import ModalBridge
+    p = tmp_path / "m.csv"
+    p.write_text("x_m,mode_1\nfrequency_hz,2.0\n0,0\n5,abc\n10,0\n")
+    with pytest.raises(ValueError, match=r"m\.csv, line 4, column 'mode_1': 'abc' is not a "
+                                         r"number"):
+        ModalBridge.from_csv(p)
+    p.write_text("x_m,mode_1\nfrequency_hz,x\n0,0\n5,1\n10,0\n")
+    with pytest.raises(ValueError, match=r"line 2, column 'mode_1': 'x'"):
+        ModalBridge.from_csv(p)

@@ -20,7 +20,8 @@ import pandas as pd
 from .. import _validate as V
 from ..bridges import BeamBridge, Bridge
 from ..road import RoadProfile
-from ..simulation import largest_time_step, required_profile_range, simulate
+# MAX_TABLE_BYTES: the engine's limit, checked here before any crossing of a run
+from ..simulation import MAX_TABLE_BYTES, largest_time_step, required_profile_range, simulate
 from ..traffic import SideBySideTraffic, TwoTruckTraffic, VehicleFamily, paper_family
 from ..vehicles.paper_trucks import PAPER_TRUCKS
 from .lateral import LateralPosition, lateral_positions
@@ -31,16 +32,13 @@ from ..runstore import DamagedRunError, UnidentifiableError, describe, fingerpri
 from .store import _Partial, _lock, _read_batch, _same_run, check_output_path
 
 __all__ = ['dlf_spectrum', 'MAX_CROSSINGS', 'MAX_STEPS_PER_CROSSING', 'MAX_BATCH_SAMPLES',
-           'MAX_TABLE_BYTES']
+           'MAX_TABLE_BYTES', 'LiftOffWarning', 'LIFT_OFF_WARNING']
 
 #: Most crossings one spectrum may hold [-]. Draws and crossings stream batch by batch, so only
 #: the returned frame grows with the run: about 81 bytes a crossing, 1.6 GB at this limit.
 MAX_CROSSINGS = 20_000_000
 #: Most time steps one crossing may take [-] (distance driven / speed / dt).
 MAX_STEPS_PER_CROSSING = 2_000_000
-#: Most bytes the engine's mode tables of one crossing call may take [B] (checked before any
-#: is built: a 200-mode beam at the time step it needs would otherwise ask for tens of GB).
-MAX_TABLE_BYTES = 2 * 1024**3
 #: Most road-profile samples one batch may hold [-] (batch_size x profile points, 8 bytes each).
 MAX_BATCH_SAMPLES = 50_000_000
 
@@ -314,7 +312,8 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     resume : bool
         Finish the unfinished run of ``out`` (same arguments): only the missing batches run
         and the result equals an uninterrupted run bit for bit. If ``out`` is already
-        complete it is loaded and returned. Default False.
+        complete it is loaded and returned. Only the same configuration is resumed, compared
+        by the fingerprints of its full definitions (:mod:`dlfkit.runstore`). Default False.
     responses : Response or sequence of Response, optional
         Bridge responses (:mod:`dlfkit.responses`); the frame gets a column ``dlf_<name>`` for
         each, and ``max_dynamic_m``, ``max_static_m``, ``dlf`` are the first one's (in its
@@ -349,6 +348,15 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
     KeyboardInterrupt
         On Ctrl-C, after the finished batches are on disk (with ``out``); the message says how
         to resume.
+    dlfkit.runstore.RunMismatchError
+        On resume, when the kept run (or the finished ``out``) has another configuration;
+        the message names the part that differs.
+    dlfkit.runstore.DamagedRunError
+        On resume, for a kept batch that is damaged, renamed, foreign, edited or not finite.
+    dlfkit.runstore.UnidentifiableError
+        With ``out``, for a configuration that cannot be identified (a lambda factory).
+    dlfkit.runstore.RunLockedError
+        With ``out``, while another process holds the same run.
     """
     if isinstance(truck, VehicleFamily):
         family = truck
@@ -404,6 +412,7 @@ def dlf_spectrum(truck, n_weights: int = 50, n_profiles: int = 20, *,
         raise ValueError("resume=True needs out= (the file of the run to finish)")
     out = None if out is None else check_output_path(out, "out")
     family = family or paper_family(truck, opt.assumptions)
+    _check_executor(executor, family)
     truck = family.name
     # Axle spacings do not depend on the weight: one truck gives the profile extent.
     draws = _Draws(truck, n_weights, n_profiles, seed, opt, family)
@@ -548,7 +557,38 @@ def _run_rows(base, draws, params, extra, batch_size, executor, progress, partia
     result = SpectrumResult(_frame(truck, cols), params, timing)
     if partial is not None:
         partial.finish(result)
+    _warn_if_wheels_fly(result, base["options"])
     return result
+
+
+class LiftOffWarning(UserWarning):
+    """Nearly every crossing of a spectrum lifted a wheel: the decks are rougher than roads."""
+
+
+#: Share of crossings with lift-off above which :func:`dlf_spectrum` warns [-] (the literal
+#: per-cycle reading of Table 4 gives 91-100 %, docs/calibration.md).
+LIFT_OFF_WARNING = 0.9
+
+
+def _warn_if_wheels_fly(result: SpectrumResult, opt: SpectrumOptions) -> None:
+    """Say so when wheels fly on most crossings, with the median IRI of the decks sampled."""
+    lift = result.frame["lift_off"].to_numpy()
+    if lift.size < 5 or lift.mean() < LIFT_OFF_WARNING:
+        return
+    import warnings
+    per = result.frame.drop_duplicates("weight_index").iloc[:20]
+    try:       # one 300 m deck per sampled (a, n), as the calibration scores plausibility
+        decks = RoadProfile.from_psd(per["a_m3"].to_numpy(), per["n"].to_numpy(), start=0.0,
+                                     end=300.0, dx=0.025, gamma_range=opt.gamma_range,
+                                     convention=opt.convention, method="fft",
+                                     n_profiles=len(per), seed=0)
+        iri = f"median IRI {float(np.median(np.atleast_1d(decks.iri()))):.1f} m/km"
+    except ValueError:
+        iri = "IRI unknown"
+    warnings.warn(f"{lift.mean():.0%} of the crossings lifted a wheel off the deck: the decks "
+                  f"sampled ({iri}; roughness_scale {opt.roughness_scale:g}, psd_frequency "
+                  f"{opt.psd_frequency!r}) are rougher than a road a truck drives on, and the "
+                  f"DLFs are those of wheels hitting the deck", LiftOffWarning, stacklevel=4)
 
 
 def _frame(truck, cols) -> pd.DataFrame:
@@ -636,10 +676,13 @@ def _check_sizes(opt: SpectrumOptions, bridge: Bridge, family: VehicleFamily, le
                          f"batch: lower batch_size or raise dx")
 
 
-def _check_executor(executor):
-    """Refuse what is not an Executor, and process pools that fork (README, "Which executors are safe")."""
+def _check_executor(executor, family=None):
+    """Refuse what is not an Executor, a pool already shut down, process pools that fork
+    (README, "Which executors are safe") and a factory a process pool cannot pickle."""
     if executor is None:
         return
+    if getattr(executor, "_shutdown_thread", False) or getattr(executor, "_shutdown", False):
+        raise ValueError("executor: it has been shut down; give one that can still run work")
     if not isinstance(executor, Executor):
         raise TypeError("executor must be a concurrent.futures.Executor (for Dask: "
                         "client.get_executor())")
@@ -647,6 +690,14 @@ def _check_executor(executor):
     if isinstance(executor, ProcessPoolExecutor):
         ctx = getattr(executor, "_mp_context", None)
         method = ctx.get_start_method() if ctx is not None else None
+        if family is not None:
+            import pickle
+            try:   # a process pool pickles every task; a lambda fails only in the first one
+                pickle.dumps(family.factory)
+            except (pickle.PicklingError, AttributeError, TypeError) as exc:
+                raise TypeError(f"executor: a process pool cannot send the factory of "
+                                f"{family.name!r} to its workers ({exc}); use a module-level "
+                                f"function or class, or executor=None") from None
         if method == "fork":
             raise ValueError(
                 "executor: a ProcessPoolExecutor that forks dies (BrokenProcessPool) once the "
@@ -670,9 +721,17 @@ def _execute(tasks, executor, finished, window: int | None = None):
     if window is None:
         window = 2 * max(1, int(getattr(executor, "_max_workers", 0) or os.cpu_count() or 1))
     pending = {}
+
+    def submit(t):
+        try:
+            return executor.submit(_run_batch, t)
+        except RuntimeError as exc:       # "cannot schedule new futures after shutdown"
+            raise RuntimeError(f"executor: cannot run batches on it ({exc}); give an "
+                               f"executor that is not shut down") from None
+
     try:
         for t in tasks:
-            pending[executor.submit(_run_batch, t)] = t
+            pending[submit(t)] = t
             while len(pending) >= window:
                 done, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for f in done:
