@@ -392,6 +392,9 @@ class VoilaServer:
             path.mkdir(parents=True, exist_ok=True)
             env[var] = str(path)
         env.pop("JUPYTER_PATH", None)
+        # dlfkit's Voilà template (`dlfkit voila`): the stock one without its CDN style sheets
+        from dlfkit.app.classroom import voila_env
+        env = voila_env(env)
         env.setdefault("OMP_NUM_THREADS", "1")
         env.setdefault("OPENBLAS_NUM_THREADS", "1")
         env["PYDEVD_DISABLE_FILE_VALIDATION"] = "1"
@@ -404,7 +407,8 @@ class VoilaServer:
             self.port = free_port()
             self._log = open(self.log_path, "ab")
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "voila", self.notebook.name, f"--port={self.port}",
+                [sys.executable, "-m", "voila", self.notebook.name, "--template=dlfkit",
+                 f"--port={self.port}",
                  "--no-browser", "--Voila.ip=127.0.0.1", f"--token={self.token}",
                  "--show_tracebacks=True"],
                 cwd=self.notebook.parent, env=self._env(), stdin=subprocess.DEVNULL,

@@ -40,8 +40,9 @@ DLF_NOTEBOOK = NOTEBOOKS / "04_dynamic_load_factor.ipynb"
 #: Outside requests a report page may make and still pass, each with why it is tolerated.
 #: None: the report's template loads neither MathJax nor require.js, and its math is MathML.
 REPORT_OUTSIDE_ALLOWED = {}
-#: Outside requests Voilà's own page template makes (Font Awesome CSS from a CDN): not ours.
-VOILA_OUTSIDE_ALLOWED = ("/npm/@fortawesome/fontawesome-free",)
+#: Outside requests a Voilà page may make: none with dlfkit's template (`dlfkit voila`), which
+#: drops the stock template's two Font Awesome style sheets from a CDN (issue #20).
+VOILA_OUTSIDE_ALLOWED = ()
 
 
 # ================================================================================ fixtures

@@ -202,6 +202,17 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
         assert len(page.encode()) <= 1_500_000 and (out / f"{stem}.csv").is_file()
         assert (out / f"{stem}.ipynb").is_file()
     assert len(list(out.glob("bokeh-*.min.js"))) == 1
+    # issue #20: one wide CSV per figure, its columns the axes' names and units
+    wide = sorted((out / "01_truck_models_figures").glob("*.csv"))
+    assert wide, "no per-figure CSV"
+    header = wide[0].read_text().splitlines()[0]
+    assert "[" in header and "figure,source" not in header, header
+    nb = json.loads((out / "01_truck_models.ipynb").read_text())
+    loads = [o for c in nb["cells"] for o in c.get("outputs", [])
+             if "application/vnd.bokehjs_load.v0+json" in o.get("data", {})]
+    assert len(loads) == 1 and "application/javascript" not in loads[0]["data"]  # BokehJS once
+    page = (out / "01_truck_models.html").read_text()
+    assert "download='01_truck_models.ipynb'" in page and "@media print" in page
     index = (out / "index.html").read_text()
     assert "00_index.html" in index and "01_truck_models.html" in index
     assert "bump_height_in = 0.4" in index

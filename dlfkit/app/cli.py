@@ -325,6 +325,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from dlfkit.app.report import add_report_parser   # standard library only at import
     add_report_parser(sub)
+    from dlfkit.app.classroom import add_voila_parser
+    add_voila_parser(sub)
     _add_calibrate_parser(sub)
     return p
 

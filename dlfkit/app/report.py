@@ -34,7 +34,8 @@ from pathlib import Path
 __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebooks",
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
            "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
-           "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text"]
+           "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text",
+           "figure_tables", "write_figure_csvs"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
 PAPER_PARAMETERS = {
@@ -277,6 +278,9 @@ def _nav_bar(nav: dict) -> str:
             parts.append(f"<a class='dlf-{key}' rel='{key}' href='{esc(item['href'])}'>"
                          f"{text}</a>")
     parts.append("<span class='dlf-spacer'></span>")
+    if nav.get("figures"):
+        parts.append(f"<a class='dlf-figures' href='{esc(nav['figures'])}'>one CSV per "
+                     "figure</a>")
     for key, label in (("csv", "data (CSV)"), ("ipynb", "executed notebook")):
         if nav.get(key):
             parts.append(f"<a class='dlf-{key}' href='{esc(nav[key])}' "
@@ -574,6 +578,13 @@ def plotted_data(notebook) -> list[dict]:
                     continue
                 a = m.get("attributes", {})
                 title = _attrs(a.get("title"), models).get("text", "") if a.get("title") else ""
+                labels = {}
+                for side, key in (("below", "x_label"), ("left", "y_label")):
+                    for ax in a.get(side, []) or []:
+                        text = _attrs(ax, models).get("axis_label")
+                        if isinstance(text, str) and text:
+                            labels[key] = text
+                            break
                 for r in a.get("renderers", []):
                     src_ref = _attrs(r, models).get("data_source")
                     if not src_ref:
@@ -587,6 +598,8 @@ def plotted_data(notebook) -> list[dict]:
                     data = sa.get("data", {})
                     entries = data.get("entries", []) if isinstance(data, dict) else []
                     out.append({"figure": str(title), "source": sa["name"],
+                                "x_label": labels.get("x_label", "x"),
+                                "y_label": labels.get("y_label", "y"),
                                 "columns": {k: _decode_column(v) for k, v in entries}})
     return out
 
@@ -630,6 +643,84 @@ def data_csv(notebook) -> str:
                     if isinstance(y, (int, float)) or y is None:
                         w.writerow([d["figure"], d["source"], k, num(x), num(y)])
     return buf.getvalue()
+
+
+def figure_tables(notebook) -> list:
+    """The plotted data of each figure as a wide table, columns named by the axes and units.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook.
+
+    Returns
+    -------
+    list of (str, pandas.DataFrame)
+        Per figure (its title) one table: the x axis's name [unit] then one column per series
+        (``"<y axis [unit]>: <series>"``); curves on different x grids are stacked with a
+        ``curve`` column instead; probability paper as DLF and z per series.
+    """
+    import pandas as pd
+    by_figure: dict = {}
+    for d in plotted_data(notebook):
+        c, xl, yl = d["columns"], d["x_label"], d["y_label"]
+        frame = None
+        if "xs" in c and "ys" in c:
+            labels = c.get("label") or [str(i) for i in range(len(c["xs"]))]
+            xs = [list(map(float, x)) for x in c["xs"]]
+            if xs and all(x == xs[0] for x in xs):
+                frame = pd.DataFrame({xl: xs[0], **{f"{yl}: {lab}": list(map(float, y))
+                                                    for lab, y in zip(labels, c["ys"])}})
+            elif xs:
+                frame = pd.concat([pd.DataFrame({"curve": lab, xl: x, yl: list(map(float, y))})
+                                   for lab, x, y in zip(labels, xs, c["ys"])], ignore_index=True)
+        elif "value" in c and "z" in c:
+            frame = pd.DataFrame({"series": c.get("series") or [""] * len(c["value"]),
+                                  xl: c["value"], "standard normal quantile z": c["z"]})
+        elif "x" in c:
+            cols = {k: v for k, v in c.items() if k not in ("x", "color", "text")
+                    and isinstance(v, list) and all(isinstance(y, (int, float)) or y is None
+                                                    for y in v)}
+            names = {k: yl if len(cols) == 1 else f"{yl}: {k}" for k in cols}
+            frame = pd.DataFrame({xl: c["x"], **{names[k]: v for k, v in cols.items()}})
+        if frame is None or frame.empty:
+            continue
+        title = d["figure"] or d["source"]
+        by_figure.setdefault(title, []).append(frame)
+    out = []
+    for title, frames in by_figure.items():
+        if len(frames) > 1 and all(f.columns[0] == frames[0].columns[0] for f in frames) and \
+                all(len(f) == len(frames[0]) and f.iloc[:, 0].equals(frames[0].iloc[:, 0])
+                    for f in frames):
+            merged = frames[0]
+            for f in frames[1:]:
+                merged = pd.concat([merged, f.iloc[:, 1:]], axis=1)
+            frames = [merged]
+        out.append((title, frames[0] if len(frames) == 1 else
+                    pd.concat(frames, keys=range(len(frames)), names=["part", None])
+                    .reset_index(level=0)))
+    return out
+
+
+def write_figure_csvs(notebook, folder: Path) -> list[str]:
+    """One wide CSV per figure (:func:`figure_tables`) in ``folder``; the file names.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook.
+    folder : pathlib.Path
+        Created if needed.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    names = []
+    for k, (title, frame) in enumerate(figure_tables(notebook), 1):
+        slug = re.sub(r"[^a-z0-9]+", "-", title.lower()).strip("-")[:60] or "figure"
+        name = f"{k:02d}_{slug}.csv"
+        frame.to_csv(folder / name, index=False)
+        names.append(name)
+    return names
 
 
 def headline(notebook) -> str:
@@ -846,11 +937,12 @@ def run_report(args) -> int:
                   flush=True)
         csv_name = f"{b.stem}.csv"
         (out / csv_name).write_text(data_csv(nb), encoding="utf-8")
+        write_figure_csvs(nb, out / f"{b.stem}_figures")
         nav = {"prev": {"href": f"{plans[i - 1][0].stem}.html", "title": titles[i - 1]}
                if i > 0 else None,
                "next": {"href": f"{plans[i + 1][0].stem}.html", "title": titles[i + 1]}
                if i + 1 < len(plans) else None,
-               "csv": csv_name, "ipynb": executed.name}
+               "csv": csv_name, "ipynb": executed.name, "figures": f"{b.stem}_figures/"}
         page = to_html(nb, out / f"{b.stem}.html", nav=nav, parameters=params,
                        declared=declared[b.stem], bokeh_js=bokeh_js)
         seconds = time.perf_counter() - t0

@@ -123,6 +123,8 @@ def finish_figure(fig, place: str | None = None):
         lg.border_line_alpha = 0.0
         lg.label_text_font_size = "9pt"
         lg.spacing = 0 if place == "right" else 12
+        if place == "below":              # rows of three: five modes' labels fit a narrow plot
+            lg.ncols = 3
         lg.padding, lg.margin = 4, 4
     if spec is not None:
         spec["legend_place"] = place
@@ -770,7 +772,8 @@ def band_figure(x, mean, sd, *, title: str = "", x_label: str = "x", x_unit: str
 
 def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
                     x_label: str = "", y_label: str = "DLF", y_unit: str = "",
-                    width: int = FIG_WIDTH, height: int = FIG_HEIGHT):
+                    width: int = FIG_WIDTH, height: int = FIG_HEIGHT,
+                    horizontal: bool | None = None):
     """Mean +- one standard deviation per category (ISO classes, suspension types, assumptions).
 
     Parameters
@@ -782,20 +785,41 @@ def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
     title, x_label, y_label, y_unit : str
         Title, axis names and unit.
     width, height : int
-        Size [px].
+        Size [px]; a horizontal chart grows to 26 px per category.
+    horizontal : bool, optional
+        A dot chart with the categories down the left (their names read whole) and the value
+        along the bottom. Default: when a name is longer than 12 characters (rotated names
+        would take the plot's height).
     """
     cats = [str(c) for c in categories]
     d = band_data(np.arange(len(cats)), mean, sd)
     d["x"] = cats
-    fig = _new_figure(title, x_label, "", y_label, y_unit, width, height,
-                      x_range=FactorRange(*cats))
+    longest = max(map(len, cats), default=0)
+    if horizontal is None:
+        horizontal = longest > 12
+    if horizontal:
+        fig = _new_figure(title, y_label, y_unit, x_label, "", width,
+                          max(int(height), 90 + 26 * len(cats)),
+                          y_range=FactorRange(*reversed(cats)))
+        fig.min_width = min(MAX_WIDTH, MIN_WIDTH + 6 * longest)   # the names take their room
+        fig.width = max(fig.width, fig.min_width)
+        glyph = dict(x="mean", y="x")
+        whisker = dict(dimension="width")
+        ends = [dict(x=end, y="x") for end in ("lower", "upper")]
+    else:
+        fig = _new_figure(title, x_label, "", y_label, y_unit, width, height,
+                          x_range=FactorRange(*cats))
+        glyph = dict(x="x", y="mean")
+        whisker = {}
+        ends = [dict(x="x", y=end) for end in ("lower", "upper")]
     src = ColumnDataSource(d, name="categories")
-    fig.scatter("x", "mean", source=src, size=10, color=PALETTE[0], legend_label="mean")
+    fig.scatter(source=src, size=10, color=PALETTE[0], legend_label="mean", **glyph)
     fig.add_layout(Whisker(source=src, base="x", lower="lower", upper="upper",
-                           line_color=PALETTE[0]))
-    for end in ("lower", "upper"):      # invisible, so the automatic range holds the whiskers
-        fig.scatter("x", end, source=src, size=0, alpha=0.0)
-    fig.xaxis.major_label_orientation = 0.6 if max(map(len, cats), default=0) > 6 else 0.0
+                           line_color=PALETTE[0], **whisker))
+    for end in ends:                    # invisible, so the automatic range holds the whiskers
+        fig.scatter(source=src, size=0, alpha=0.0, **end)
+    if not horizontal:
+        fig.xaxis.major_label_orientation = 0.6 if longest > 6 else 0.0
     spec = dict(kind="category", x_label=x_label, x_unit="", y_label=y_label, y_unit=y_unit,
                 series={"mean": "mean", "sd": "sd"})
     _spec(fig, **spec)

@@ -674,7 +674,7 @@ class Panel:
             self._export = W.HTML()
             self._export.add_class("dlf-export")
             # the CSV is made when asked for (a data URL of every update would be megabytes)
-            self._download_button = W.Button(description="download data (CSV)", icon="download",
+            self._download_button = W.Button(description="⬇ download data (CSV)",
                                               tooltip="the plotted series as CSV, display units",
                                               layout=W.Layout(width="auto"))
             self._download_button.add_class("dlf-download-button")
