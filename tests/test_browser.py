@@ -38,7 +38,8 @@ PAGES = sorted(p.stem for p in NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
 DLF_NOTEBOOK = NOTEBOOKS / "04_dynamic_load_factor.ipynb"
 
 #: Outside requests a report page may make and still pass, each with why it is tolerated.
-#: None: the report's template loads neither MathJax nor require.js, and its math is MathML.
+#: None: the report's template loads neither MathJax nor require.js; its math is typeset by
+#: the KaTeX copy beside the pages.
 REPORT_OUTSIDE_ALLOWED = {}
 #: Outside requests a Voilà page may make: none with dlfkit's template (`dlfkit voila`), which
 #: drops the stock template's two Font Awesome style sheets from a CDN (issue #20).
@@ -522,6 +523,8 @@ def test_report_page_reads_like_a_document(browser, report_dir, name):
     assert width[0] <= width[1], f"{name}: the page scrolls sideways {width}"
     assert "$" not in page.inner_text(".jp-Notebook").replace("US$", ""), \
         f"{name}: TeX left unrendered"
+    if name != "00_index":                       # issue #20: typeset offline by KaTeX
+        assert page.locator(".katex").count() > 0, f"{name}: no KaTeX math"
 
     # no legend inside a plot frame
     legends = _legends(page)

@@ -213,6 +213,9 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
     assert len(loads) == 1 and "application/javascript" not in loads[0]["data"]  # BokehJS once
     page = (out / "01_truck_models.html").read_text()
     assert "download='01_truck_models.ipynb'" in page and "@media print" in page
+    # the math: KaTeX shipped with dlfkit, copied beside the pages, display equations numbered
+    assert (out / "katex" / "katex.min.js").is_file() and "katex/katex.min.css" in page
+    assert re.search(r"\\tag\{1\}", page) and "cdn.jsdelivr" not in page
     index = (out / "index.html").read_text()
     assert "00_index.html" in index and "01_truck_models.html" in index
     assert "bump_height_in = 0.4" in index

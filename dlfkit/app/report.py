@@ -35,7 +35,7 @@ __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebook
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
            "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
            "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text",
-           "figure_tables", "write_figure_csvs"]
+           "figure_tables", "write_figure_csvs", "number_equations", "katex_folder"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
 PAPER_PARAMETERS = {
@@ -223,6 +223,73 @@ def math_to_mathml(markdown: str) -> str:
         except Exception:                    # latex2mathml lacks a macro: keep the TeX
             return m.group(0)
     return _MATH.sub(sub, markdown)
+
+
+_DISPLAY = re.compile(r"(`+)(?:.|\n)*?\1|\$\$(.+?)\$\$", re.S)
+
+
+def number_equations(markdown: str, start: int = 1) -> tuple[str, int]:
+    """Number the display equations (``$$...$$``) of a Markdown cell: ``\\tag{n}`` added.
+
+    An equation with its own ``\\tag`` keeps it (e.g. the paper's number). Code spans are left
+    alone.
+
+    Parameters
+    ----------
+    markdown : str
+        A Markdown cell's source.
+    start : int
+        Number of the first equation.
+
+    Returns
+    -------
+    (str, int)
+        The source and the number the next equation gets.
+    """
+    n = start
+
+    def sub(m):
+        nonlocal n
+        if m.group(1) or "\\tag" in m.group(2):
+            return m.group(0)
+        out = f"$${m.group(2).rstrip()} \\tag{{{n}}}$$"
+        n += 1
+        return out
+    return _DISPLAY.sub(sub, markdown), n
+
+
+def katex_folder(folder: Path) -> str:
+    """Copy the KaTeX shipped with dlfkit (``dlfkit/app/static/katex``) into ``folder``.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The report folder.
+
+    Returns
+    -------
+    str
+        The copy's folder name, relative to the pages.
+    """
+    import shutil
+    source = Path(__file__).parent / "static" / "katex"
+    target = Path(folder) / "katex"
+    shutil.copytree(source, target, dirs_exist_ok=True)
+    return "katex"
+
+
+def _katex_head(folder: str) -> str:
+    f = html.escape(folder)
+    return (f"<link rel='stylesheet' href='{f}/katex.min.css'>"
+            f"<script defer src='{f}/katex.min.js'></script>"
+            f"<script defer src='{f}/contrib/auto-render.min.js'></script>"
+            "<script>document.addEventListener('DOMContentLoaded', function () {"
+            "renderMathInElement(document.body, {delimiters: ["
+            "{left: '$$', right: '$$', display: true}, {left: '$', right: '$', display: false}],"
+            " ignoredClasses: ['dlf-nav', 'jp-OutputArea'], throwOnError: false});"
+            "});</script>"
+            "<style>.katex-display { margin: .6em 0; } .katex { font-size: 1.08em; }"
+            " .katex-display > .katex { text-align: center; }</style>")
 
 
 #: Page furniture: the navigation bar, the parameters table and the code toggle.
@@ -448,7 +515,8 @@ def _visible_outputs(cell) -> bool:
 
 
 def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict | None = None,
-            declared: dict | None = None, bokeh_js: str | None = None) -> Path:
+            declared: dict | None = None, bokeh_js: str | None = None,
+            katex: str | None = None) -> Path:
     """Write an executed notebook as a standalone HTML page that opens offline.
 
     Widget state is dropped so the page does not try to fetch the widget manager from unpkg;
@@ -475,6 +543,10 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     bokeh_js : str, optional
         File name (beside the page) of a shared BokehJS (:func:`bokehjs_file`); without it
         BokehJS stays inline in the page.
+    katex : str, optional
+        Folder (beside the page) of the KaTeX copy (:func:`katex_folder`): the TeX is then
+        typeset by KaTeX in the browser, with its own fonts, display equations numbered
+        (:func:`number_equations`); without it the math is MathML.
     """
     import nbformat
     from nbconvert import HTMLExporter
@@ -486,9 +558,13 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
                 if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
     if bokeh_js:
         _share_bokehjs(nb, bokeh_js)
+    equation = 1
     for cell in nb.cells:
         if cell.cell_type == "markdown":
-            cell.source = math_to_mathml(cell.source)
+            if katex:
+                cell.source, equation = number_equations(cell.source, equation)
+            else:
+                cell.source = math_to_mathml(cell.source)
         elif cell.cell_type == "code" and not _visible_outputs(cell):
             tags = cell.metadata.setdefault("tags", [])
             if "dlf-no-output" not in tags:
@@ -503,7 +579,8 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     body, _ = exporter.from_notebook_node(nb)
     body = body.replace("celltag_dlf-no-output", "dlf-no-output")
     body = re.sub(r"<td>NaN</td>", "<td>–</td>", body)
-    body = body.replace("</head>", _PAGE_CSS + _TOGGLE_JS + "</head>", 1)
+    head = _PAGE_CSS + _TOGGLE_JS + (_katex_head(katex) if katex else "")
+    body = body.replace("</head>", head + "</head>", 1)
     nav = dict(nav or {})
     body = re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + _nav_bar(nav), body, count=1)
     Path(path).write_text(body, encoding="utf-8")
@@ -805,8 +882,8 @@ with {esc(meta['mode'])}.</p>
 </table>
 <p><small>Python {esc(meta['python'])}. Every page opens offline from disk: the figures use
 the one local copy of BokehJS beside the pages ({esc(meta.get('bokeh_js', 'inline'))}), the
-equations are MathML drawn by the browser itself, and the plotted data of each page are in
-its CSV file. Code is hidden on the pages; each has a "show code" button.</small></p>
+equations are typeset by the copy of KaTeX beside them (katex/, with its fonts), numbered per
+page, and the plotted data of each page are in its CSV files. Code is hidden on the pages; each has a "show code" button.</small></p>
 </body></html>
 """
 
@@ -915,6 +992,7 @@ def run_report(args) -> int:
     rows, start = [], time.perf_counter()
     titles = [_title(nbformat.read(b, as_version=4)) or b.stem for b, _ in plans]
     bokeh_js = bokehjs_file(out)
+    katex = katex_folder(out)
     for i, (b, params) in enumerate(plans):
         t0 = time.perf_counter()
         executed = out / b.name
@@ -944,7 +1022,7 @@ def run_report(args) -> int:
                if i + 1 < len(plans) else None,
                "csv": csv_name, "ipynb": executed.name, "figures": f"{b.stem}_figures/"}
         page = to_html(nb, out / f"{b.stem}.html", nav=nav, parameters=params,
-                       declared=declared[b.stem], bokeh_js=bokeh_js)
+                       declared=declared[b.stem], bokeh_js=bokeh_js, katex=katex)
         seconds = time.perf_counter() - t0
         rows.append({"name": b.stem, "title": _title(nb), "ok": error is None, "error": error,
                      "seconds": seconds, "parameters": params, "html": page.name,
