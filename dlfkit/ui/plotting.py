@@ -41,7 +41,7 @@ __all__ = [
     "FIG_WIDTH", "FIG_HEIGHT", "PALETTE", "PROBABILITY_TICKS_PERCENT", "plotting_positions",
     "probability_ticks", "source_of", "set_units", "line_figure", "deflection_figure",
     "multi_line_figure", "psd_figure", "mode_shape_figure", "hysteresis_figure",
-    "probability_paper_figure", "band_figure", "category_figure", "add_points",
+    "probability_paper_figure", "band_figure", "category_figure", "add_points", "points_figure",
     "notebook_output", "inline_resources", "BOKEH_COMPONENTS", "MIN_WIDTH", "MAX_WIDTH",
     "LEGEND_PLACE", "finish_figure", "legend_inside", "psd_view_range", "probability_range",
     "format_number", "tidy_tables", "set_multi_line", "set_psd_range", "set_probability_range",
@@ -773,7 +773,8 @@ def band_figure(x, mean, sd, *, title: str = "", x_label: str = "x", x_unit: str
 def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
                     x_label: str = "", y_label: str = "DLF", y_unit: str = "",
                     width: int = FIG_WIDTH, height: int = FIG_HEIGHT,
-                    horizontal: bool | None = None):
+                    horizontal: bool | None = None, reference=None,
+                    reference_label: str = "reference", label: str = "mean"):
     """Mean +- one standard deviation per category (ISO classes, suspension types, assumptions).
 
     Parameters
@@ -790,6 +791,10 @@ def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
         A dot chart with the categories down the left (their names read whole) and the value
         along the bottom. Default: when a name is longer than 12 characters (rotated names
         would take the plot's height).
+    reference : array_like, optional
+        A value per category to compare with (e.g. the paper's), drawn as diamonds.
+    reference_label, label : str
+        Legend entries of the reference and of the means with their bars.
     """
     cats = [str(c) for c in categories]
     d = band_data(np.arange(len(cats)), mean, sd)
@@ -813,7 +818,12 @@ def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
         whisker = {}
         ends = [dict(x="x", y=end) for end in ("lower", "upper")]
     src = ColumnDataSource(d, name="categories")
-    fig.scatter(source=src, size=10, color=PALETTE[0], legend_label="mean", **glyph)
+    fig.scatter(source=src, size=10, color=PALETTE[0], legend_label=label, **glyph)
+    if reference is not None:
+        ref = ColumnDataSource({"x": cats, "mean": _array("reference", reference)},
+                               name="reference")
+        fig.scatter(source=ref, size=12, marker="diamond", color=PALETTE[3],
+                    legend_label=reference_label, **glyph)
     fig.add_layout(Whisker(source=src, base="x", lower="lower", upper="upper",
                            line_color=PALETTE[0], **whisker))
     for end in ends:                    # invisible, so the automatic range holds the whiskers
@@ -825,6 +835,30 @@ def category_figure(categories: Sequence[str], mean, sd, *, title: str = "",
     _spec(fig, **spec)
     fig.add_tools(HoverTool(tooltips=[("", "@x"), ("mean", "@mean{0.000}"),
                                       ("sd", "@sd{0.000}")]))
+    return finish_figure(fig)
+
+
+def points_figure(groups: dict, *, title: str = "", x_label: str = "", x_unit: str = "",
+                  y_label: str = "", y_unit: str = "", width: int = FIG_WIDTH,
+                  height: int = FIG_HEIGHT, size: int = 6):
+    """Scatter plot of several groups of points (e.g. DLF against gross weight per truck).
+
+    Parameters
+    ----------
+    groups : dict
+        Legend label -> ``(x, y)`` arrays [x_unit, y_unit].
+    title, x_label, x_unit, y_label, y_unit : str
+        Title, axis names and units.
+    width, height : int
+        Size [px].
+    size : int
+        Marker size [px].
+    """
+    fig = _new_figure(title, x_label, x_unit, y_label, y_unit, width, height)
+    for k, (label, (x, y)) in enumerate(groups.items()):
+        add_points(fig, x, y, str(label), color=PALETTE[k % len(PALETTE)], size=size,
+                   name=f"points: {label}")
+    _spec(fig, kind="points", x_label=x_label, x_unit=x_unit, y_label=y_label, y_unit=y_unit)
     return finish_figure(fig)
 
 
