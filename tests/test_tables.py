@@ -16,6 +16,8 @@ def test_table_has_words_fixed_decimals_no_index_and_no_residue():
         assert text in html, text
     assert "e-08" not in html and "NaN" not in html and "lift_off" not in html
     assert "row_heading" not in html                   # no index column of pandas' own
+    counts = T.table(pd.DataFrame({"count": [20.0, 40.0]})).to_html()
+    assert ">20<" in counts and "20.000" not in counts
     plain = T.table(df.reset_index(drop=True)).to_html()
     assert ">truck<" not in plain and ">0<" not in plain.split("<tbody>")[1][:200]
 

@@ -39,6 +39,10 @@ _WORDS = {"sd": "SD", "p95": "95th percentile", "n": "crossings", "dlf": "DLF",
           "paper_sd": "paper SD", "mean_error": "mean − paper", "sd_error": "SD − paper"}
 
 
+#: Column names that hold counts (shown without decimals even when stored as floats).
+_COUNTS = {"count", "n", "n_samples", "crossings", "n_crossings"}
+
+
 def words(name) -> str:
     """A column name in words: ``"lift_off_fraction"`` -> ``"lift-off fraction"``.
 
@@ -149,6 +153,9 @@ def table(frame, headers: dict | None = None, decimals=3, index: str | bool | No
             formats[c] = lambda v: number(bool(v))
         elif pd.api.types.is_integer_dtype(df[c]):
             formats[c] = number
+        elif pd.api.types.is_float_dtype(df[c]) and str(c) in _COUNTS and df[c].notna().all() \
+                and (df[c] % 1 == 0).all():
+            formats[c] = lambda v: number(int(v))          # a count stored as float
         elif pd.api.types.is_float_dtype(df[c]):
             formats[c] = (lambda d: (lambda v: number(v, d)))(_decimals_of(decimals, c))
         else:
