@@ -533,6 +533,10 @@ def test_report_page_reads_like_a_document(browser, report_dir, name):
         assert sum(p["legends"] for p in legends) > 0
 
     bs.screenshot(page, f"report12-{name}")
+    # printed: no navigation bar, no code toggle (issue #20)
+    page.emulate_media(media="print")
+    assert not nav.is_visible() and not toggle.is_visible(), f"{name}: the navigation prints"
+    page.emulate_media(media="screen")
     assert not _outside(watch, REPORT_OUTSIDE_ALLOWED) and not watch.blocked, watch.blocked
     assert not watch.errors(), watch.errors()
 

@@ -226,6 +226,15 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
     assert "2/2 notebooks ok" in capsys.readouterr().out
 
 
+def test_show_code_shows_the_parameters_the_page_ran_with():
+    src = ("n_weights: int = 5  # Monte Carlo weights per truck (paper: 50)\n"
+           "seed: int = 1  # root seed\nreport_mode: bool = False  # static")
+    out = report.show_parameters_used(src, {"n_weights": 50, "report_mode": True})
+    assert out.splitlines()[0] == ("n_weights: int = 50  # Monte Carlo weights per truck "
+                                   "(paper: 50) (this report; default 5)")
+    assert out.splitlines()[1:] == src.splitlines()[1:]
+
+
 def test_report_page_helpers():
     """Inline math across a line break becomes MathML; the parameters table marks overrides."""
     out = report.math_to_mathml("one-sided, $G_d(n) =\nG_d(n_0)(n/n_0)^{-2}$), and `$x$`")

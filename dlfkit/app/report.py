@@ -35,7 +35,8 @@ __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebook
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
            "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
            "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text",
-           "figure_tables", "write_figure_csvs", "number_equations", "katex_folder"]
+           "figure_tables", "write_figure_csvs", "number_equations", "katex_folder",
+           "show_parameters_used"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
 PAPER_PARAMETERS = {
@@ -390,6 +391,32 @@ def parameters_table(used: dict, declared: dict) -> str:
             + "".join(rows) + "</table></details>")
 
 
+def show_parameters_used(source: str, used: dict) -> str:
+    """The ``parameters`` cell's source with the values this run used in place of the defaults.
+
+    ``n_weights: int = 5  # ...`` reads ``n_weights: int = 50  # ... (this report; default 5)``
+    when the report injected 50, so "show code" shows what the page ran with.
+
+    Parameters
+    ----------
+    source : str
+        The parameters cell.
+    used : dict
+        Values injected for this run.
+    """
+    lines = []
+    for line in source.splitlines():
+        m = re.match(r"^(\s*)([A-Za-z_]\w*)(\s*(?::[^=]+)?=\s*)([^#]*?)(\s*)(#.*)?$", line)
+        if m and m.group(2) in used and m.group(2) != "report_mode":
+            value = repr(used[m.group(2)])
+            if value != m.group(4).strip():
+                note = f"(this report; default {m.group(4).strip()})"
+                comment = f"{m.group(6)} {note}" if m.group(6) else f"# {note}"
+                line = f"{m.group(1)}{m.group(2)}{m.group(3)}{value}  {comment}"
+        lines.append(line)
+    return "\n".join(lines)
+
+
 def _share_bokehjs(nb, src: str) -> None:
     """Replace the inline BokehJS of ``output_notebook`` by one ``<script src>`` to ``src``."""
     first = True
@@ -556,6 +583,10 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     nb.metadata["title"] = title
     nb.cells = [c for c in nb.cells
                 if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
+    if parameters:
+        for c in nb.cells:
+            if "parameters" in c.get("metadata", {}).get("tags", []):
+                c.source = show_parameters_used(c.source, parameters)
     if bokeh_js:
         _share_bokehjs(nb, bokeh_js)
     equation = 1
