@@ -208,6 +208,20 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
         assert len(page.encode()) <= 1_500_000 and (out / f"{stem}.csv").is_file()
         assert (out / f"{stem}.ipynb").is_file()
     assert len(list(out.glob("bokeh-*.min.js"))) == 1
+    # issue #20: one wide CSV per figure, its columns the axes' names and units
+    wide = sorted((out / "01_truck_models_figures").glob("*.csv"))
+    assert wide, "no per-figure CSV"
+    header = wide[0].read_text().splitlines()[0]
+    assert "[" in header and "figure,source" not in header, header
+    nb = json.loads((out / "01_truck_models.ipynb").read_text())
+    loads = [o for c in nb["cells"] for o in c.get("outputs", [])
+             if "application/vnd.bokehjs_load.v0+json" in o.get("data", {})]
+    assert len(loads) == 1 and "application/javascript" not in loads[0]["data"]  # BokehJS once
+    page = (out / "01_truck_models.html").read_text()
+    assert "download='01_truck_models.ipynb'" in page and "@media print" in page
+    # the math: KaTeX shipped with dlfkit, copied beside the pages, display equations numbered
+    assert (out / "katex" / "katex.min.js").is_file() and "katex/katex.min.css" in page
+    assert re.search(r"\\tag\{1\}", page) and "cdn.jsdelivr" not in page
     index = (out / "index.html").read_text()
     assert "00_index.html" in index and "01_truck_models.html" in index
     assert "bump_height_in = 0.4" in index
@@ -216,6 +230,15 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
     assert all(r["ok"] for r in meta["notebooks"])
     assert meta["notebooks"][1]["parameters"] == {"bump_height_in": 0.4, "report_mode": True}
     assert "2/2 notebooks ok" in capsys.readouterr().out
+
+
+def test_show_code_shows_the_parameters_the_page_ran_with():
+    src = ("n_weights: int = 5  # Monte Carlo weights per truck (paper: 50)\n"
+           "seed: int = 1  # root seed\nreport_mode: bool = False  # static")
+    out = report.show_parameters_used(src, {"n_weights": 50, "report_mode": True})
+    assert out.splitlines()[0] == ("n_weights: int = 50  # Monte Carlo weights per truck "
+                                   "(paper: 50) (this report; default 5)")
+    assert out.splitlines()[1:] == src.splitlines()[1:]
 
 
 def test_report_page_helpers():

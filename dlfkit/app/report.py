@@ -34,7 +34,9 @@ from pathlib import Path
 __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebooks",
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
            "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
-           "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text"]
+           "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text",
+           "figure_tables", "write_figure_csvs", "number_equations", "katex_folder",
+           "show_parameters_used"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
 PAPER_PARAMETERS = {
@@ -225,6 +227,73 @@ def math_to_mathml(markdown: str) -> str:
     return _MATH.sub(sub, markdown)
 
 
+_DISPLAY = re.compile(r"(`+)(?:.|\n)*?\1|\$\$(.+?)\$\$", re.S)
+
+
+def number_equations(markdown: str, start: int = 1) -> tuple[str, int]:
+    """Number the display equations (``$$...$$``) of a Markdown cell: ``\\tag{n}`` added.
+
+    An equation with its own ``\\tag`` keeps it (e.g. the paper's number). Code spans are left
+    alone.
+
+    Parameters
+    ----------
+    markdown : str
+        A Markdown cell's source.
+    start : int
+        Number of the first equation.
+
+    Returns
+    -------
+    (str, int)
+        The source and the number the next equation gets.
+    """
+    n = start
+
+    def sub(m):
+        nonlocal n
+        if m.group(1) or "\\tag" in m.group(2):
+            return m.group(0)
+        out = f"$${m.group(2).rstrip()} \\tag{{{n}}}$$"
+        n += 1
+        return out
+    return _DISPLAY.sub(sub, markdown), n
+
+
+def katex_folder(folder: Path) -> str:
+    """Copy the KaTeX shipped with dlfkit (``dlfkit/app/static/katex``) into ``folder``.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The report folder.
+
+    Returns
+    -------
+    str
+        The copy's folder name, relative to the pages.
+    """
+    import shutil
+    source = Path(__file__).parent / "static" / "katex"
+    target = Path(folder) / "katex"
+    shutil.copytree(source, target, dirs_exist_ok=True)
+    return "katex"
+
+
+def _katex_head(folder: str) -> str:
+    f = html.escape(folder)
+    return (f"<link rel='stylesheet' href='{f}/katex.min.css'>"
+            f"<script defer src='{f}/katex.min.js'></script>"
+            f"<script defer src='{f}/contrib/auto-render.min.js'></script>"
+            "<script>document.addEventListener('DOMContentLoaded', function () {"
+            "renderMathInElement(document.body, {delimiters: ["
+            "{left: '$$', right: '$$', display: true}, {left: '$', right: '$', display: false}],"
+            " ignoredClasses: ['dlf-nav', 'jp-OutputArea'], throwOnError: false});"
+            "});</script>"
+            "<style>.katex-display { margin: .6em 0; } .katex { font-size: 1.08em; }"
+            " .katex-display > .katex { text-align: center; }</style>")
+
+
 #: Page furniture: the navigation bar, the parameters table and the code toggle.
 _PAGE_CSS = """
 <style>
@@ -278,6 +347,9 @@ def _nav_bar(nav: dict) -> str:
             parts.append(f"<a class='dlf-{key}' rel='{key}' href='{esc(item['href'])}'>"
                          f"{text}</a>")
     parts.append("<span class='dlf-spacer'></span>")
+    if nav.get("figures"):
+        parts.append(f"<a class='dlf-figures' href='{esc(nav['figures'])}'>one CSV per "
+                     "figure</a>")
     for key, label in (("csv", "data (CSV)"), ("ipynb", "executed notebook")):
         if nav.get(key):
             parts.append(f"<a class='dlf-{key}' href='{esc(nav[key])}' "
@@ -318,6 +390,32 @@ def parameters_table(used: dict, declared: dict) -> str:
     return ("<details class='dlf-parameters' open><summary>Parameters of this run</summary>"
             "<table class='dlf-params'><tr><th>parameter</th><th>value</th><th>meaning</th></tr>"
             + "".join(rows) + "</table></details>")
+
+
+def show_parameters_used(source: str, used: dict) -> str:
+    """The ``parameters`` cell's source with the values this run used in place of the defaults.
+
+    ``n_weights: int = 5  # ...`` reads ``n_weights: int = 50  # ... (this report; default 5)``
+    when the report injected 50, so "show code" shows what the page ran with.
+
+    Parameters
+    ----------
+    source : str
+        The parameters cell.
+    used : dict
+        Values injected for this run.
+    """
+    lines = []
+    for line in source.splitlines():
+        m = re.match(r"^(\s*)([A-Za-z_]\w*)(\s*(?::[^=]+)?=\s*)([^#]*?)(\s*)(#.*)?$", line)
+        if m and m.group(2) in used and m.group(2) != "report_mode":
+            value = repr(used[m.group(2)])
+            if value != m.group(4).strip():
+                note = f"(this report; default {m.group(4).strip()})"
+                comment = f"{m.group(6)} {note}" if m.group(6) else f"# {note}"
+                line = f"{m.group(1)}{m.group(2)}{m.group(3)}{value}  {comment}"
+        lines.append(line)
+    return "\n".join(lines)
 
 
 def _share_bokehjs(nb, src: str) -> None:
@@ -445,7 +543,8 @@ def _visible_outputs(cell) -> bool:
 
 
 def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict | None = None,
-            declared: dict | None = None, bokeh_js: str | None = None) -> Path:
+            declared: dict | None = None, bokeh_js: str | None = None,
+            katex: str | None = None) -> Path:
     """Write an executed notebook as a standalone HTML page that opens offline.
 
     Widget state is dropped so the page does not try to fetch the widget manager from unpkg;
@@ -472,6 +571,10 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     bokeh_js : str, optional
         File name (beside the page) of a shared BokehJS (:func:`bokehjs_file`); without it
         BokehJS stays inline in the page.
+    katex : str, optional
+        Folder (beside the page) of the KaTeX copy (:func:`katex_folder`): the TeX is then
+        typeset by KaTeX in the browser, with its own fonts, display equations numbered
+        (:func:`number_equations`); without it the math is MathML.
     """
     import nbformat
     from nbconvert import HTMLExporter
@@ -481,11 +584,19 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     nb.metadata["title"] = title
     nb.cells = [c for c in nb.cells
                 if "injected-parameters" not in c.get("metadata", {}).get("tags", [])]
+    if parameters:
+        for c in nb.cells:
+            if "parameters" in c.get("metadata", {}).get("tags", []):
+                c.source = show_parameters_used(c.source, parameters)
     if bokeh_js:
         _share_bokehjs(nb, bokeh_js)
+    equation = 1
     for cell in nb.cells:
         if cell.cell_type == "markdown":
-            cell.source = math_to_mathml(cell.source)
+            if katex:
+                cell.source, equation = number_equations(cell.source, equation)
+            else:
+                cell.source = math_to_mathml(cell.source)
         elif cell.cell_type == "code" and not _visible_outputs(cell):
             tags = cell.metadata.setdefault("tags", [])
             if "dlf-no-output" not in tags:
@@ -500,7 +611,8 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     body, _ = exporter.from_notebook_node(nb)
     body = body.replace("celltag_dlf-no-output", "dlf-no-output")
     body = re.sub(r"<td>NaN</td>", "<td>–</td>", body)
-    body = body.replace("</head>", _PAGE_CSS + _TOGGLE_JS + "</head>", 1)
+    head = _PAGE_CSS + _TOGGLE_JS + (_katex_head(katex) if katex else "")
+    body = body.replace("</head>", head + "</head>", 1)
     nav = dict(nav or {})
     body = re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + _nav_bar(nav), body, count=1)
     Path(path).write_text(body, encoding="utf-8")
@@ -575,6 +687,13 @@ def plotted_data(notebook) -> list[dict]:
                     continue
                 a = m.get("attributes", {})
                 title = _attrs(a.get("title"), models).get("text", "") if a.get("title") else ""
+                labels = {}
+                for side, key in (("below", "x_label"), ("left", "y_label")):
+                    for ax in a.get(side, []) or []:
+                        text = _attrs(ax, models).get("axis_label")
+                        if isinstance(text, str) and text:
+                            labels[key] = text
+                            break
                 for r in a.get("renderers", []):
                     src_ref = _attrs(r, models).get("data_source")
                     if not src_ref:
@@ -588,6 +707,8 @@ def plotted_data(notebook) -> list[dict]:
                     data = sa.get("data", {})
                     entries = data.get("entries", []) if isinstance(data, dict) else []
                     out.append({"figure": str(title), "source": sa["name"],
+                                "x_label": labels.get("x_label", "x"),
+                                "y_label": labels.get("y_label", "y"),
                                 "columns": {k: _decode_column(v) for k, v in entries}})
     return out
 
@@ -631,6 +752,84 @@ def data_csv(notebook) -> str:
                     if isinstance(y, (int, float)) or y is None:
                         w.writerow([d["figure"], d["source"], k, num(x), num(y)])
     return buf.getvalue()
+
+
+def figure_tables(notebook) -> list:
+    """The plotted data of each figure as a wide table, columns named by the axes and units.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook.
+
+    Returns
+    -------
+    list of (str, pandas.DataFrame)
+        Per figure (its title) one table: the x axis's name [unit] then one column per series
+        (``"<y axis [unit]>: <series>"``); curves on different x grids are stacked with a
+        ``curve`` column instead; probability paper as DLF and z per series.
+    """
+    import pandas as pd
+    by_figure: dict = {}
+    for d in plotted_data(notebook):
+        c, xl, yl = d["columns"], d["x_label"], d["y_label"]
+        frame = None
+        if "xs" in c and "ys" in c:
+            labels = c.get("label") or [str(i) for i in range(len(c["xs"]))]
+            xs = [list(map(float, x)) for x in c["xs"]]
+            if xs and all(x == xs[0] for x in xs):
+                frame = pd.DataFrame({xl: xs[0], **{f"{yl}: {lab}": list(map(float, y))
+                                                    for lab, y in zip(labels, c["ys"])}})
+            elif xs:
+                frame = pd.concat([pd.DataFrame({"curve": lab, xl: x, yl: list(map(float, y))})
+                                   for lab, x, y in zip(labels, xs, c["ys"])], ignore_index=True)
+        elif "value" in c and "z" in c:
+            frame = pd.DataFrame({"series": c.get("series") or [""] * len(c["value"]),
+                                  xl: c["value"], "standard normal quantile z": c["z"]})
+        elif "x" in c:
+            cols = {k: v for k, v in c.items() if k not in ("x", "color", "text")
+                    and isinstance(v, list) and all(isinstance(y, (int, float)) or y is None
+                                                    for y in v)}
+            names = {k: yl if len(cols) == 1 else f"{yl}: {k}" for k in cols}
+            frame = pd.DataFrame({xl: c["x"], **{names[k]: v for k, v in cols.items()}})
+        if frame is None or frame.empty:
+            continue
+        title = d["figure"] or d["source"]
+        by_figure.setdefault(title, []).append(frame)
+    out = []
+    for title, frames in by_figure.items():
+        if len(frames) > 1 and all(f.columns[0] == frames[0].columns[0] for f in frames) and \
+                all(len(f) == len(frames[0]) and f.iloc[:, 0].equals(frames[0].iloc[:, 0])
+                    for f in frames):
+            merged = frames[0]
+            for f in frames[1:]:
+                merged = pd.concat([merged, f.iloc[:, 1:]], axis=1)
+            frames = [merged]
+        out.append((title, frames[0] if len(frames) == 1 else
+                    pd.concat(frames, keys=range(len(frames)), names=["part", None])
+                    .reset_index(level=0)))
+    return out
+
+
+def write_figure_csvs(notebook, folder: Path) -> list[str]:
+    """One wide CSV per figure (:func:`figure_tables`) in ``folder``; the file names.
+
+    Parameters
+    ----------
+    notebook : nbformat.NotebookNode
+        An executed notebook.
+    folder : pathlib.Path
+        Created if needed.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    names = []
+    for k, (title, frame) in enumerate(figure_tables(notebook), 1):
+        slug = re.sub(r"[^a-z0-9]+", "-", title.lower()).strip("-")[:60] or "figure"
+        name = f"{k:02d}_{slug}.csv"
+        frame.to_csv(folder / name, index=False)
+        names.append(name)
+    return names
 
 
 def headline(notebook) -> str:
@@ -715,8 +914,8 @@ with {esc(meta['mode'])}.</p>
 </table>
 <p><small>Python {esc(meta['python'])}. Every page opens offline from disk: the figures use
 the one local copy of BokehJS beside the pages ({esc(meta.get('bokeh_js', 'inline'))}), the
-equations are MathML drawn by the browser itself, and the plotted data of each page are in
-its CSV file. Code is hidden on the pages; each has a "show code" button.</small></p>
+equations are typeset by the copy of KaTeX beside them (katex/, with its fonts), numbered per
+page, and the plotted data of each page are in its CSV files. Code is hidden on the pages; each has a "show code" button.</small></p>
 </body></html>
 """
 
@@ -825,6 +1024,7 @@ def run_report(args) -> int:
     rows, start = [], time.perf_counter()
     titles = [_title(nbformat.read(b, as_version=4)) or b.stem for b, _ in plans]
     bokeh_js = bokehjs_file(out)
+    katex = katex_folder(out)
     for i, (b, params) in enumerate(plans):
         t0 = time.perf_counter()
         executed = out / b.name
@@ -847,13 +1047,14 @@ def run_report(args) -> int:
                   flush=True)
         csv_name = f"{b.stem}.csv"
         (out / csv_name).write_text(data_csv(nb), encoding="utf-8")
+        write_figure_csvs(nb, out / f"{b.stem}_figures")
         nav = {"prev": {"href": f"{plans[i - 1][0].stem}.html", "title": titles[i - 1]}
                if i > 0 else None,
                "next": {"href": f"{plans[i + 1][0].stem}.html", "title": titles[i + 1]}
                if i + 1 < len(plans) else None,
-               "csv": csv_name, "ipynb": executed.name}
+               "csv": csv_name, "ipynb": executed.name, "figures": f"{b.stem}_figures/"}
         page = to_html(nb, out / f"{b.stem}.html", nav=nav, parameters=params,
-                       declared=declared[b.stem], bokeh_js=bokeh_js)
+                       declared=declared[b.stem], bokeh_js=bokeh_js, katex=katex)
         seconds = time.perf_counter() - t0
         rows.append({"name": b.stem, "title": _title(nb), "ok": error is None, "error": error,
                      "seconds": seconds, "parameters": params, "html": page.name,
