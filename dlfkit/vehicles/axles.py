@@ -225,6 +225,14 @@ def assemble(kind, body_names, body_mass, body_row, centres, sprung_loads, group
             for j in range(na):
                 row = d[j] - (g.load_sharing * e[j] / see * rock if see > 0 else 0.0)
                 spring(row, s, 1.0 / na)
+    return _system(kind, names, M, K, C, contacts, offsets, W, kt, ct, leaf_rows, leaf)
+
+
+def _system(kind, names, M, K, C, contacts, offsets, W, kt, ct, leaf_rows, leaf,
+            **per_contact) -> VehicleSystem:
+    """The tires added to ``K`` and ``C`` (on a rigid road), the contacts ordered front to
+    rear (stably), and the :class:`VehicleSystem`; ``per_contact`` arrays follow the order."""
+    n = len(names)
     for row, k, c in zip(contacts, kt, ct):         # the tires, on a rigid road
         K += k * np.outer(row, row)
         C += c * np.outer(row, row)
@@ -238,7 +246,8 @@ def assemble(kind, body_names, body_mass, body_row, centres, sprung_loads, group
         static_loads=np.array(W)[order], tire_stiffness=np.array(kt)[order],
         tire_damping=np.array(ct)[order],
         leaf_matrix=np.array(leaf_rows).reshape(-1, n), leaf_friction=lf[:, 0],
-        leaf_decay_length=lf[:, 1], leaf_initial=lf[:, 2])
+        leaf_decay_length=lf[:, 1], leaf_initial=lf[:, 2],
+        **{k: np.array(v)[order] for k, v in per_contact.items()})
 
 
 @dataclass(frozen=True)
@@ -394,21 +403,8 @@ def assemble_3d(kind, body_names, body_mass, body_row, centres, sprung_loads, gr
                 for j in range(na):
                     row = dd[j] - (g.load_sharing * e[j] / see * rock if see > 0 else 0.0)
                     spring(row, s, 0.5 / na)
-    for row, k, c in zip(contacts, kt, ct):         # the tires, on a rigid road
-        K += k * np.outer(row, row)
-        C += c * np.outer(row, row)
-    offsets = np.array(offsets)
-    order = np.argsort(offsets, kind="stable")
-    first = offsets[order[0]]
-    lf = np.array(leaf, dtype=float).reshape(-1, 3)
-    return VehicleSystem(
-        kind=kind + "3D", dof_names=tuple(names), mass=M, stiffness=K, damping=C,
-        contact_matrix=np.array(contacts)[order], axle_offsets=offsets[order] - first,
-        static_loads=np.array(W)[order], tire_stiffness=np.array(kt)[order],
-        tire_damping=np.array(ct)[order],
-        leaf_matrix=np.array(leaf_rows).reshape(-1, n), leaf_friction=lf[:, 0],
-        leaf_decay_length=lf[:, 1], leaf_initial=lf[:, 2],
-        contact_lane=np.array(lane)[order], contact_lateral=np.array(lateral)[order])
+    return _system(kind + "3D", names, M, K, C, contacts, offsets, W, kt, ct, leaf_rows, leaf,
+                   contact_lane=lane, contact_lateral=lateral)
 
 
 def check_suspension(name, s):
