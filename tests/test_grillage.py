@@ -404,3 +404,23 @@ def test_moving_force_against_direct_time_integration(pair):
         sign = np.sign(stat[np.argmax(np.abs(stat))])
         ref_dlf = np.max(sign * dyn) / np.max(sign * stat)
         assert res.dlf == pytest.approx(ref_dlf, abs=2e-3)
+
+
+def test_a_grillage_pickles_and_runs_in_a_process_pool():
+    """Batches go to other processes (executor=): the bridge pickles by its parameters and gives
+    the same spectrum there, bit for bit."""
+    import pickle
+    from concurrent.futures import ProcessPoolExecutor
+    import multiprocessing as mp
+    g = Grillage.paper_example(n_modes=8)
+    h = pickle.loads(pickle.dumps(g))
+    assert h == g and np.array_equal(h.natural_frequencies, g.natural_frequencies)
+    w = pickle.loads(pickle.dumps(g.wheel_path([(0.5, 2.3)])))
+    assert w.deck == g
+    resp = g.girder_responses(Moment(15.24))
+    serial = dlfkit.dlf_spectrum("S2", 2, 2, bridge=g, responses=resp, seed=4, progress=False,
+                                 lateral=1.0, batch_size=2)
+    with ProcessPoolExecutor(2, mp_context=mp.get_context("spawn")) as pool:
+        par = dlfkit.dlf_spectrum("S2", 2, 2, bridge=g, responses=resp, seed=4, progress=False,
+                                  lateral=1.0, batch_size=2, executor=pool)
+    assert par.to_frame().equals(serial.to_frame())

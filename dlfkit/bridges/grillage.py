@@ -244,6 +244,13 @@ class Grillage(BeamBridge):
     _fe: _FE = field(init=False, repr=False, compare=False)
     _xi: np.ndarray = field(init=False, repr=False, compare=False)
 
+    def __reduce__(self):
+        # rebuilt from its parameters in another process (the factorised stiffness and the
+        # modes are solved again there; they do not pickle)
+        import dataclasses
+        return (_rebuild, (type(self), {f.name: getattr(self, f.name)
+                                        for f in dataclasses.fields(self) if f.init}))
+
     # ------------------------------------------------------------------ validation
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)
@@ -976,6 +983,11 @@ class Grillage(BeamBridge):
                     roadway_width=(n_girders - 1) * girder_spacing + 4.0 * FT)
         args.update(kw)
         return cls(**args)
+
+
+def _rebuild(cls, kwargs):
+    """A Grillage from its parameters (unpickling)."""
+    return cls(**kwargs)
 
 
 def _per_girder(name, value, n, unit):
