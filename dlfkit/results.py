@@ -386,6 +386,10 @@ class SimulationResult:
             Crossing index in the batch.
         """
         dyn = _need(self.response_dynamic_all)
+        B = dyn.shape[0]
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not -B <= i < B:
+            raise IndexError(f"history_frame(i={i!r}): i must be a crossing index in 0..{B - 1} "
+                             f"(this result holds {B} crossing{'s' if B != 1 else ''})")
         cols = {"t_s": self.t, "front_axle_position_m": self.front_axle_position}
         for r, spec in enumerate(self.response_specs):
             cols[f"{spec.name}_dynamic"] = dyn[i, :, r]
