@@ -325,19 +325,19 @@ class Grillage(BeamBridge):
 
     # ------------------------------------------------------------------ geometry
     @property
-    def spans_(self) -> tuple:
+    def span_lengths(self) -> tuple:
         """The span lengths [m] (``(span,)`` for a simple span)."""
         return (self.span,) if self.spans is None else self.spans
 
     @property
     def length(self) -> float:
         """Deck length [m]."""
-        return float(sum(self.spans_))
+        return float(sum(self.span_lengths))
 
     @property
     def supports(self) -> np.ndarray:
         """Support positions along the bridge [m]."""
-        return np.concatenate([[0.0], np.cumsum(self.spans_)])
+        return np.concatenate([[0.0], np.cumsum(self.span_lengths)])
 
     @property
     def girder_positions(self) -> np.ndarray:
@@ -522,7 +522,7 @@ class Grillage(BeamBridge):
     # ------------------------------------------------------------------ the FE model
     def _solve(self) -> _FE:
         fe = _FE()
-        ng, spans = self.n_girders, self.spans_
+        ng, spans = self.n_girders, self.span_lengths
         sup = np.concatenate([[0.0], np.cumsum(spans)])
         xs = np.concatenate([a + (b - a) * np.arange(self.n_elements) / self.n_elements
                              for a, b in zip(sup[:-1], sup[1:])] + [[sup[-1]]])
