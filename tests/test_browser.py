@@ -623,11 +623,61 @@ def _crossing_page(browser, dlf_app, viewport=(1366, 768)):
     return page, watch
 
 
+#: JS: count the changes of the named ColumnDataSource's data from now on (window.__dlfChanges).
+COUNT_CHANGES_JS = r"""
+(name) => {
+  const B = window.Bokeh;
+  window.__dlfChanges = 0;
+  for (const d of B.documents) for (const m of d.all_models)
+    if (m.name === name && m.properties && m.properties.data)
+      m.properties.data.change.connect(() => { window.__dlfChanges += 1; });
+  window.__dlfBusySeen = 0;
+  new MutationObserver(() => { if (document.querySelector('.dlf-busy'))
+      window.__dlfBusySeen += 1; }).observe(document.body, {subtree: true,
+      attributes: true, attributeFilter: ['class'], childList: true});
+  return true;
+}
+"""
+
+
+def _latest_input_wins_beside_fig7(page, watch):
+    """At 1366x768 the speed slider and the whole of Fig 7 are on the screen together; five
+    quick key presses turn the panel busy at once and give one recompute, of the last value."""
+    page.evaluate("() => document.querySelector('.dlf-panel').scrollIntoView({block: 'start'})")
+    page.wait_for_timeout(500)
+    fig7 = [p for p in page.evaluate(BOXES_JS)["plots"]
+            if p["title"] == "Midspan deflection (Fig 7)"]
+    slider = _slider(page, "speed").first.bounding_box()
+    assert fig7 and slider, (fig7, slider)
+    f = fig7[0]
+    assert 0 <= f["top"] and f["top"] + f["height"] <= 768 and f["right"] <= 1366, f
+    assert 0 <= slider["y"] and slider["y"] + slider["height"] <= 768, slider
+    assert f["left"] >= slider["x"] + slider["width"], (f, slider)       # beside the controls
+    assert f["height"] >= 250 and f["width"] >= 600, f
+    page.evaluate(COUNT_CHANGES_JS, "deflection")
+    readout = _entry(page, "speed")
+    handle = _slider(page, "speed").locator(".noUi-handle")
+    handle.focus()
+    for _ in range(5):                                   # 55 -> 57.5 mph
+        handle.press("ArrowRight")
+    _wait_until(page, lambda: "57.5 mph" in _crossing_summary(page), timeout=60)
+    page.wait_for_timeout(1500)                           # anything still queued would land
+    bs.screenshot(page, "live20-latest-input")
+    assert float(readout.input_value()) == pytest.approx(57.5)
+    assert "57.5 mph" in _crossing_summary(page)
+    assert page.evaluate("() => window.__dlfBusySeen") > 0, "no busy state"
+    assert page.evaluate("() => window.__dlfChanges") == 1, "one recompute, of the last value"
+    assert "up to date" in page.locator(".dlf-status").inner_text()
+    _no_widget_errors(page, watch)
+
+
 def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
-    """Voilà at 1366x768, the panel's column narrowed to JupyterLab's with the file browser
-    open (emulated: :data:`JUPYTERLAB_OUTPUT_WIDTH`): every figure is whole, beside the
-    controls (issue #20: one column of figures there)."""
+    """Voilà at 1366x768: the latest input wins beside the whole of Fig 7 (issue #20, see
+    :func:`_latest_input_wins_beside_fig7`); then the panel's column narrowed to JupyterLab's
+    with the file browser open (emulated: :data:`JUPYTERLAB_OUTPUT_WIDTH`): every figure is
+    whole, beside the controls (one column of figures there)."""
     page, watch = _crossing_page(browser, dlf_app)
+    _latest_input_wins_beside_fig7(page, watch)
     page.evaluate(NARROW_JS, JUPYTERLAB_OUTPUT_WIDTH)
     page.wait_for_timeout(1500)
     boxes = page.evaluate(BOXES_JS)
@@ -755,57 +805,7 @@ def test_report_legend_click_hides_its_own_line(browser, report_dir, title):
     assert after[0] is False and all(after[1:]), after
 
 
-
 # ================================================================================ issue #20
-#: JS: count the changes of the named ColumnDataSource's data from now on (window.__dlfChanges).
-COUNT_CHANGES_JS = r"""
-(name) => {
-  const B = window.Bokeh;
-  window.__dlfChanges = 0;
-  for (const d of B.documents) for (const m of d.all_models)
-    if (m.name === name && m.properties && m.properties.data)
-      m.properties.data.change.connect(() => { window.__dlfChanges += 1; });
-  window.__dlfBusySeen = 0;
-  new MutationObserver(() => { if (document.querySelector('.dlf-busy'))
-      window.__dlfBusySeen += 1; }).observe(document.body, {subtree: true,
-      attributes: true, attributeFilter: ['class'], childList: true});
-  return true;
-}
-"""
-
-
-def test_live_panel_latest_input_wins_beside_fig7(browser, dlf_app):
-    """At 1366x768 the speed slider and the whole of Fig 7 are on the screen together; five
-    quick key presses turn the panel busy at once and give one recompute, of the last value."""
-    page, watch = _crossing_page(browser, dlf_app)
-    page.evaluate("() => document.querySelector('.dlf-panel').scrollIntoView({block: 'start'})")
-    page.wait_for_timeout(500)
-    fig7 = [p for p in page.evaluate(BOXES_JS)["plots"]
-            if p["title"] == "Midspan deflection (Fig 7)"]
-    slider = _slider(page, "speed").first.bounding_box()
-    assert fig7 and slider, (fig7, slider)
-    f = fig7[0]
-    assert 0 <= f["top"] and f["top"] + f["height"] <= 768 and f["right"] <= 1366, f
-    assert 0 <= slider["y"] and slider["y"] + slider["height"] <= 768, slider
-    assert f["left"] >= slider["x"] + slider["width"], (f, slider)       # beside the controls
-    assert f["height"] >= 250 and f["width"] >= 600, f
-    page.evaluate(COUNT_CHANGES_JS, "deflection")
-    readout = _entry(page, "speed")
-    handle = _slider(page, "speed").locator(".noUi-handle")
-    handle.focus()
-    for _ in range(5):                                   # 55 -> 57.5 mph
-        handle.press("ArrowRight")
-    _wait_until(page, lambda: "57.5 mph" in _crossing_summary(page), timeout=60)
-    page.wait_for_timeout(1500)                           # anything still queued would land
-    bs.screenshot(page, "live20-latest-input")
-    assert float(readout.input_value()) == pytest.approx(57.5)
-    assert "57.5 mph" in _crossing_summary(page)
-    assert page.evaluate("() => window.__dlfBusySeen") > 0, "no busy state"
-    assert page.evaluate("() => window.__dlfChanges") == 1, "one recompute, of the last value"
-    assert "up to date" in page.locator(".dlf-status").inner_text()
-    _no_widget_errors(page, watch)
-
-
 FIRST_RUN_NOTEBOOK = {
     "cells": [{"cell_type": "code", "execution_count": None, "id": "first-run",
                "metadata": {}, "outputs": [],
