@@ -424,3 +424,15 @@ def test_a_grillage_pickles_and_runs_in_a_process_pool():
         par = dlfkit.dlf_spectrum("S2", 2, 2, bridge=g, responses=resp, seed=4, progress=False,
                                   lateral=1.0, batch_size=2, executor=pool)
     assert par.to_frame().equals(serial.to_frame())
+
+
+def test_a_failed_update_exports_nothing_stale():
+    """Issue #19: a panel whose update failed neither exports nor offers the previous crossing."""
+    from dlfkit.ui.panels import crossing_panel
+    p = crossing_panel(bridge_type="grillage")
+    assert "copy as code" in p._export_html() and p.data_csv().count("\n") > 10
+    p.set(lateral_position=9.0)
+    p.update()
+    assert p.error and "nothing to export" in p._export_html()
+    with pytest.raises(ValueError, match="the last update failed"):
+        p.data_csv()

@@ -720,6 +720,10 @@ class Panel:
         import csv
         import io
         self._ensure_ready()
+        if self._error:
+            # the figures still hold the last crossing that computed: never export it as this one
+            raise ValueError(f"the last update failed ({self._error}); nothing current to "
+                             "export: change the settings back into range first")
         buf = io.StringIO()
         out = csv.writer(buf, lineterminator="\n")
         out.writerow(["figure", "series", "x", "y", "x_unit", "y_unit"])
@@ -775,6 +779,9 @@ class Panel:
 
     def _export_html(self) -> str:
         import base64
+        if self._error:
+            return ("<div class='dlf-export-bar' style='color:#b00'>nothing to export: the last "
+                    f"update failed ({html.escape(self._error)})</div>")
         stem = self._stem()
         code = self.to_code()
         code_b64 = base64.b64encode(code.encode()).decode()
