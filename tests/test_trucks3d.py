@@ -177,3 +177,10 @@ def test_workbench_3d_and_side_by_side_copy_as_code(kw):
     assert ns["result"].dlf == s.simulate().dlf
     with pytest.raises(ValueError, match="second_beside=True needs bridge_type='grillage'"):
         CrossingSettings(second_truck="S3", second_beside=True)
+
+
+@pytest.mark.parametrize("lanes", ["ab", (0.5, 1), (None, 1), 3, (0, -1)])
+def test_convoy_lanes_named(lanes):
+    a = MovingForce([1e5])
+    with pytest.raises(ValueError, match="lanes must be 2 whole numbers >= 0"):
+        Convoy((a, a), (5.0,), lanes=lanes)

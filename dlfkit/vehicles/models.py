@@ -536,10 +536,15 @@ class Convoy(_Vehicle):
         if d.size != len(vs) - 1:
             raise ValueError(f"spacing needs {len(vs) - 1} values (one per following vehicle), "
                              f"got {d.size}")
-        lanes = (0,) * len(vs) if self.lanes is None else tuple(self.lanes)
-        if len(lanes) != len(vs) or any(isinstance(x, bool) or int(x) != x or x < 0
-                                        for x in lanes):
-            raise ValueError(f"lanes must be {len(vs)} whole numbers >= 0, got {self.lanes!r}")
+        lanes = (0,) * len(vs) if self.lanes is None else self.lanes
+        ok = (not isinstance(lanes, (str, bytes)) and np.ndim(lanes) == 1
+              and len(lanes) == len(vs)
+              and all(isinstance(x, (int, np.integer)) and not isinstance(x, bool) and x >= 0
+                      or isinstance(x, float) and x.is_integer() and x >= 0 for x in lanes))
+        if not ok:
+            raise ValueError(f"lanes must be {len(vs)} whole numbers >= 0 (one lane per "
+                             f"vehicle), got {self.lanes!r}")
+        lanes = tuple(int(x) for x in lanes)
         if np.any(d < 0):
             raise ValueError(f"spacing must be >= 0 m (vehicle i + 1's front axle at or behind "
                              f"vehicle i's), got {tuple(d.tolist())}")
