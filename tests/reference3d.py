@@ -268,7 +268,7 @@ class _System:
                 px.append(np.asarray(p[0], float)); pz.append(np.asarray(p[1], float))
         self.px, self.pz = px, pz
         self.slope = [np.diff(z) / np.diff(x) for x, z in zip(px, pz)]
-        self.seg = np.full(4, -1, int)     # frozen profile piece per wheel (-1 = locate)
+        self.piece = None                  # frozen (intercept, slope) per wheel, or None
         self.n_rhs = 0
 
     def locate(self, x, track):
@@ -277,11 +277,19 @@ class _System:
         return -2 if x < px[0] else (-3 if x > px[-1] else i)
 
     def road(self, x):
+        """Elevation and slope under each wheel: the frozen pieces (``set_pieces``) or located."""
+        if self.piece is not None:
+            c0, sl = self.piece
+            return c0 + sl * x, sl
+        return self._line(x)
+
+    def _line(self, x):
+        """(intercept + slope x, slope) of the piece under each wheel at x (flat off the ends)."""
         r = np.empty(4)
         rp = np.empty(4)
         for w in range(4):
             k = self.tr.track[w]
-            i = self.seg[w] if self.seg[w] != -1 else self.locate(x[w], k)
+            i = self.locate(x[w], k)
             if i == -2:
                 r[w], rp[w] = self.pz[k][0], 0.0
             elif i == -3:
@@ -291,6 +299,15 @@ class _System:
                 r[w] = self.pz[k][i] + sl * (x[w] - self.px[k][i])
                 rp[w] = sl
         return r, rp
+
+    def set_pieces(self, t_mid=None):
+        """Freeze each wheel's linear piece of its track at time t_mid (None: unfreeze)."""
+        if t_mid is None:
+            self.piece = None
+            return
+        x = self.x0 + self.V * t_mid - self.tr.offsets
+        r, rp = self._line(x)
+        self.piece = (r - rp * x, rp)
 
     def contact(self, t, s):
         """Wheel positions, mode shapes, deck loads P and tire forces felt by the truck."""
@@ -323,7 +340,7 @@ class _System:
     def initial_state(self):
         """Static equilibrium on the two local profiles, bridge at rest."""
         tr = self.tr
-        self.seg[:] = -1
+        self.set_pieces()
         r, _ = self.road(self.x0 - tr.offsets)
         A = tr.stiffness + tr.rows.T @ (tr.kt[:, None] * tr.rows)
         b = tr.rows.T @ (tr.kt * r)
@@ -339,10 +356,6 @@ class _System:
             tk = (xs - self.x0 + tr.offsets[w]) / self.V
             ts.append(tk[(tk > 0) & (tk < t_end)])
         return np.unique(np.concatenate(ts))
-
-    def pieces(self, t):
-        x = self.x0 + self.V * t - self.tr.offsets
-        return np.array([self.locate(x[w], self.tr.track[w]) for w in range(4)])
 
 
 def reference_crossing_3d(truck, bridge, speed, profiles=(None, None), *, approach_length=20.0,
@@ -392,7 +405,7 @@ def reference_crossing_3d(truck, bridge, speed, profiles=(None, None), *, approa
     j = 0
     for a, b in zip(edges[:-1], edges[1:]):
         k = np.searchsorted(t_eval, b, side="right" if b == edges[-1] else "left")
-        sy.seg[:] = sy.pieces(0.5 * (a + b))
+        sy.set_pieces(0.5 * (a + b))
         te = None if k == j else (t_eval[j:k] if t_eval[k - 1] == b else
                                   np.append(t_eval[j:k], b))
         sol = solve_ivp(sy.rhs, (a, b), s, method="DOP853", rtol=rtol, atol=av,
@@ -402,7 +415,7 @@ def reference_crossing_3d(truck, bridge, speed, profiles=(None, None), *, approa
         Y[j:k] = sol.y[:, :k - j].T
         j = k
         s = sol.y[:, -1]
-    sy.seg[:] = -1
+    sy.set_pieces()
     z = Y[:, 14:14 + N]
     xo = 0.5 * L if x_out is None else float(x_out)
     xw = sy.x0 + float(speed) * t_eval[:, None] - tr.offsets[None, :]
