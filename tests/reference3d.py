@@ -170,10 +170,9 @@ class _Beam:
 
     def shapes(self, x, lines):
         """phi (nw, N), dphi/dx (nw, N) at wheel positions x (zero off the span)."""
-        on = (x >= 0.0) & (x <= self.L)
-        arg = np.outer(x, self.kn)
-        return (np.where(on[:, None], np.sin(arg), 0.0),
-                np.where(on[:, None], np.cos(arg) * self.kn, 0.0))
+        on = ((x >= 0.0) & (x <= self.L))[:, None]
+        arg = x[:, None] * self.kn
+        return np.sin(arg) * on, np.cos(arg) * self.kn * on
 
     def midspan_row(self):
         return np.sin(self.kn * self.L / 2.0)
@@ -269,12 +268,24 @@ class _System:
         self.px, self.pz = px, pz
         self.slope = [np.diff(z) / np.diff(x) for x, z in zip(px, pz)]
         self.piece = None                  # frozen (intercept, slope) per wheel, or None
+        self.wheels_on = [np.flatnonzero(tr.track == k) for k in (0, 1)]
         self.n_rhs = 0
 
-    def locate(self, x, track):
-        px = self.px[track]
-        i = int(np.clip(np.searchsorted(px, x, side="right") - 1, 0, px.size - 2))
-        return -2 if x < px[0] else (-3 if x > px[-1] else i)
+    def _line(self, x):
+        """(elevation, slope) of the piece under each wheel at x: linear interpolation of its
+        track's samples, flat beyond the ends."""
+        r = np.empty(4)
+        rp = np.empty(4)
+        for k in (0, 1):
+            w = self.wheels_on[k]
+            px, pz, sl = self.px[k], self.pz[k], self.slope[k]
+            xw = x[w]
+            i = np.clip(np.searchsorted(px, xw, side="right") - 1, 0, sl.size - 1)
+            inside = (xw >= px[0]) & (xw <= px[-1])
+            r[w] = np.where(inside, pz[i] + sl[i] * (xw - px[i]),
+                            np.where(xw < px[0], pz[0], pz[-1]))
+            rp[w] = np.where(inside, sl[i], 0.0)
+        return r, rp
 
     def road(self, x):
         """Elevation and slope under each wheel: the frozen pieces (``set_pieces``) or located."""
@@ -282,23 +293,6 @@ class _System:
             c0, sl = self.piece
             return c0 + sl * x, sl
         return self._line(x)
-
-    def _line(self, x):
-        """(intercept + slope x, slope) of the piece under each wheel at x (flat off the ends)."""
-        r = np.empty(4)
-        rp = np.empty(4)
-        for w in range(4):
-            k = self.tr.track[w]
-            i = self.locate(x[w], k)
-            if i == -2:
-                r[w], rp[w] = self.pz[k][0], 0.0
-            elif i == -3:
-                r[w], rp[w] = self.pz[k][-1], 0.0
-            else:
-                sl = self.slope[k][i]
-                r[w] = self.pz[k][i] + sl * (x[w] - self.px[k][i])
-                rp[w] = sl
-        return r, rp
 
     def set_pieces(self, t_mid=None):
         """Freeze each wheel's linear piece of its track at time t_mid (None: unfreeze)."""

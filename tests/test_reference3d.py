@@ -61,22 +61,28 @@ def tracks(a, seeds, length):
                            seed=s) for s in seeds]
 
 
-# name: (truck kwargs, roughness a or None, seeds (left, right), lift_off)
+# name: (truck factory, roughness a or None, seeds (left, right), lift_off)
 CASES = {
-    "smooth": ({}, None, (1, 2), True),
-    "rough": ({}, A_MEAN / 4, (1, 2), True),
-    "rough_tire_damping": ({"tire_damping": (3e3, 6e3), "roll_inertia": 9000.0,
-                            "suspension_spread": 1.2, "axle_roll_gyration": 0.5},
+    "smooth": (make_truck, None, (1, 2), True),
+    "rough": (make_truck, A_MEAN / 4, (1, 2), True),
+    # damped tires (the damper sees each track's slope), own roll inertias and spread
+    "rough_tire_damping": (lambda: make_truck(tire_damping=(3e3, 6e3), roll_inertia=9000.0,
+                                              suspension_spread=1.2, axle_roll_gyration=0.5),
                            A_MEAN / 4, (3, 4), True),
-    "liftoff": ({}, A_MEAN * 8, (5, 6), True),
-    "tension": ({}, A_MEAN * 8, (5, 6), False),
+    # the paper's S2 in 3-D with linear suspensions (calibrated: damped tires)
+    "paper_S2": (lambda: dlfkit.paper_truck("S2", 70e3, model="3d", suspension="linear"),
+                 A_MEAN / 4, (7, 8), True),
+    # Table 4's mean roughness: every wheel of this truck lifts off
+    "liftoff": (make_truck, A_MEAN, (5, 6), True),
+    # the same without lift-off (tension allowed)
+    "tension": (make_truck, A_MEAN, (5, 6), False),
 }
 
 
 @functools.lru_cache(maxsize=None)
 def run(name, bridge_kind="beam", lateral=0.0):
-    kw, a, seeds, lift_off = CASES[name]
-    truck = make_truck(**kw)
+    make, a, seeds, lift_off = CASES[name]
+    truck = make()
     bridge = BEAM if bridge_kind == "beam" else DECK()
     prof = tracks(a, seeds, bridge.length)
     ref = reference_crossing_3d(truck, bridge, SPEED, prof, approach_length=APPROACH,
