@@ -35,7 +35,7 @@ import dlfkit  # noqa: E402
 from dlfkit.bridges import Grillage  # noqa: E402
 from dlfkit.responses import Deflection  # noqa: E402
 from dlfkit.vehicles import LinearSuspension, RigidTruck  # noqa: E402
-from reference import cosine_profile  # noqa: E402
+from reference import cosine_profile, reference_crossing  # noqa: E402
 from reference3d import reference_crossing_3d, truck3d  # noqa: E402
 
 TOL = 5e-3            # the brief's criterion: 0.5 % of the peak
@@ -46,12 +46,12 @@ REF_KW = dict(rtol=1e-9, atol=1e-11, max_step=4e-3)
 BEAM = dlfkit.Bridge.paper_example()
 
 
-def make_truck(tire_damping=(0.0, 0.0), **kw):
+def make_truck(tire_damping=(0.0, 0.0), model="3d", **kw):
     """A two-axle truck with linear suspensions, wheelbase 5 m (50 profile samples)."""
     return RigidTruck(body_mass=9000.0, pitch_inertia=4e4, axle_spacing=5.0, cg_fraction=0.6,
                       axle_masses=(700.0, 1100.0),
                       suspensions=(LinearSuspension(6e5, 1.5e4), LinearSuspension(1.2e6, 2.5e4)),
-                      tire_stiffness=(3.5e6, 7e6), tire_damping=tire_damping, model="3d", **kw)
+                      tire_stiffness=(3.5e6, 7e6), tire_damping=tire_damping, model=model, **kw)
 
 
 def tracks(a, seeds, length):
@@ -160,21 +160,45 @@ def test_beam_dlf_and_wheel_forces(name):
 
 
 def test_identical_tracks_do_not_roll():
-    """Both wheels on one profile: the body and axle roll stay zero in the reference (1e-12
-    rad; the rolls decouple exactly) and in the engine, and the left and right wheel loads are
-    equal (1e-9 of the static wheel load)."""
+    """Both wheels on one profile (damped tires): the body and axle roll stay zero in the
+    reference (1e-12 rad; the rolls decouple exactly) and in the engine, the left and right
+    wheel loads are equal (1e-9 of the static wheel load), and the 3-D reference is the planar
+    reference of tests/reference.py (an independent code with Eq 4's DOFs): DLF within 1e-6 and
+    each axle's load (left + right) within 1e-6 of the peak (both at tight tolerances; measured
+    5e-9 and 1.4e-8). The engine's DLF within 0.5 % (measured 4e-5)."""
     truck = make_truck(tire_damping=(3e3, 6e3))
     p = tracks(A_MEAN / 4, (1, 1), BEAM.length)
     ref = reference_crossing_3d(truck, BEAM, SPEED, p, approach_length=APPROACH, **REF_KW)
     assert np.max(np.abs(ref.q[:, [2, 4, 6]])) < 1e-12
     W = ref.truck.W.max()
     assert np.max(np.abs(ref.contact_force[:, 0::2] - ref.contact_force[:, 1::2])) < 1e-9 * W
+    planar = reference_crossing(make_truck(tire_damping=(3e3, 6e3), model="planar"), BEAM,
+                                SPEED, *p[0], approach_length=APPROACH)
+    assert ref.dlf[0] == pytest.approx(planar.dlf, rel=1e-6)
+    pairs = ref.contact_force[:, 0::2] + ref.contact_force[:, 1::2]
+    assert np.max(np.abs(pairs - planar.contact_force)) < 1e-6 * planar.contact_force.max()
     rp = dlfkit.RoadProfile(*p[0])
     eng = dlfkit.simulate(truck, BEAM, SPEED, [rp, rp], approach_length=APPROACH)
     rolls = [i for i, n in enumerate(eng.dof_names) if "roll" in n]
     assert np.max(np.abs(eng.vehicle_displacement[:, rolls])) < 1e-12
     assert np.max(np.abs(eng.contact_force[:, 0::2] - eng.contact_force[:, 1::2])) < 1e-9 * W
     assert eng.dlf == pytest.approx(ref.dlf[0], rel=TOL)
+
+
+def test_swapped_tracks_mirror_the_reference():
+    """The reference alone: swapping the left and right tracks negates every roll and swaps
+    the left and right wheel loads (1e-9 relative; the model is mirror-symmetric), and leaves
+    the midspan deflection of the beam unchanged (1e-9 of its peak)."""
+    truck, ref, _ = run("rough")
+    p = tracks(A_MEAN / 4, (1, 2), BEAM.length)[::-1]
+    mir = reference_crossing_3d(truck, BEAM, SPEED, p, approach_length=APPROACH, **REF_KW)
+    roll = [2, 4, 6]
+    assert np.max(np.abs(mir.q[:, roll] + ref.q[:, roll])) < 1e-9 * np.abs(ref.q[:, roll]).max()
+    same = [0, 1, 3, 5]
+    assert np.max(np.abs(mir.q[:, same] - ref.q[:, same])) < 1e-9 * np.abs(ref.q[:, same]).max()
+    swapped = ref.contact_force[:, [1, 0, 3, 2]]
+    assert np.max(np.abs(mir.contact_force - swapped)) < 1e-9 * ref.contact_force.max()
+    assert _rel(mir.deflection, ref.deflection) < 1e-9
 
 
 # ============================================================================ grillage
