@@ -9,14 +9,17 @@ fixed-step integrating-factor RK4 at dt = 1 ms.
 The engine is run with ``modal_method="displacement"`` (plain modal superposition, what the
 reference computes); the contact forces do not depend on that choice.
 
-Tolerances (the brief's criterion is 0.5 % relative to the peak; each test says what it
-measured): the differences come from the engine's O(dt^4) time step, measured 1e-6 .. 1e-4.
+Tolerances: 0.5 % of the peak for everything held against the engine (the DLF relative to the
+reference's; histories relative to the reference's peak), the criterion asked of the engine;
+each test states what it measured (1e-6 .. 8e-4), the differences being the engine's fixed
+1 ms step. Checks of the reference against itself or against tests/reference.py are tighter.
 
 Profiles: sums of 50 cosines (``reference.cosine_profile``), S = a g^-1.92 on [0.05, 1.5] c/m,
 sampled every 0.1 m from 10.0301 m before the truck's start: at 24.6 m/s and 1 ms the
 wheels are never within 0.1 mm of a knot at an output time (at a knot the slope, hence a tire
 damper's force, jumps and either side is right). A different seed on each track; the truck's
-wheelbase (5 m) is a whole number of samples, so front and rear wheels cross knots together (fewer restarts).
+wheelbase (5 m) is a whole number of samples, so front and rear wheels cross knots together
+(fewer restarts).
 """
 
 from __future__ import annotations
@@ -138,15 +141,18 @@ def test_reference_truck_statics_and_symmetry():
 def test_beam_dlf_and_wheel_forces(name):
     """Simple span, two different tracks (or a smooth road): the midspan DLF within 0.5 % of
     the reference, the midspan history within 0.5 % of its peak and each wheel's load history
-    (FL, FR, RL, RR) within 0.5 % of its peak (measured: DLF <= 2e-5, histories <= 2e-4, from
-    the engine's 1 ms step). The lift-off case must lift a wheel in both; the engine's roll
-    history matches the reference's (0.5 % of its peak)."""
+    (FL, FR, RL, RR) within 0.5 % of its peak, the engine's body roll history within 0.5 % of
+    the reference's peak. Measured: DLF <= 6.1e-5, midspan history <= 1.2e-4, wheel loads
+    <= 1.3e-4 with undamped tires and <= 8.4e-4 with damped ones (an RK4 step across a profile
+    knot integrates the jump of the damper force at first order), roll <= 4.9e-4. The lift-off
+    case must lift the same wheels in both, the tension case must pull on the deck."""
     truck, ref, eng = run(name)
     assert eng.dlf == pytest.approx(ref.dlf[0], rel=TOL)
     assert _rel(eng.midspan_deflection, ref.deflection[:, 0]) < TOL
     P = eng.contact_force
     for w in range(4):
-        assert np.max(np.abs(P[:, w] - ref.contact_force[:, w])) < TOL * ref.contact_force[:, w].max()
+        peak = ref.contact_force[:, w].max()
+        assert np.max(np.abs(P[:, w] - ref.contact_force[:, w])) < TOL * peak, w
     if name == "liftoff":
         assert ref.lifted.any()
         assert np.any(P.min(axis=0) <= 0.0)
@@ -206,11 +212,15 @@ def test_swapped_tracks_mirror_the_reference():
 def test_grillage_girder_dlfs_off_centre(name, lateral):
     """The paper's bridge as five girders (12 modes), the truck off-centre on two different
     tracks: every girder's midspan DLF within 0.5 % of the reference, its deflection history
-    within 0.5 % of its peak, the wheel loads within 0.5 % of their peaks (measured <= ...)."""
+    within 0.5 % of its peak, the wheel loads within 0.5 % of their peaks; the static girder
+    deflections (both from the bridge's influence surface) to 1e-12. Measured: DLFs <= 1.3e-5,
+    histories <= 1.6e-4, wheel loads <= 2.9e-4 (three wheels lift off in the second case)."""
     truck, ref, eng = run(name, "deck", lateral)
     for i, r in enumerate(eng.responses):
         assert r.dlf == pytest.approx(ref.dlf[i], rel=TOL), i
         assert _rel(r.dynamic, ref.deflection[:, i]) < TOL, i
+        assert _rel(r.static, ref.static[:, i]) < 1e-12, i
     P = eng.contact_force
     for w in range(4):
-        assert np.max(np.abs(P[:, w] - ref.contact_force[:, w])) < TOL * ref.contact_force[:, w].max()
+        peak = ref.contact_force[:, w].max()
+        assert np.max(np.abs(P[:, w] - ref.contact_force[:, w])) < TOL * peak, w
