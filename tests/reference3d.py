@@ -59,6 +59,10 @@ the left support; the run ends when the rear axle leaves the deck. DLF = the lar
 deflection over the output grid / the largest static deflection (static wheel loads at the same
 positions) over it: on the beam from the closed-form static deflection, on the grillage from
 the bridge's public influence surface ``influence(Deflection(x, girder=i), x_w, y_w)``.
+The deflection is reported twice: by plain modal superposition ``sum_n phi_n(x) z_n``
+(``deflection``, ``dlf``) and by the mode-acceleration method (``deflection_ma``,
+``dlf_ma``): the exact static deflection under the wheel loads ``P_w(t)`` at their positions
+plus ``sum_n phi_n(x) (z_n - F_n / (M_n w_n^2))``, which does not truncate the static part.
 
 Integration: DOP853, rtol 1e-10, atol 1e-12 m (x100 on velocities), restarted at every time a
 wheel crosses a profile knot or a span end (the right-hand side is smooth in between, each
@@ -236,6 +240,8 @@ class Ref3DResult:
     truck: Truck3D
     n_rhs: int
     wall_time: float
+    deflection_ma: np.ndarray = None   # (n_t, n_out) by the mode-acceleration method [m]
+    dlf_ma: np.ndarray = None
     extra: dict = field(default_factory=dict)
 
 
@@ -420,22 +426,28 @@ def reference_crossing_3d(truck, bridge, speed, profiles=(None, None), *, approa
         a_ = np.clip(xw, 0.0, L)
         lo, hi = np.minimum(a_, xo), np.maximum(a_, xo)
         g = lo * (L - hi) * (2 * L * hi - hi**2 - lo**2) / (6 * ei * L)
-        g = np.where((xw >= 0) & (xw <= L), g, 0.0)
-        static = (g * tr.W).sum(axis=1)[:, None]
+        infl = np.where((xw >= 0) & (xw <= L), g, 0.0)[:, :, None]      # (n_t, 4, 1)
     else:
         from dlfkit.responses import Deflection
         rows = sy.br.girder_rows(xo)
         yw = np.broadcast_to(sy.br.wheel_y, xw.shape)
-        static = np.stack([(bridge.influence(Deflection(xo, girder=i), xw, yw) * tr.W).sum(1)
-                           for i in range(rows.shape[0])], axis=1)
+        infl = np.stack([bridge.influence(Deflection(xo, girder=i), xw, yw)
+                         for i in range(rows.shape[0])], axis=2)         # (n_t, 4, n_girders)
+    static = np.einsum("tkr,k->tr", infl, tr.W)
     defl = z @ rows.T
     P = np.empty((t_eval.size, 4))
     TF = np.empty((t_eval.size, 4))
+    F = np.empty((t_eval.size, N))
     for i, (t, y) in enumerate(zip(t_eval, Y)):
-        _, _, P[i], TF[i] = sy.contact(t, y)
+        _, phi, P[i], TF[i] = sy.contact(t, y)
+        F[i] = P[i] @ phi
+    # mode acceleration: the exact static deflection under the wheel loads of the moment plus
+    # each mode's dynamic part z_n - F_n / (M_n w_n^2)
+    defl_ma = np.einsum("tkr,tk->tr", infl, P) + (z - F / (sy.br.Mn * sy.w2)) @ rows.T
     return Ref3DResult(t=t_eval, deflection=defl, static=static,
                        dlf=defl.max(axis=0) / static.max(axis=0), contact_force=P,
                        tire_force=TF, q=Y[:, :7], qd=Y[:, 7:14],
                        lifted=(P.min(axis=0) <= 0.0) if lift_off else np.zeros(4, bool),
                        truck=tr, n_rhs=sy.n_rhs, wall_time=time.perf_counter() - t0,
+                       deflection_ma=defl_ma, dlf_ma=defl_ma.max(axis=0) / static.max(axis=0),
                        extra=dict(z=z, n_chunks=edges.size - 1))

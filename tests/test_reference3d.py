@@ -6,8 +6,10 @@ truck's public parameters and integrates it with the bridge by DOP853 (rtol 1e-9
 restarting at every profile knot. The engine (``dlfkit.simulate``) runs its own assembly and its
 fixed-step integrating-factor RK4 at dt = 1 ms.
 
-The engine is run with ``modal_method="displacement"`` (plain modal superposition, what the
-reference computes); the contact forces do not depend on that choice.
+The engine is run twice: with ``modal_method="displacement"`` against the reference's plain
+modal superposition, and with its default mode-acceleration method against the reference's
+mode-acceleration deflection (exact static part under the wheel loads plus the modes' dynamic
+parts). The contact forces do not depend on that choice.
 
 Tolerances: 0.5 % of the peak for everything held against the engine (the DLF relative to the
 reference's; histories relative to the reference's peak), the criterion asked of the engine;
@@ -99,7 +101,9 @@ def run(name, bridge_kind="beam", lateral=0.0):
         warnings.simplefilter("ignore")          # lift-off warnings
         eng = dlfkit.simulate(truck, bridge, SPEED, rp, approach_length=APPROACH,
                               lift_off=lift_off, modal_method="displacement", **extra)
-    return truck, ref, eng
+        eng_ma = dlfkit.simulate(truck, bridge, SPEED, rp, approach_length=APPROACH,
+                                 lift_off=lift_off, **extra)
+    return truck, ref, eng, eng_ma
 
 
 @functools.lru_cache(maxsize=None)
@@ -146,9 +150,11 @@ def test_beam_dlf_and_wheel_forces(name):
     <= 1.3e-4 with undamped tires and <= 8.4e-4 with damped ones (an RK4 step across a profile
     knot integrates the jump of the damper force at first order), roll <= 4.9e-4. The lift-off
     case must lift the same wheels in both, the tension case must pull on the deck."""
-    truck, ref, eng = run(name)
+    truck, ref, eng, eng_ma = run(name)
     assert eng.dlf == pytest.approx(ref.dlf[0], rel=TOL)
     assert _rel(eng.midspan_deflection, ref.deflection[:, 0]) < TOL
+    assert eng_ma.dlf == pytest.approx(ref.dlf_ma[0], rel=TOL)
+    assert _rel(eng_ma.midspan_deflection, ref.deflection_ma[:, 0]) < TOL
     P = eng.contact_force
     for w in range(4):
         peak = ref.contact_force[:, w].max()
@@ -195,7 +201,7 @@ def test_swapped_tracks_mirror_the_reference():
     """The reference alone: swapping the left and right tracks negates every roll and swaps
     the left and right wheel loads (1e-9 relative; the model is mirror-symmetric), and leaves
     the midspan deflection of the beam unchanged (1e-9 of its peak)."""
-    truck, ref, _ = run("rough")
+    truck, ref, _, _ = run("rough")
     p = tracks(A_MEAN / 4, (1, 2), BEAM.length)[::-1]
     mir = reference_crossing_3d(truck, BEAM, SPEED, p, approach_length=APPROACH, **REF_KW)
     roll = [2, 4, 6]
@@ -215,11 +221,13 @@ def test_grillage_girder_dlfs_off_centre(name, lateral):
     within 0.5 % of its peak, the wheel loads within 0.5 % of their peaks; the static girder
     deflections (both from the bridge's influence surface) to 1e-12. Measured: DLFs <= 1.3e-5,
     histories <= 1.6e-4, wheel loads <= 2.9e-4 (three wheels lift off in the second case)."""
-    truck, ref, eng = run(name, "deck", lateral)
-    for i, r in enumerate(eng.responses):
+    truck, ref, eng, eng_ma = run(name, "deck", lateral)
+    for i, (r, m) in enumerate(zip(eng.responses, eng_ma.responses)):
         assert r.dlf == pytest.approx(ref.dlf[i], rel=TOL), i
         assert _rel(r.dynamic, ref.deflection[:, i]) < TOL, i
         assert _rel(r.static, ref.static[:, i]) < 1e-12, i
+        assert m.dlf == pytest.approx(ref.dlf_ma[i], rel=TOL), i
+        assert _rel(m.dynamic, ref.deflection_ma[:, i]) < TOL, i
     P = eng.contact_force
     for w in range(4):
         peak = ref.contact_force[:, w].max()
