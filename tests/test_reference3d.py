@@ -140,6 +140,20 @@ def test_reference_truck_statics_and_symmetry():
     assert np.min(np.abs(f - f_roll)) < 1e-6 * f_roll
 
 
+@pytest.mark.parametrize("name", ["rough", "rough_tire_damping", "paper_S2"])
+def test_natural_frequencies_match_the_engine(name):
+    """The reference's undamped frequencies (its mass matrix against its suspension plus tire
+    stiffness) equal the engine truck's ``natural_frequencies()`` (1e-10 relative; measured
+    5e-15): the same seven modes (bounce, pitch, body roll, two axle hops, two axle rolls)."""
+    t = CASES[name][0]()
+    r = truck3d(t)
+    K = r.stiffness + r.rows.T @ (r.kt[:, None] * r.rows)
+    f = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(r.mass, K)).real)) / (2 * np.pi)
+    fe = np.sort(np.asarray(t.natural_frequencies()))
+    assert f.size == fe.size == 7
+    np.testing.assert_allclose(f, fe, rtol=1e-10)
+
+
 # ============================================================================ beam: DLF and forces
 @pytest.mark.parametrize("name", list(CASES))
 def test_beam_dlf_and_wheel_forces(name):
@@ -149,7 +163,9 @@ def test_beam_dlf_and_wheel_forces(name):
     the reference's peak. Measured: DLF <= 6.1e-5, midspan history <= 1.2e-4, wheel loads
     <= 1.3e-4 with undamped tires and <= 8.4e-4 with damped ones (an RK4 step across a profile
     knot integrates the jump of the damper force at first order), roll <= 4.9e-4. The lift-off
-    case must lift the same wheels in both, the tension case must pull on the deck."""
+    case must lift the same wheels in both, the tension case must pull on the deck. The
+    engine's default (mode-acceleration) deflection against the reference's: the same
+    tolerances, measured the same (DLF <= 6.1e-5, history <= 1.2e-4)."""
     truck, ref, eng, eng_ma = run(name)
     assert eng.dlf == pytest.approx(ref.dlf[0], rel=TOL)
     assert _rel(eng.midspan_deflection, ref.deflection[:, 0]) < TOL
@@ -220,7 +236,10 @@ def test_grillage_girder_dlfs_off_centre(name, lateral):
     tracks: every girder's midspan DLF within 0.5 % of the reference, its deflection history
     within 0.5 % of its peak, the wheel loads within 0.5 % of their peaks; the static girder
     deflections (both from the bridge's influence surface) to 1e-12. Measured: DLFs <= 1.3e-5,
-    histories <= 1.6e-4, wheel loads <= 2.9e-4 (three wheels lift off in the second case)."""
+    histories <= 1.6e-4, wheel loads <= 2.9e-4 (three wheels lift off in the second case);
+    the engine's default mode-acceleration deflections against the reference's likewise
+    (DLFs <= 1.3e-5, histories <= 1.6e-4), where plain superposition with these 12 modes is
+    1-2 % off the mode-acceleration DLFs of the far girders."""
     truck, ref, eng, eng_ma = run(name, "deck", lateral)
     for i, (r, m) in enumerate(zip(eng.responses, eng_ma.responses)):
         assert r.dlf == pytest.approx(ref.dlf[i], rel=TOL), i
