@@ -67,6 +67,11 @@ plus ``sum_n phi_n(x) (z_n - F_n / (M_n w_n^2))``, which does not truncate the s
 Integration: DOP853, rtol 1e-10, atol 1e-12 m (x100 on velocities), restarted at every time a
 wheel crosses a profile knot or a span end (the right-hand side is smooth in between, each
 wheel on one linear piece of its track); lift-off events are left to the step control.
+
+Checks of the reference itself (tests/test_reference3d.py): static loads sum to the weight, the
+body roll frequency on rigid tires is the closed form, swapping the tracks mirrors the run, and
+on identical tracks the rolls stay zero and the run is tests/reference.py's planar truck (a
+separate code in Eq 4's front/rear DOFs) to 1e-8.
 """
 
 from __future__ import annotations
@@ -172,7 +177,7 @@ class _Beam:
         self.Mn = np.full(self.N, 0.5 * mu * self.L)
         self.xi = np.broadcast_to(np.asarray(bridge.damping_ratio, float), (self.N,)).copy()
 
-    def shapes(self, x, lines):
+    def shapes(self, x):
         """phi (nw, N), dphi/dx (nw, N) at wheel positions x (zero off the span)."""
         on = ((x >= 0.0) & (x <= self.L))[:, None]
         arg = x[:, None] * self.kn
@@ -205,7 +210,7 @@ class _Deck:
         self.dphi = np.stack([np.asarray(bridge.mode_slopes(xg, np.full_like(xg, y))).T
                               for y in self.ys])
 
-    def shapes(self, x, lines=None):
+    def shapes(self, x):
         on = (x >= 0.0) & (x <= self.L)
         u = np.clip(x, 0.0, self.L) / self.h
         i = np.minimum(np.floor(u).astype(int), self.nx - 1)
@@ -314,7 +319,7 @@ class _System:
         tr, N = self.tr, self.N
         q, qd, z, zd = s[:7], s[7:14], s[14:14 + N], s[14 + N:]
         x = self.x0 + self.V * t - tr.offsets
-        phi, dphi = self.br.shapes(x, None)
+        phi, dphi = self.br.shapes(x)
         v = phi @ z
         vd = phi @ zd + self.V * (dphi @ z)
         r, rp = self.road(x)
