@@ -11,9 +11,7 @@ does that for every point and column at once, reading the small combined arrays 
 
 from __future__ import annotations
 
-import numpy as np
-
-from .._kernel import _CACHE
+from ..._kernel import _CACHE
 from numba import njit
 
 __all__ = ["eval_lines"]

@@ -1,0 +1,590 @@
+"""The grillage itself: :class:`Grillage` and :class:`Diaphragm` (see :mod:`dlfkit.bridges.grillage`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+import pandas as pd
+
+from ... import _validate as V
+from ...responses import Deflection, Response
+from ...units import FT
+from ..base import BeamBridge, damping_array
+from ..simple import PAPER_FLEXURAL_RIGIDITY, PAPER_SPAN
+from .assembly import MAX_DOFS, _FE, solve  # noqa: F401 - MAX_DOFS re-exported
+from .elements import _hermite, _linear
+from .influence import _Responses
+
+__all__ = ["Grillage", "Diaphragm", "DEFAULT_N_ELEMENTS", "DEFAULT_GRILLAGE_MODES",
+           "LANE_WIDTH", "MAX_DOFS", "SMALL_SHARE"]
+
+#: Elements per span along the girders [-] [A]: on the paper's bridge the 20 modes' frequencies
+#: are within 0.031 % (the first within 2e-7) and the static girder shares of the midspan
+#: moment within 0.00045 of a mesh 8 times finer; the error falls as h^2, since the deck strips
+#: are lumped at the stations (docs/scripts/grillage_convergence.py, docs/model.md §5.5).
+#: A multiple of 4, so the middle and the quarter points of every span are stations.
+DEFAULT_N_ELEMENTS = 24
+#: Default number of modes kept [-] [A]: bending, torsion and transverse modes up to about
+#: four times the first frequency on the paper's bridge (docs/model.md §5.5).
+DEFAULT_GRILLAGE_MODES = 20
+#: Design lane width, 12 ft [m] [S: AASHTO LRFD 3.6.1.1.1].
+LANE_WIDTH = 12.0 * FT
+#: Largest static share of a far girder's response below which its DLF is flagged (a ratio of
+#: two small numbers) [-] [A].
+SMALL_SHARE = 0.05
+
+
+@dataclass(frozen=True)
+class Diaphragm:
+    """A transverse diaphragm (cross-frame) joining all girders at one position.
+
+    Parameters
+    ----------
+    x : float
+        Position from the left end [m]; it becomes a station of the mesh.
+    flexural_rigidity : float
+        Bending rigidity of the diaphragm across the bridge ``EI_d`` [N m^2], >= 0.
+    torsional_rigidity : float
+        Its torsional rigidity ``GJ_d`` [N m^2], >= 0. Default 0.
+    """
+
+    x: float
+    flexural_rigidity: float
+    torsional_rigidity: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "x", V.as_float("x", self.x, "a position [m]"))
+        object.__setattr__(self, "flexural_rigidity", V.nonnegative(
+            "flexural_rigidity", self.flexural_rigidity, "N m^2"))
+        object.__setattr__(self, "torsional_rigidity", V.nonnegative(
+            "torsional_rigidity", self.torsional_rigidity, "N m^2"))
+
+
+# ---------------------------------------------------------------------------------------------
+# shape functions
+# ---------------------------------------------------------------------------------------------
+class _Points(NamedTuple):
+    """Deck points located on the mesh (flat), shared by every field evaluated there."""
+
+    shape: tuple           # the points' array shape
+    x: np.ndarray          # positions along [m]
+    e: np.ndarray          # element along
+    xi: np.ndarray         # local coordinate in it [-]
+    h: np.ndarray          # its length [m]
+    on: np.ndarray         # on the deck (0 <= x <= L)
+    i0: np.ndarray         # girder line on the left of the bay across
+    i1: np.ndarray         # and on the right
+    Hy: np.ndarray         # weights of (w, wy) of i0 and of i1, (P, 4)
+
+
+@dataclass(frozen=True)
+class Grillage(_Responses, BeamBridge):
+    """Girders and deck as a finite-element grillage, analysed by modal superposition.
+
+    Parameters
+    ----------
+    span : float, optional
+        Span of a simply supported bridge [m], > 0; or give ``spans``.
+    spans : sequence of float, optional
+        Span lengths of a bridge continuous over its piers [m], each > 0.
+    n_girders : int
+        Number of girders [-], 1-20. Default 5.
+    girder_spacing : float
+        Centre-to-centre distance of adjacent girders [m], > 0 (ignored with one girder).
+    girder_flexural_rigidity : float or sequence of float
+        ``EI`` of each girder (one value for all, or one per girder, girder 0 first) [N m^2], > 0.
+    girder_torsional_rigidity : float or sequence of float
+        ``GJ`` of each girder, including the deck's share of the longitudinal torsion [N m^2],
+        > 0.
+    girder_mass_per_length : float or sequence of float
+        Mass per length on each girder line, the deck's share included [kg/m], > 0.
+    deck_flexural_rigidity : float
+        Transverse bending rigidity of the deck per metre of bridge length ``D`` [N m^2/m],
+        >= 0 (a slab: ``E t^3 / (12 (1 - nu^2))``).
+    deck_torsional_rigidity : float
+        Torsional rigidity of the deck's transverse strips per metre of length [N m^2/m], >= 0.
+    damping_ratio : float or sequence of float
+        Modal damping ratio, one for all or one per mode [-], >= 0. Default 0.02 [P].
+    n_modes : int
+        Modes kept [-]. Default 20 [A].
+    overhang : float
+        Deck beyond each exterior girder [m], >= 0, a rigid cantilever [A]. Default 0.
+    diaphragms : sequence of Diaphragm
+        Transverse diaphragms. Default none.
+    roadway_width : float, optional
+        Width wheels may use, centred on the bridge axis [m]; default the whole deck
+        (``(n_girders - 1) girder_spacing + 2 overhang``).
+    lane_centres : sequence of float, optional
+        Lane centre lines [m across, from the bridge axis], lane 0 first. Default: as many
+        12-ft lanes as fit the roadway, side by side and centred on it [S: AASHTO LRFD 3.6.1.1.1].
+    lane_width : float
+        Width of a lane [m], > 0. Default 12 ft.
+    girder_polar_inertia : float
+        Polar mass moment of inertia of each girder line about its axis per length
+        [kg m^2/m], >= 0. Default 0 [A].
+    n_elements : int
+        Elements per span along the girders [-], 2-400. Default 24 [A].
+
+    Notes
+    -----
+    ``girder_positions`` are measured across from the bridge axis, girder 0 at the most
+    negative ``y``; the same ``y`` places trucks (``simulate(..., lateral_position=y)``).
+    """
+
+    span: float | None = None
+    spans: tuple | None = None
+    n_girders: int = 5
+    girder_spacing: float = 2.4384
+    girder_flexural_rigidity: float | tuple = 0.0
+    girder_torsional_rigidity: float | tuple = 0.0
+    girder_mass_per_length: float | tuple = 0.0
+    deck_flexural_rigidity: float = 0.0
+    deck_torsional_rigidity: float = 0.0
+    damping_ratio: float | tuple = 0.02
+    n_modes: int = DEFAULT_GRILLAGE_MODES
+    overhang: float = 0.0
+    diaphragms: tuple = ()
+    roadway_width: float | None = None
+    lane_centres: tuple | None = None
+    lane_width: float = LANE_WIDTH
+    girder_polar_inertia: float = 0.0
+    n_elements: int = DEFAULT_N_ELEMENTS
+    _fe: _FE = field(init=False, repr=False, compare=False)
+    _xi: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __reduce__(self):
+        # rebuilt from its parameters in another process (the factorised stiffness and the
+        # modes are solved again there; they do not pickle)
+        import dataclasses
+        return (_rebuild, (type(self), {f.name: getattr(self, f.name)
+                                        for f in dataclasses.fields(self) if f.init}))
+
+    # ------------------------------------------------------------------ validation
+    def __post_init__(self):
+        set_ = lambda name, value: object.__setattr__(self, name, value)
+        if (self.span is None) == (self.spans is None):
+            raise ValueError("give span (a simple span) or spans (continuous spans), not both "
+                             "or neither")
+        spans = (self.span,) if self.spans is None else tuple(np.ravel(self.spans).tolist())
+        if not spans:
+            raise ValueError("spans must hold at least one span [m]")
+        spans = tuple(V.positive(f"spans[{i}]" if self.spans is not None else "span", s, "m")
+                      for i, s in enumerate(spans))
+        if self.span is not None:
+            set_("span", spans[0])
+        else:
+            set_("spans", spans)
+        ng = V.integer("n_girders", self.n_girders, 1, 20)
+        set_("n_girders", ng)
+        set_("girder_spacing", V.positive("girder_spacing", self.girder_spacing, "m"))
+        for name, unit in (("girder_flexural_rigidity", "N m^2"),
+                           ("girder_torsional_rigidity", "N m^2"),
+                           ("girder_mass_per_length", "kg/m")):
+            set_(name, _per_girder(name, getattr(self, name), ng, unit))
+        set_("deck_flexural_rigidity", V.nonnegative(
+            "deck_flexural_rigidity", self.deck_flexural_rigidity, "N m^2/m"))
+        set_("deck_torsional_rigidity", V.nonnegative(
+            "deck_torsional_rigidity", self.deck_torsional_rigidity, "N m^2/m"))
+        set_("overhang", V.nonnegative("overhang", self.overhang, "m"))
+        set_("girder_polar_inertia", V.nonnegative(
+            "girder_polar_inertia", self.girder_polar_inertia, "kg m^2/m"))
+        set_("n_elements", V.integer("n_elements", self.n_elements, 2, 400))
+        set_("lane_width", V.positive("lane_width", self.lane_width, "m"))
+        L = float(sum(spans))
+        ds = tuple(self.diaphragms)
+        for i, d in enumerate(ds):
+            if not isinstance(d, Diaphragm):
+                raise TypeError(f"diaphragms[{i}] must be a dlfkit.bridges.Diaphragm, got "
+                                f"{type(d).__name__}")
+            if not 0.0 <= d.x <= L:
+                raise ValueError(f"diaphragms[{i}].x = {d.x:g} m is off the deck [0, {L:g}] m")
+        set_("diaphragms", ds)
+        deck = self.deck_width
+        road = deck if self.roadway_width is None else V.positive(
+            "roadway_width", self.roadway_width, "m")
+        if road > deck + 1e-9:
+            raise ValueError(f"roadway_width = {road:g} m is wider than the deck, "
+                             f"{deck:g} m ((n_girders - 1) girder_spacing + 2 overhang)")
+        set_("roadway_width", float(road))
+        set_("lane_centres", self._lanes(road))
+        n_modes = V.integer("n_modes", self.n_modes, 1, 1000)
+        set_("n_modes", n_modes)
+        set_("_xi", damping_array(self.damping_ratio, n_modes))
+        set_("damping_ratio", self.damping_ratio if np.ndim(self.damping_ratio) == 0
+             else tuple(np.ravel(self.damping_ratio).tolist()))
+        set_("_fe", solve(self))
+
+    def _lanes(self, road):
+        w, half = self.lane_width, 0.5 * road
+        if self.lane_centres is None:
+            n = int(np.floor(road / w + 1e-9))     # none fit a narrow deck: lanes unused
+            return tuple(((np.arange(n) - (n - 1) / 2) * w).tolist())
+        c = V.finite_array("lane_centres", self.lane_centres, ndim=(0, 1)).ravel()
+        if c.size == 0:
+            raise ValueError("lane_centres must hold one or more positions [m]")
+        for i, y in enumerate(c):
+            if y - w / 2 < -half - 1e-9 or y + w / 2 > half + 1e-9:
+                raise ValueError(f"lane_centres[{i}] = {y:g} m: a {w:g} m lane there does not fit "
+                                 f"the roadway [{-half:g}, {half:g}] m")
+        if np.any(np.diff(c) < w - 1e-9):
+            raise ValueError(f"lane_centres must ascend at least lane_width = {w:g} m apart "
+                             "(lanes may not overlap)")
+        return tuple(c.tolist())
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def span_lengths(self) -> tuple:
+        """The span lengths [m] (``(span,)`` for a simple span)."""
+        return (self.span,) if self.spans is None else self.spans
+
+    @property
+    def length(self) -> float:
+        """Deck length [m]."""
+        return float(sum(self.span_lengths))
+
+    @property
+    def supports(self) -> np.ndarray:
+        """Support positions along the bridge [m]."""
+        return np.concatenate([[0.0], np.cumsum(self.span_lengths)])
+
+    @property
+    def girder_positions(self) -> np.ndarray:
+        """Girder centre lines [m across, from the bridge axis], girder 0 first."""
+        return (np.arange(self.n_girders) - (self.n_girders - 1) / 2) * self.girder_spacing
+
+    @property
+    def deck_width(self) -> float:
+        """Deck width, edge to edge [m]."""
+        return (self.n_girders - 1) * self.girder_spacing + 2 * self.overhang
+
+    @property
+    def stations(self) -> np.ndarray:
+        """The mesh's node positions along the bridge [m]."""
+        return self._fe.x
+
+    @property
+    def n_dofs(self) -> int:
+        """Free degrees of freedom of the finite-element model [-]."""
+        return int(self._fe.free.size)
+
+    # ------------------------------------------------------------------ BeamBridge
+    @property
+    def angular_frequencies(self) -> np.ndarray:
+        """Circular natural frequencies [rad/s], ascending."""
+        return self._fe.w
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """Damping ratio of each mode [-]."""
+        return self._xi
+
+    @property
+    def modal_masses(self) -> np.ndarray:
+        """Modal masses ``phi^T M phi`` [kg] (shapes scaled to a largest girder deflection of 1)."""
+        return self._fe.Mn
+
+    def mode_shapes(self, x, y=0.0) -> np.ndarray:
+        """Mode shapes (downward deflection) at deck points ``(x, y)`` [-], zero off the deck.
+
+        Parameters
+        ----------
+        x : array_like
+            Positions along the bridge [m].
+        y : array_like
+            Positions across, from the bridge axis [m], broadcast against ``x``; each within
+            the deck's edges. Default 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n_modes,) + shape``.
+        """
+        return np.moveaxis(self._field(self._fe.modes, x, y, 0), -1, 0)
+
+    def mode_slopes(self, x, y=0.0) -> np.ndarray:
+        """``d phi_n / dx`` at deck points ``(x, y)`` [1/m], ``(n_modes,) + shape``.
+
+        Parameters
+        ----------
+        x : array_like
+            Positions along the bridge [m].
+        y : array_like
+            Positions across [m], broadcast against ``x``. Default 0.
+        """
+        return np.moveaxis(self._field(self._fe.modes, x, y, 1), -1, 0)
+
+    def influence(self, response: Response, positions, y=0.0) -> np.ndarray:
+        """Exact static ``response`` per unit downward load at deck points ``(positions, y)``.
+
+        Parameters
+        ----------
+        response : Response
+            A :mod:`dlfkit.responses` response on this bridge (``girder=i`` or the section).
+        positions : array_like
+            Load positions along the bridge [m], any shape (0 off the deck).
+        y : array_like
+            Load positions across [m], broadcast against ``positions``. Default 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            Response per newton [response unit / N].
+        """
+        (response,) = self.check_responses(response)
+        x = V.finite_array("positions", positions)
+        yy = V.finite_array("y", y)
+        x, yy = np.broadcast_arrays(x, yy)
+        return self._influence_many((response,), x, yy)[..., 0]
+
+    def modal_coefficients(self, response: Response) -> np.ndarray:
+        """Response of each mode shape at unit modal amplitude, ``(n_modes,)``.
+
+        Parameters
+        ----------
+        response : Response
+            A :mod:`dlfkit.responses` response on this bridge.
+        """
+        (response,) = self.check_responses(response)
+        fe = self._fe
+        hit = fe.coef_cache.get(response)
+        if hit is None:
+            # r_n = w_n^2 int m phi_n I_r: the response of the mode's own inertia load (the
+            # influence exact, so the element's clamped-clamped part of that load counts too)
+            hit = self._functional(response, fe.modes_full, inertia=True) \
+                + fe.w ** 2 * self._local_inertia(response)
+            hit.flags.writeable = False
+            fe.coef_cache[response] = hit
+        return hit
+
+    def default_response(self) -> Deflection:
+        """The paper's response on a grillage: the mean girder deflection at mid first span."""
+        a, b = self.first_span
+        return Deflection(0.5 * (a + b))
+
+    # ------------------------------------------------------------------ helpers for users
+    def girder_responses(self, response: Response) -> tuple:
+        """``response`` for every girder, girder 0 first (e.g. ``Moment(15.24)`` per girder).
+
+        Parameters
+        ----------
+        response : Response
+            A response (its ``girder`` is replaced).
+        """
+        import dataclasses
+        return tuple(dataclasses.replace(response, girder=i) for i in range(self.n_girders))
+
+    def lane_centre(self, lane: int) -> float:
+        """Centre line of lane ``lane`` [m across].
+
+        Parameters
+        ----------
+        lane : int
+            Lane index, 0 first (on the side of girder 0).
+        """
+        n = len(self.lane_centres)
+        if n == 0:
+            raise ValueError(f"lane={lane!r}: no {self.lane_width:g} m lane fits this "
+                             f"{self.roadway_width:g} m roadway")
+        if isinstance(lane, bool) or not isinstance(lane, (int, np.integer)) or not 0 <= lane < n:
+            raise ValueError(f"lane must be a lane index in 0..{n - 1} (this roadway has {n} "
+                             f"lanes of {self.lane_width:g} m), got {lane!r}")
+        return float(self.lane_centres[lane])
+
+    def wheel_path(self, wheels) -> "WheelPath":
+        """The deck as the engine sees it under contacts whose wheels run at ``wheels``.
+
+        Parameters
+        ----------
+        wheels : sequence of sequence of float
+            For each contact (axle), the lateral positions of its wheels [m across], each
+            carrying an equal share of the axle's force; every wheel on the roadway.
+        """
+        from .wheel_path import WheelPath
+        return WheelPath(self, tuple(tuple(float(v) for v in w) for w in wheels))
+
+    def check_wheels(self, wheels, name="lateral_position") -> None:
+        """Raise ValueError if a wheel is off the roadway (naming ``name``).
+
+        Parameters
+        ----------
+        wheels : array_like
+            Wheel positions across [m].
+        name : str
+            The parameter to name in the error.
+        """
+        half = 0.5 * self.roadway_width
+        w = np.asarray(wheels, float)
+        bad = np.abs(w) > half + 1e-9
+        if np.any(bad):
+            raise ValueError(f"{name}: a wheel at y = {w[bad].flat[0]:.3f} m is off the roadway "
+                             f"[{-half:.3f}, {half:.3f}] m (bridge axis y = 0, girder 0 at "
+                             f"{self.girder_positions[0]:.3f} m)")
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per mode: frequency, damping, modal mass, and the mode's kind across
+        (``bending``: all girders in phase; ``torsion`` and higher: nodal lines across)."""
+        df = super().to_frame()
+        df["nodal_lines_across"] = self._fe.across
+        df["half_waves_along"] = self._fe.along
+        return df
+
+    # ------------------------------------------------------------------ interpolation
+    def _locate_x(self, x):
+        """Element index, local coordinate, length and on-deck mask of positions ``x``."""
+        xs, h = self._fe.x, self._fe.h
+        on = (x >= 0.0) & (x <= self.length)
+        e = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, xs.size - 2)
+        xi = np.clip((x - xs[e]) / h[e], 0.0, 1.0)
+        return e, xi, h[e], on
+
+    def _across(self, y):
+        """For positions across ``y``: the two girder lines either side and the weights of
+        their ``w`` and ``wy`` (Hermite across a bay; a rigid cantilever on an overhang)."""
+        yg, ng = self.girder_positions, self.n_girders
+        y = np.asarray(y, float)
+        edge = 0.5 * self.deck_width
+        if np.any(np.abs(y) > edge + 1e-9):
+            bad = y[np.abs(y) > edge + 1e-9].flat[0]
+            raise ValueError(f"y = {bad:.4g} m is off the deck [{-edge:.4g}, {edge:.4g}] m")
+        if ng == 1:
+            z = np.zeros(y.shape, np.int64)
+            one, zero = np.ones(y.shape), np.zeros(y.shape)
+            return z, z, np.stack([one, y - yg[0], zero, zero], axis=-1)
+        s = self.girder_spacing
+        i = np.clip(np.floor((y - yg[0]) / s).astype(np.int64), 0, ng - 2)
+        eta = (y - yg[i]) / s
+        H = _hermite(np.clip(eta, 0.0, 1.0), s)
+        below, above = y < yg[0], y > yg[-1]
+        one, zero = np.ones(y.shape), np.zeros(y.shape)
+        # overhangs: the exterior girder alone, rigidly
+        H = np.where(below[..., None], np.stack([one, y - yg[0], zero, zero], axis=-1), H)
+        H = np.where(above[..., None], np.stack([zero, zero, one, y - yg[-1]], axis=-1), H)
+        return i, i + 1, H
+
+    def _points(self, x, y):
+        """Deck points ``(x, y)`` located once for any number of fields (:class:`_Points`).
+        ``y`` may be one value per position of x's last axis (a contact's wheels)."""
+        x = V.finite_array("x", x)
+        y = np.asarray(y, float)
+        shape = np.broadcast_shapes(x.shape, y.shape)
+        if y.ndim == 1 and shape[-1:] == y.shape and y.size < np.prod(shape):
+            # one lateral position per contact: locate across once per contact
+            i0, i1, Hy = self._across(y)
+            reps = int(np.prod(shape[:-1]))
+            i0, i1 = np.tile(i0, reps), np.tile(i1, reps)
+            Hy = np.tile(Hy, (reps, 1))
+        else:
+            i0, i1, Hy = self._across(np.broadcast_to(y, shape).ravel())
+        xf = np.broadcast_to(x, shape).ravel()
+        e, xi, h, on = self._locate_x(xf)
+        return _Points(shape, xf, e, xi, h, on, i0, i1, Hy)
+
+    def _field_at(self, fld, p, order):
+        """A nodal field ``(ns, ng, 3, C)`` at located points ``p``: ``p.shape + (C,)``
+        (``order`` 0: the deflection, 1: its slope along x)."""
+        Hx, Lx = _hermite(p.xi, p.h, order), _linear(p.xi, p.h, order)
+        out = 0.0
+        e = p.e
+        for line, (cw, cy) in ((p.i0, (0, 1)), (p.i1, (2, 3))):
+            a, b = fld[e, line], fld[e + 1, line]                 # (P, 3, C)
+            wl = (Hx[:, 0, None] * a[:, 0] + Hx[:, 1, None] * a[:, 1]
+                  + Hx[:, 2, None] * b[:, 0] + Hx[:, 3, None] * b[:, 1])
+            tl = Lx[:, 0, None] * a[:, 2] + Lx[:, 1, None] * b[:, 2]
+            out = out + p.Hy[:, cw, None] * wl + p.Hy[:, cy, None] * tl
+        out = np.where(p.on[:, None], out, 0.0)
+        return out.reshape(p.shape + (fld.shape[-1],))
+
+    def _combine(self, fld, wheels):
+        """Per contact, the girder lines' fields combined across at its wheels (equal shares):
+        ``(K, ns, C)`` arrays of the ``w``, ``wx`` and ``wy`` parts (see :mod:`._plan_kernel`)."""
+        K = len(wheels)
+        ns, C = fld.shape[0], fld.shape[-1]
+        A, B, T = (np.zeros((K, ns, C)) for _ in range(3))
+        for k, ys in enumerate(wheels):
+            i0, i1, Hy = self._across(np.asarray(ys, float))
+            for j in range(len(ys)):
+                wt = 1.0 / len(ys)
+                for line, cw, cy in ((i0[j], 0, 1), (i1[j], 2, 3)):
+                    A[k] += wt * Hy[j, cw] * fld[:, line, 0]
+                    B[k] += wt * Hy[j, cw] * fld[:, line, 1]
+                    T[k] += wt * Hy[j, cy] * fld[:, line, 2]
+        return A, B, T
+
+    def _along_contacts(self, fld, x, wheels, slope=False):
+        """A nodal field along the contacts' wheel paths: ``x`` has the contacts on its last
+        axis; returns ``x.shape + (C,)`` values (and x-slopes)."""
+        from ._fields import eval_lines
+        x = np.asarray(x, float)
+        shape = x.shape
+        xf = np.ascontiguousarray(x.ravel())
+        e, xi, h, on = self._locate_x(xf)
+        contact = np.ascontiguousarray(np.broadcast_to(np.arange(shape[-1]), shape).ravel())
+        A, B, T = self._combine(fld, wheels)
+        C = fld.shape[-1]
+        val = np.empty((xf.size, C))
+        slo = np.empty((xf.size, C)) if slope else np.empty((1, C))
+        eval_lines(e.astype(np.int64), xi, h, on, contact.astype(np.int64), A, B, T, slope,
+                   val, slo)
+        val = val.reshape(shape + (C,))
+        return (val, slo.reshape(shape + (C,))) if slope else val
+
+    def _field(self, fld, x, y, order):
+        """:meth:`_field_at` at deck points ``(x, y)``."""
+        return self._field_at(fld, self._points(x, y), order)
+
+    # ------------------------------------------------------------------ the paper's bridge
+    @classmethod
+    def paper_example(cls, n_girders: int = 5, girder_spacing: float = 8.0 * FT,
+                      **kw) -> "Grillage":
+        """The paper's bridge as girders: 100 ft, the paper's total EI and mass (f1 = 3.935 Hz).
+
+        The paper gives one beam; its girders are assumed [A] (docs/model.md §5.5): five steel
+        girders 8 ft apart sharing the paper's total ``EI`` and mass equally (so the first,
+        in-phase bending mode is the paper's 3.935 Hz); a 7.5 in concrete deck,
+        ``D = E t^3 / (12 (1 - nu^2))`` with E = 25 GPa, nu = 0.2, and twisting rigidity
+        ``D (1 - nu)`` per metre; each girder's torsion the deck's twisting rigidity over its
+        8 ft of deck (the open steel section's own is neglected); 3 ft overhangs and a 36 ft
+        roadway between 1 ft barriers (three 12 ft lanes, the wheels' outer limit 2 ft from
+        the exterior girders, as in the LRFD example of ``dlfkit.codes``).
+
+        Parameters
+        ----------
+        n_girders : int
+            Number of girders [-]. Default 5 [A].
+        girder_spacing : float
+            Girder spacing [m]. Default 8 ft [A].
+        **kw
+            Any other :class:`Grillage` parameter (e.g. ``n_modes``, ``n_elements``).
+        """
+        from ..simple import SimplySupported
+        beam = SimplySupported.paper_example()
+        n_girders = V.integer("n_girders", n_girders, 1, 20)
+        EI = PAPER_FLEXURAL_RIGIDITY / n_girders
+        m = beam.mass_per_length / n_girders
+        t, E, nu = 7.5 * 0.0254, 25e9, 0.2
+        D = E * t**3 / (12 * (1 - nu**2))
+        args = dict(span=PAPER_SPAN, n_girders=n_girders, girder_spacing=girder_spacing,
+                    girder_flexural_rigidity=EI,
+                    girder_torsional_rigidity=D * (1 - nu) * girder_spacing,
+                    girder_mass_per_length=m, deck_flexural_rigidity=D,
+                    deck_torsional_rigidity=D * (1 - nu), overhang=3.0 * FT,
+                    roadway_width=(n_girders - 1) * girder_spacing + 4.0 * FT)
+        args.update(kw)
+        return cls(**args)
+
+
+def _rebuild(cls, kwargs):
+    """A Grillage from its parameters (unpickling)."""
+    return cls(**kwargs)
+
+
+def _per_girder(name, value, n, unit):
+    arr = V.finite_array(name, value, ndim=(0, 1))
+    if arr.ndim == 1 and arr.size != n:
+        raise ValueError(f"{name} must be one value or n_girders={n} values [{unit}], got "
+                         f"{arr.size}")
+    if np.any(arr <= 0):
+        raise ValueError(f"{name} must be > 0 [{unit}] for every girder")
+    return float(arr) if arr.ndim == 0 else tuple(arr.tolist())
