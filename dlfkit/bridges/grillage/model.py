@@ -498,7 +498,7 @@ class Grillage(_Responses, BeamBridge):
 
     def _combine(self, fld, wheels):
         """Per contact, the girder lines' fields combined across at its wheels (equal shares):
-        ``(K, ns, C)`` arrays of the ``w``, ``wx`` and ``wy`` parts (see :mod:`._plan_kernel`)."""
+        ``(K, ns, C)`` arrays of the ``w``, ``wx`` and ``wy`` parts (see :mod:`._fields`)."""
         K = len(wheels)
         ns, C = fld.shape[0], fld.shape[-1]
         A, B, T = (np.zeros((K, ns, C)) for _ in range(3))
