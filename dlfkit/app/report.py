@@ -47,7 +47,8 @@ PAPER_PARAMETERS = {
     "05_parameter_studies": {"n_samples": 40, "speeds_mph": [25, 35, 45, 55, 65, 75],
                              "spans_ft": [30, 50, 70, 100, 130, 160, 200],
                              "iso_classes": ["A", "B", "C", "D", "E"]},
-    "06_girder_bridges": {"n_lateral": 17, "n_weights": 10, "n_profiles": 10},
+    "06_girder_bridges": {"n_lateral": 17, "n_weights": 10, "n_profiles": 10,
+                          "wander_sds": [0.1, 0.25, 0.5]},
 }
 
 
