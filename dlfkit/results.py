@@ -336,7 +336,7 @@ class SimulationResult:
             if spec.girder is not None:
                 key = dataclasses.replace(spec, girder=None)
                 groups.setdefault(key, {})[spec.girder] = r
-        rows = []
+        frames = []
         for key, members in groups.items():
             if sorted(members) != list(range(self.n_girders)):
                 continue
@@ -346,19 +346,21 @@ class SimulationResult:
             st_tot, dy_tot = stat.sum(axis=1, keepdims=True), dyn.sum(axis=1, keepdims=True)
             with np.errstate(divide="ignore", invalid="ignore"):
                 s_share, d_share = stat / st_tot, dyn / dy_tot
-            for b in range(stat.shape[0]):
-                for g in range(self.n_girders):
-                    rows.append((b, key.name, key.kind, key.x, g, key.unit, stat[b, g],
-                                 dyn[b, g], s_share[b, g], d_share[b, g],
-                                 dyn[b, g] / stat[b, g], dy_tot[b, 0] / st_tot[b, 0],
-                                 bool(abs(s_share[b, g]) < small_share)))
-        if not rows:
+            B, ng = stat.shape
+            frames.append(pd.DataFrame({
+                "crossing": np.repeat(np.arange(B), ng), "response": key.name,
+                "kind": key.kind, "x_m": key.x, "girder": np.tile(np.arange(ng), B),
+                "unit": key.unit, "static": stat.ravel(), "dynamic": dyn.ravel(),
+                "static_share": s_share.ravel(), "dynamic_share": d_share.ravel(),
+                "dlf": (dyn / stat).ravel(), "dlf_total": np.repeat((dy_tot / st_tot)[:, 0], ng),
+                "small_static": (np.abs(s_share) < small_share).ravel()}))
+        if not frames:
             raise ValueError("distribution() needs some response asked of every girder, e.g. "
                              "responses=bridge.girder_responses(Moment(x)); this result has "
                              f"{[s.name for s in self.response_specs]}")
-        return pd.DataFrame(rows, columns=["crossing", "response", "kind", "x_m", "girder",
-                                           "unit", "static", "dynamic", "static_share",
-                                           "dynamic_share", "dlf", "dlf_total", "small_static"])
+        # crossing by crossing, responses in the order asked (as one row per girder each)
+        out = pd.concat(frames, ignore_index=True)
+        return out.sort_values(["crossing"], kind="stable", ignore_index=True)
 
     # ------------------------------------------------------------ tables
     def to_frame(self) -> pd.DataFrame:

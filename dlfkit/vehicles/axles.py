@@ -176,13 +176,7 @@ def assemble(kind, body_names, body_mass, body_row, centres, sprung_loads, group
     leaf_rows, leaf = [], []
 
     def spring(row, s, share):
-        nonlocal K, C
-        K += share * s.stiffness * np.outer(row, row)
-        C += share * s.damping * np.outer(row, row)
-        if isinstance(s, LeafSpring):
-            leaf_rows.append(row)
-            leaf.append((share * s.friction, s.decay_length,
-                         share * s.initial_friction * s.friction))
+        _add_spring(K, C, leaf_rows, leaf, row, s, share)
 
     for gi, (g, i0, xc, S, s) in enumerate(zip(groups, blocks, centres, sprung_loads,
                                                suspensions)):
@@ -226,6 +220,16 @@ def assemble(kind, body_names, body_mass, body_row, centres, sprung_loads, group
                 row = d[j] - (g.load_sharing * e[j] / see * rock if see > 0 else 0.0)
                 spring(row, s, 1.0 / na)
     return _system(kind, names, M, K, C, contacts, offsets, W, kt, ct, leaf_rows, leaf)
+
+
+def _add_spring(K, C, leaf_rows, leaf, row, s, share) -> None:
+    """A suspension element of stroke ``row`` carrying ``share`` of suspension ``s``: its rate
+    and damper into ``K`` and ``C`` (in place), a leaf spring's friction element listed."""
+    K += share * s.stiffness * np.outer(row, row)
+    C += share * s.damping * np.outer(row, row)
+    if isinstance(s, LeafSpring):
+        leaf_rows.append(row)
+        leaf.append((share * s.friction, s.decay_length, share * s.initial_friction * s.friction))
 
 
 def _system(kind, names, M, K, C, contacts, offsets, W, kt, ct, leaf_rows, leaf,
@@ -333,13 +337,7 @@ def assemble_3d(kind, body_names, body_mass, body_row, centres, sprung_loads, gr
     et, es = 0.5 * roll.track_width, 0.5 * roll.suspension_spread
 
     def spring(row, s, share):
-        nonlocal K, C
-        K += share * s.stiffness * np.outer(row, row)
-        C += share * s.damping * np.outer(row, row)
-        if isinstance(s, LeafSpring):
-            leaf_rows.append(row)
-            leaf.append((share * s.friction, s.decay_length,
-                         share * s.initial_friction * s.friction))
+        _add_spring(K, C, leaf_rows, leaf, row, s, share)
 
     def body_at(gi, x, e):
         r = np.zeros(n)
