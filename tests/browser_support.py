@@ -541,3 +541,59 @@ def shows_number(text: str, expected: float) -> bool:
     exponent = int(text.lower().split("e")[1]) if "e" in text.lower() else 0
     return abs(value - expected) <= 0.5000001 * 10.0 ** (exponent - decimals) + 1e-12 * abs(
         expected)
+
+
+def outside(watch, allowed) -> list[str]:
+    """The outside requests a page made that ``allowed`` does not tolerate, sorted."""
+    return sorted(set(watch.unexpected_blocked(tuple(allowed))))
+
+
+def wait_until(page, predicate, timeout: float = 30.0) -> bool:
+    """Poll ``predicate()`` (letting the page run) until true or ``timeout`` [s]."""
+    for _ in range(int(timeout / 0.1)):
+        if predicate():
+            return True
+        page.wait_for_timeout(100)
+    return predicate()
+
+
+#: JS: per bokeh plot, whether a legend is inside the plot frame (model: in ``center``; view:
+#: the legend's box overlaps the frame's), and how many legends it has.
+LEGENDS_JS = r"""
+() => {
+  const B = window.Bokeh;
+  const Legend = B.require('models/annotations/legend').Legend;
+  const Plot = B.require('models/plots/plot').Plot;
+  const out = [];
+  for (const d of B.documents) for (const m of d.all_models) {
+    if (!(m instanceof Plot)) continue;
+    const v = B.index.find_one(m);
+    const inside = m.center.filter(r => r instanceof Legend).length;
+    let overlap = 0, legends = 0;
+    for (const side of ['center', 'left', 'right', 'above', 'below']) {
+      for (const r of m[side]) {
+        if (!(r instanceof Legend)) continue;
+        legends += 1;
+        const lv = v ? v.views.find_one(r) || v.renderer_view(r) : null;
+        if (lv && lv.bbox && v.frame) {
+          const a = lv.bbox, f = v.frame.bbox;
+          const w = Math.min(a.right, f.right) - Math.max(a.left, f.left);
+          const h = Math.min(a.bottom, f.bottom) - Math.max(a.top, f.top);
+          if (w > 1 && h > 1 && a.width > 0) overlap += 1;
+        }
+      }
+    }
+    out.push({title: m.title ? String(m.title.text) : '', inside, overlap, legends});
+  }
+  return out;
+}
+"""
+
+
+def legends(page) -> list[dict]:
+    """Per bokeh plot: its title, legends inside its frame (model) and overlapping it (view)."""
+    try:
+        return page.evaluate(LEGENDS_JS)
+    except Exception:          # a BokehJS without views.find_one: the model check alone
+        return page.evaluate(LEGENDS_JS.replace(
+            "v.views.find_one(r) || v.renderer_view(r)", "null"))

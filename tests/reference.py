@@ -336,7 +336,7 @@ class _System:
         self.rows = rv.contact_rows
         self.has_dof = np.any(self.rows != 0, axis=1)
         self.cdv = self.cd[self.has_dof]
-        self.unit_rows = bool(np.all(self.cd >= -1))    # every tire on one DOF (compiled RHS)
+        self.unit_rows = bool(np.all(self.cd >= -1))    # every tire on one DOF
         if profile_x is None:
             self.px = np.array([-1e9, 1e9])
             self.pz = np.zeros(2)
@@ -349,7 +349,7 @@ class _System:
         self.freeze_on = np.zeros(rv.W.size, bool)
         self.seg = np.full(rv.W.size, -1, np.int64)
         self.onf = np.full(rv.W.size, -1, np.int64)
-        self._args = self._fast_args() if self.tab is None and self.unit_rows else None
+        self._args = self._fast_args()
 
     # layout of the state: q (n), qd (n), h (nl), z (N), zd (N)
     def split(self, s):
@@ -456,15 +456,23 @@ class _System:
         rv = self.rv
         leafpos = np.full(self.sb.size, -1, np.int64)
         leafpos[self.leaf_idx] = np.arange(self.nl)
+        if self.tab is None:        # sine modes: the tables are not read
+            tab_x, tab_phi, tab_dphi = np.zeros(2), np.zeros((self.N, 2)), np.zeros((self.N, 2))
+        else:
+            tab_x, tab_phi, tab_dphi = (np.ascontiguousarray(a, float) for a in self.tab)
+        Mn = np.broadcast_to(np.asarray(self.Mn, float), (self.N,)).copy()
         return (self.n, self.nl, self.N, self.V, self.L, self.x0, rv.offsets.astype(float),
                 rv.W.astype(float), rv.kt.astype(float), rv.ct.astype(float),
-                rv.contact_dof.astype(np.int64), np.ascontiguousarray(self.Minv, float),
+                np.ascontiguousarray(self.rows, float), self.has_dof.astype(np.bool_),
+                np.ascontiguousarray(self.Minv, float),
                 self.sb.astype(np.int64), self.sa.astype(np.int64), self.sK, self.sc, self.sFc,
                 self.sbeta, leafpos, self.px, self.pz, self.slope, self.kn, self.two_xi_w,
-                self.w2, float(self.Mn), self.lift_off, self.seg, self.onf)
+                self.w2, Mn, self.lift_off, self.seg, self.onf, self.tab is not None, tab_x,
+                tab_phi, tab_dphi)
 
     def rhs_fast(self, t, s):
-        """The same right-hand side compiled with numba (about 30x faster)."""
+        """The same right-hand side compiled with numba (about 30x faster); any bridge (sine
+        modes or tabulated ones) and any tire rows (one DOF, or a walking beam's two)."""
         self.n_rhs += 1
         out = np.empty_like(s)
         _rhs_compiled(float(t), s, out, *self._args)
@@ -574,8 +582,7 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
         Restarting there lets the solver keep long steps instead of shrinking them at every
         kink; the result is the same to within the tolerance (tests check it).
     compiled : bool
-        Use the numba transcription of the right-hand side (default) or the plain numpy one
-        (always the plain one for a bridge other than a simple span).
+        Use the numba transcription of the right-hand side (default) or the plain numpy one.
     x_out : float, optional
         Where the deflection is reported on a bridge other than a simple span [m]; default
         the middle of the first span.
@@ -598,8 +605,7 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
     else:
         bps = np.asarray(breakpoints, float)
     edges = np.unique(np.concatenate([[0.0], bps[(bps > 0) & (bps < t_stop)], [t_stop]]))
-    fun = (sys.rhs_fast if (compiled and numba is not None and sys.tab is None and sys.unit_rows)
-           else sys.rhs_plain)
+    fun = sys.rhs_fast if (compiled and numba is not None) else sys.rhs_plain
     chunked = edges.size > 2
     seg_all, onf_all = sys.pieces(0.5 * (edges[:-1] + edges[1:]))
     s = sys.initial_state()
@@ -653,16 +659,19 @@ def reference_crossing(vehicle, bridge, speed, profile_x=None, profile_z=None,
 
 
 
-def _rhs_compiled_py(t, s, out, n, nl, N, V, L, x0, offs, W, kt, ct, cd, Minv, sb, sa, sK, sc,
+def _rhs_compiled_py(t, s, out, n, nl, N, V, L, x0, offs, W, kt, ct, rows, hasdof, Minv, sb, sa,
+                     sK, sc,
                      sFc, sbeta, leafpos, px, pz, slope, kn, two_xi_w, w2, Mn, lift_off, seg,
-                     onf):
+                     onf, use_tab, tab_x, tab_phi, tab_dphi):
     """Scalar-loop transcription of :meth:`_System.rhs_plain` (compiled with numba below)."""
     na = W.size
     ns = sb.size
     z0 = 2 * n + nl
     f = np.zeros(n)
     F = np.zeros(N)
+    ph = np.zeros(N)            # mode shapes under the axle (tabulated bridges)
     npx = px.size
+    ng = tab_x.size
     for k in range(na):
         x = x0 + V * t - offs[k]
         if onf[k] >= 0:
@@ -672,7 +681,22 @@ def _rhs_compiled_py(t, s, out, n, nl, N, V, L, x0, offs, W, kt, ct, cd, Minv, s
         # bridge deflection and its total time derivative under the axle
         v = 0.0
         vdot = 0.0
-        if on:
+        if on and use_tab:
+            # linear interpolation of the tables at x clipped to the deck, as np.interp
+            xc = min(max(x, 0.0), L)
+            g = np.searchsorted(tab_x, xc, side="right") - 1
+            if g > ng - 2:
+                g = ng - 2
+            if g < 0:
+                g = 0
+            w = (xc - tab_x[g]) / (tab_x[g + 1] - tab_x[g])
+            for j in range(N):
+                p = tab_phi[j, g] + (tab_phi[j, g + 1] - tab_phi[j, g]) * w
+                dp = tab_dphi[j, g] + (tab_dphi[j, g + 1] - tab_dphi[j, g]) * w
+                ph[j] = p
+                v += p * s[z0 + j]
+                vdot += p * s[z0 + N + j] + V * dp * s[z0 + j]
+        elif on:
             for j in range(N):
                 sj = math.sin(kn[j] * x)
                 cj = math.cos(kn[j] * x)
@@ -700,17 +724,25 @@ def _rhs_compiled_py(t, s, out, n, nl, N, V, L, x0, offs, W, kt, ct, cd, Minv, s
             rp = slope[i]
         u = r - v
         ud = V * rp - vdot
-        d = cd[k]
-        if d >= 0:
-            tf = kt[k] * (s[d] - u) + ct[k] * (s[n + d] - ud)
-        else:
-            tf = 0.0
+        # the tire's vehicle end y = rows[k] . q (one DOF, or a walking beam's two)
+        tf = 0.0
+        if hasdof[k]:
+            y = 0.0
+            yd = 0.0
+            for j in range(n):
+                y += rows[k, j] * s[j]
+                yd += rows[k, j] * s[n + j]
+            tf = kt[k] * (y - u) + ct[k] * (yd - ud)
         if lift_off and tf > W[k]:
             tf = W[k]
         P = W[k] - tf
-        if d >= 0:
-            f[d] -= tf
-        if on:
+        if hasdof[k]:
+            for j in range(n):
+                f[j] -= rows[k, j] * tf
+        if on and use_tab:
+            for j in range(N):
+                F[j] += P * ph[j]
+        elif on:
             for j in range(N):
                 F[j] += P * math.sin(kn[j] * x)
     for e in range(ns):
@@ -735,7 +767,7 @@ def _rhs_compiled_py(t, s, out, n, nl, N, V, L, x0, offs, W, kt, ct, cd, Minv, s
         out[n + i] = acc
     for j in range(N):
         out[z0 + j] = s[z0 + N + j]
-        out[z0 + N + j] = F[j] / Mn - two_xi_w[j] * s[z0 + N + j] - w2[j] * s[z0 + j]
+        out[z0 + N + j] = F[j] / Mn[j] - two_xi_w[j] * s[z0 + N + j] - w2[j] * s[z0 + j]
 
 
 _rhs_compiled = numba.njit(cache=True)(_rhs_compiled_py) if numba is not None else None

@@ -181,8 +181,10 @@ def test_cache_fallback_order(tmp_path, monkeypatch):
 
 def test_bench_reports_rates_flops_and_reference_ratio():
     pytest.importorskip("pandas")
+    # One truck and 3 calls per timing: the command's every part, in a fraction of its time.
     out = subprocess.run([sys.executable, "-m", "dlfkit", "bench", "--weights", "2",
-                          "--profiles", "2", "--reference", "1", "--cold"], capture_output=True,
+                          "--profiles", "2", "--reference", "1", "--cold", "--repeats", "3",
+                          "--trucks", "S2"], capture_output=True,
                          text=True, timeout=900, cwd=ROOT,
                          env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert out.returncode == 0, out.stderr
@@ -193,6 +195,20 @@ def test_bench_reports_rates_flops_and_reference_ratio():
     assert re.search(r"one T5 crossing with histories .*: min [0-9.]+ / median [0-9.]+ ms", text)
     cold = re.search(r"first crossing ([0-9.]+) s, first batch of 8 ([0-9.]+) s", text)
     assert cold and float(cold.group(1)) > 0.3      # it did compile: an empty cache
+    assert "1 truck x 2 weights x 2 profiles = 4 crossings" in text
+    assert re.search(r"girder bridge .*: [0-9.]+x \(medians\)", text)
+    assert "Monte Carlo on it, 1 truck x 2 x 2 = 4 crossings" in text
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"trucks": ["S9"]}, "trucks must be distinct names among S2, S3, T4, T5"),
+    ({"trucks": ["S2", "S2"]}, "trucks must be distinct"),
+    ({"repeats": 0}, "repeats must be a whole number >= 1"),
+])
+def test_bench_refuses_bad_options(kwargs, message):
+    from dlfkit.app.bench import run_bench
+    with pytest.raises(ValueError, match=message):
+        run_bench(1, 1, reference_samples=0, print_fn=lambda *a: None, **kwargs)
 
 
 def test_one_specialization_per_kind():

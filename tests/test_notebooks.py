@@ -1,5 +1,6 @@
-"""The workbench notebooks: committed clean, parameters documented, executed with papermill
-(small parameters, report mode), and the ``dlfkit report`` command.
+"""The workbench notebooks: committed clean, parameters documented, executed in report mode by
+``dlfkit report`` (once a session, the ``quick_report`` fixture of tests/conftest.py, with some
+non-default parameters), and the ``dlfkit report`` command itself.
 
 Kernels are this interpreter (``dlfkit.app.report.current_env_kernel_manager``), never whatever
 ``python3`` kernelspec a user has installed, and they import this checkout's dlfkit.
@@ -7,9 +8,7 @@ Kernels are this interpreter (``dlfkit.app.report.current_env_kernel_manager``),
 
 import argparse
 import json
-import os
 import re
-import sys
 from pathlib import Path
 
 import nbformat
@@ -39,49 +38,11 @@ DOCUMENTED = {
                           "wander_sds", "seed", "report_mode"},
 }
 
-#: Small, fast parameters that still exercise every code path (and some non-defaults).
-SMALL = {
-    "00_index": {},
-    "01_truck_models": {"truck": "S2", "gross_weight_kips": 15.26, "bump_height_in": 0.3},
-    "02_road_roughness": {"length_m": 200.0, "n_profiles": 2, "iri_length_m": 150.0,
-                          "psd_tolerance": 0.3, "convention": "one-sided"},
-    "03_bridge_dynamics": {"span_ft": 60.0, "n_modes": 3, "alphas": [0.2], "n_speeds": 5},
-    "04_dynamic_load_factor": {"n_weights": 2, "n_profiles": 2, "profile_counts": [1, 2],
-                               "study_truck": "S2"},
-    "05_parameter_studies": {"truck": "S3", "n_samples": 2, "speeds_mph": [40, 60],
-                             "spans_ft": [80, 100], "iso_classes": ["A", "C"]},
-    "06_girder_bridges": {"n_girders": 4, "girder_spacing_ft": 9.0, "truck": "S3",
-                          "gross_weight_kips": 40.0, "n_lateral": 3, "n_weights": 2,
-                          "n_profiles": 2, "wander_sds": [0.2]},
-}
-
 BOOKS = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
 
 
 def _read(path):
     return nbformat.read(path, as_version=4)
-
-
-@pytest.fixture(scope="session")
-def kernel_env():
-    """Kernels of this Python that import this checkout's dlfkit (absolute PYTHONPATH)."""
-    km = report.current_env_kernel_manager()(kernel_name="python3")
-    assert km.kernel_spec.argv[0] == sys.executable, km.kernel_spec.argv
-    saved = os.environ.get("PYTHONPATH")
-    paths = [str(Path(p).resolve()) for p in (saved or "").split(os.pathsep) if p]
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + paths)
-    yield
-    if saved is None:
-        os.environ.pop("PYTHONPATH", None)
-    else:
-        os.environ["PYTHONPATH"] = saved
-
-
-def _run(book, out, parameters):
-    return pm.execute_notebook(str(book), str(out), parameters=parameters,
-                               kernel_name="python3", cwd=str(NOTEBOOKS), progress_bar=False,
-                               execution_timeout=600,
-                               kernel_manager_class=report.current_env_kernel_manager())
 
 
 # ----------------------------------------------------------------------------- structure
@@ -128,7 +89,6 @@ def test_inspect_notebook_lists_the_documented_parameters(book):
     for name, p in params.items():
         assert p["inferred_type_name"] not in ("None", ""), f"{name} needs a type annotation"
         assert p["help"].strip(), f"{name} needs a comment saying what it is"
-    assert set(SMALL[book.stem]) <= set(params)
     assert set(report.PAPER_PARAMETERS.get(book.stem, {})) <= set(params)
 
 
@@ -138,16 +98,30 @@ def test_paper_sizes_of_the_report():
 
 
 # ----------------------------------------------------------------------------- execution
+# Every notebook is executed once in report mode, by the session's ``quick_report``
+# (tests/conftest.py); nbval executes each once more with its defaults in live mode. The
+# checks below read the executed notebooks the report keeps beside its pages.
+def _executed(quick_report, book):
+    return _read(quick_report[0] / book.name)
+
+
 @pytest.mark.parametrize("book", BOOKS, ids=lambda p: p.stem)
-def test_runs_with_small_parameters_in_report_mode(book, tmp_path, kernel_env):
-    params = dict(SMALL[book.stem], report_mode=True)
-    nb = _run(book, tmp_path / book.name, params)
+def test_runs_in_report_mode(book, quick_report):
+    overrides = quick_report[2]
+    nb = _executed(quick_report, book)
+    declared = pm.inspect_notebook(str(book))
+    expected = {"report_mode": True}
+    expected.update({k: report.parse_value(v) for k, v in overrides.items()
+                     if k in declared})
     injected = [c for c in nb.cells if "injected-parameters" in c.metadata.get("tags", [])]
     assert len(injected) == 1
-    for k in params:
-        assert re.search(rf"^{k} = ", injected[0].source, re.M), k
+    values = {}
+    exec(injected[0].source, {}, values)       # the cell papermill wrote, as the kernel ran it
+    assert values == expected
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
+    # Every code cell ran (a cell that never ran would have no execution count).
+    assert all(c.execution_count for c in nb.cells if c.cell_type == "code" and c.source.strip())
     # Report mode shows static figures: no widget views, bokeh embedded.
     assert not [o for o in outputs if "application/vnd.jupyter.widget-view+json"
                 in o.get("data", {})]
@@ -194,12 +168,14 @@ def test_report_rejects_bad_options(tmp_path, argv, message):
         report.run_report(args)
 
 
-def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
-    out = tmp_path / "report"
-    args = _parser().parse_args(["report", "--out", str(out), "--quick", "--notebooks", "00",
-                                 "01", "-p", "bump_height_in", "0.4"])
-    assert report.run_report(args) == 0
-    for stem in ("00_index", "01_truck_models"):
+def test_report_selects_notebooks_by_number():
+    books = report.find_notebooks(report.notebook_dir(), ["00", "01"])
+    assert [b.stem for b in books] == ["00_index", "01_truck_models"]
+
+
+def test_report_writes_offline_html_and_index(quick_report):
+    out, printed, _ = quick_report
+    for stem in (b.stem for b in BOOKS):
         page = (out / f"{stem}.html").read_text()
         assert "cdn.bokeh.org" not in page and "unpkg.com" not in page
         assert "application/vnd.jupyter.widget-state+json" not in page
@@ -226,10 +202,11 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
     assert "00_index.html" in index and "01_truck_models.html" in index
     assert "bump_height_in = 0.4" in index
     meta = json.loads((out / "report.json").read_text())
-    assert [r["name"] for r in meta["notebooks"]] == ["00_index", "01_truck_models"]
+    assert [r["name"] for r in meta["notebooks"]] == [b.stem for b in BOOKS]
     assert all(r["ok"] for r in meta["notebooks"])
     assert meta["notebooks"][1]["parameters"] == {"bump_height_in": 0.4, "report_mode": True}
-    assert "2/2 notebooks ok" in capsys.readouterr().out
+    if printed:                                  # empty when DLFKIT_BROWSER_REPORT reuses one
+        assert f"{len(BOOKS)}/{len(BOOKS)} notebooks ok" in printed
 
 
 def test_show_code_shows_the_parameters_the_page_ran_with():

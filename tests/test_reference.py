@@ -166,7 +166,8 @@ def test_tractor_trailer_mass_matrix_is_the_kinetic_energy_form():
     lambda: paper_truck("S2", 50e3),
     lambda: paper_truck("T5", 200e3, suspension="linear"),
     lambda: paper_truck("T5", 200e3, tire_rate=1.75e6),
-], ids=["sprung", "S2_leaf", "T5_linear", "T5_leaf"])
+    lambda: paper_truck("T5", 200e3, tandems="walking_beam"),
+], ids=["sprung", "S2_leaf", "T5_linear", "T5_leaf", "T5_walking_beam"])
 def test_compiled_rhs_equals_plain_rhs(make):
     """The numba transcription agrees with the numpy right-hand side on random states, with some
     tires lifted off and leaf springs moving both ways (1e-9 of the largest derivative)."""
@@ -191,6 +192,28 @@ def test_compiled_rhs_equals_plain_rhs(make):
         np.testing.assert_allclose(b, a, rtol=0, atol=1e-9 * np.abs(a).max())
         sy.freeze_seg[:] = sy.freeze_on[:] = False
         sy.set_piece()
+    assert lifted_seen
+
+
+def test_compiled_rhs_equals_plain_rhs_on_a_continuous_bridge():
+    """Tabulated modes (a three-span beam): the compiled right-hand side interpolates them as
+    the plain one does (np.interp), on and off the deck, with tires lifted."""
+    from dlfkit.bridges import ContinuousBeam
+    bridge = ContinuousBeam(spans=(20.0, 30.0, 25.0),
+                            flexural_rigidity=(1.2e10, 1.6e10, 1.4e10),
+                            mass_per_length=(2400.0, 2700.0, 2500.0), n_modes=6)
+    px, pz = _continuous_profile(bridge)
+    rv = reference_vehicle(paper_truck("T5", 200e3, tandems="walking_beam"))
+    sy = _System(rv, bridge, TRUCK_SPEED, px, pz, APPROACH, True)
+    assert sy.tab is not None
+    rng = np.random.default_rng(1)
+    lifted_seen = False
+    for t in np.linspace(0.0, 4.5, 31):
+        s = sy.initial_state()
+        s = s + rng.normal(0, 1, s.size) * sy.atol(1e-3) * 10.0
+        a, b = sy.rhs_plain(t, s), sy.rhs_fast(t, s)
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-9 * np.abs(a).max())
+        lifted_seen |= bool(np.any(sy.contact(t, s)[3] == 0.0))
     assert lifted_seen
 
 

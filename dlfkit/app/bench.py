@@ -24,7 +24,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["run_bench", "load_reference", "single_crossing_times", "cold_start_times"]
+__all__ = ["run_bench", "load_reference", "single_crossing_times", "grillage_times",
+           "cold_start_times"]
 
 
 def load_reference():
@@ -87,6 +88,23 @@ def _reference_comparison(spectrum, n_samples: int, bridge, out: list):
 _EQUAL_ACCURACY_RTOLS = (1e-4, 1e-6, 1e-8)
 
 
+#: The paper's trucks, the benchmark's default.
+PAPER_TRUCKS = ("S2", "S3", "T4", "T5")
+
+
+def _check_trucks(trucks) -> tuple:
+    trucks = (trucks,) if isinstance(trucks, str) else tuple(trucks)
+    bad = [t for t in trucks if t not in PAPER_TRUCKS]
+    if not trucks or bad or len(set(trucks)) != len(trucks):
+        raise ValueError(f"trucks must be distinct names among {', '.join(PAPER_TRUCKS)}, "
+                         f"got {list(trucks)}")
+    return trucks
+
+
+def _count(trucks) -> str:
+    return f"{len(trucks)} truck" + ("s" if len(trucks) != 1 else "")
+
+
 def _stats(ms) -> str:
     ms = np.asarray(ms)
     return f"min {ms.min():.2f} / median {np.median(ms):.2f} ms"
@@ -135,7 +153,7 @@ def single_crossing_times(repeats: int = 30) -> dict:
 
 
 def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
-                   seed: int = 1) -> dict:
+                   seed: int = 1, trucks=PAPER_TRUCKS) -> dict:
     """The girder bridge's speed: one T5 crossing on ``Grillage.paper_example()`` (5 girders,
     20 modes) against the beam, and the four trucks' Monte Carlo on it.
 
@@ -153,6 +171,8 @@ def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
         Monte Carlo size per truck [-].
     seed : int
         Root seed [-].
+    trucks : sequence of str
+        The Monte Carlo's trucks (default S2, S3, T4, T5).
 
     Returns
     -------
@@ -193,13 +213,13 @@ def grillage_times(repeats: int = 30, n_weights: int = 50, n_profiles: int = 20,
     dlf_spectrum("S2", 1, 2, bridge=grillage, responses=resp, seed=seed, progress=False,
                  lateral=LateralPosition.in_lane(0))
     t0 = time.perf_counter()
-    for name in ("S2", "S3", "T4", "T5"):
+    for name in trucks:
         dlf_spectrum(name, n_weights, n_profiles, bridge=grillage, responses=resp, seed=seed,
                      progress=False, lateral=LateralPosition.in_lane(0))
     mc = time.perf_counter() - t0
     return {"grillage_ms": np.array(out["grillage"]), "beam_ms": np.array(out["beam"]),
             "grillage_3d_ms": np.array(out["grillage_3d"]),
-            "monte_carlo_s": mc, "crossings": 4 * n_weights * n_profiles}
+            "monte_carlo_s": mc, "crossings": len(trucks) * n_weights * n_profiles}
 
 
 _COLD_CODE = """
@@ -241,7 +261,8 @@ def cold_start_times() -> dict:
 
 
 def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
-              reference_samples: int = 2, print_fn=print, cold: bool = False) -> dict:
+              reference_samples: int = 2, print_fn=print, cold: bool = False,
+              repeats: int = 30, trucks=PAPER_TRUCKS) -> dict:
     """Run the benchmark and print its report.
 
     Parameters
@@ -256,6 +277,11 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
         Where the report lines go.
     cold : bool
         Also time the first calls of a fresh install (:func:`cold_start_times`, ~10 s).
+    repeats : int
+        Calls per single-crossing case [-] (the min / median are over these).
+    trucks : sequence of str
+        The trucks of the Monte Carlo runs and the reference comparison (default all four:
+        Table 5); fewer make a quick check of the command.
 
     Returns
     -------
@@ -268,6 +294,9 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     from ..montecarlo import table5
     from ..simulation import ENGINE_STATS
 
+    trucks = _check_trucks(trucks)
+    if isinstance(repeats, bool) or int(repeats) != repeats or repeats < 1:
+        raise ValueError(f"repeats must be a whole number >= 1, got {repeats!r}")
     bridge = Bridge.paper_example()
     result = {}
     if cold:
@@ -281,7 +310,7 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     warm_up()                                                   # both loops compiled (or
     warm_up(batch=True)                                         # loaded) outside the timing
     dlf_spectrum("S2", 1, 2, seed=seed, progress=False)
-    one = single_crossing_times()
+    one = single_crossing_times(int(repeats))
     print_fn(f"one T5 crossing with histories (3,857 steps): {_stats(one['same'])} (compiled "
              f"loop {_stats(one['loop'])}); a new truck each call {_stats(one['new_truck'])}; "
              f"nothing reused {_stats(one['nothing_reused'])}")
@@ -290,15 +319,15 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     timings = {}
     spectra = {}
     t_all = time.perf_counter()
-    for truck in ("S2", "S3", "T4", "T5"):
+    for truck in trucks:
         t0 = time.perf_counter()
         spectra[truck] = dlf_spectrum(truck, n_weights, n_profiles, bridge=bridge, seed=seed,
                                       progress=False)
         timings[truck] = time.perf_counter() - t0
     wall = time.perf_counter() - t_all
-    n = 4 * n_weights * n_profiles
+    n = len(trucks) * n_weights * n_profiles
     phases = pd.DataFrame([s.timing for s in spectra.values()]).sum()
-    print_fn(f"Table 5 Monte Carlo: 4 trucks x {n_weights} weights x {n_profiles} profiles = "
+    print_fn(f"Table 5 Monte Carlo: {_count(trucks)} x {n_weights} weights x {n_profiles} profiles = "
              f"{n} crossings on {numba.get_num_threads()} threads")
     print_fn(f"  wall time {wall:.2f} s   ({', '.join(f'{k} {v:.2f} s' for k, v in timings.items())})")
     print_fn(f"  {n / wall:.0f} crossings/s   {wall / n * 1e3:.2f} ms per crossing   "
@@ -316,7 +345,8 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     result.update({"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
                    "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb(),
                    "loop_s": loop_s, "gflops": gflops})
-    g = grillage_times(n_weights=n_weights, n_profiles=n_profiles, seed=seed)
+    g = grillage_times(int(repeats), n_weights=n_weights, n_profiles=n_profiles, seed=seed,
+                       trucks=trucks)
     ratio = np.median(g["grillage_ms"]) / np.median(g["beam_ms"])
     print_fn(f"girder bridge (Grillage.paper_example(): 5 girders, 20 modes, truck in lane 0, "
              f"every girder's mid-span moment): one T5 crossing with histories "
@@ -325,7 +355,7 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     r3 = np.median(g["grillage_3d_ms"]) / np.median(g["grillage_ms"])
     print_fn(f"  the same T5 in 3-D on two wheel tracks: {_stats(g['grillage_3d_ms'])}: "
              f"{r3:.2f}x the planar T5 on the grillage (medians)")
-    print_fn(f"  Monte Carlo on it, 4 trucks x {n_weights} x {n_profiles} = {g['crossings']} "
+    print_fn(f"  Monte Carlo on it, {_count(trucks)} x {n_weights} x {n_profiles} = {g['crossings']} "
              f"crossings: {g['monte_carlo_s']:.2f} s")
     result.update(grillage_one_crossing_ms=float(np.median(g["grillage_ms"])),
                   beam_one_crossing_ms=float(np.median(g["beam_ms"])),

@@ -166,7 +166,7 @@ def _spectrum(args) -> int:
 def _bench(args) -> int:
     from dlfkit.app.bench import run_bench
     run_bench(args.weights, args.profiles, seed=args.seed, reference_samples=args.reference,
-              cold=args.cold)
+              cold=args.cold, repeats=args.repeats, trucks=args.trucks)
     return 0
 
 
@@ -331,6 +331,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--seed", type=_whole, default=1, help="root random seed (default 1)")
     b.add_argument("--reference", type=_whole, default=2,
                    help="crossings per truck re-run with solve_ivp (default 2; 0 skips)")
+    b.add_argument("--repeats", type=_positive_int, default=30,
+                   help="calls per single-crossing timing (default 30)")
+    b.add_argument("--trucks", nargs="+", choices=("S2", "S3", "T4", "T5"),
+                   default=["S2", "S3", "T4", "T5"], metavar="TRUCK",
+                   help="trucks of the Monte Carlo and reference runs (default S2 S3 T4 T5)")
     b.add_argument("--cold", action="store_true",
                    help="also time a fresh install's first calls (a new process with an empty "
                         "compiled-kernel cache: about 10 s more)")

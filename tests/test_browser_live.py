@@ -1,0 +1,376 @@
+"""The live widgets in a real browser: Voilà serving the notebooks' panels (issues #5, #12,
+#20).
+
+Debian's Chromium, headless, driven by Playwright for Python, with no network but loopback
+(see tests/browser_support.py). Voilà serves notebooks/04_dynamic_load_factor.ipynb on
+127.0.0.1 (random port, token); the speed slider is moved with the keyboard and the truck
+dropdown changed, and the plotted data read back from BokehJS must change accordingly, with no
+widget in error; the crossing panel fits 1366x768, gives feedback, exports its data and code,
+lets the latest input win; a fresh install says it compiles before its first crossing.
+
+Screenshots: test-artifacts/browser/live-*.png. The group skips, saying why, without
+Chromium/Playwright/Voilà; with DLFKIT_REQUIRE_BROWSER=1 (.ci/run) it fails instead.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+import browser_support as bs
+
+pytestmark = pytest.mark.browser
+
+NOTEBOOKS = bs.REPO / "notebooks"
+DLF_NOTEBOOK = NOTEBOOKS / "04_dynamic_load_factor.ipynb"
+
+#: Outside requests a Voilà page may make: none with dlfkit's template (`dlfkit voila`), which
+#: drops the stock template's two Font Awesome style sheets from a CDN (issue #20).
+VOILA_OUTSIDE_ALLOWED = ()
+
+
+# ================================================================================ fixtures
+@pytest.fixture(scope="module")
+def dlf_app(tmp_path_factory, browser):
+    """Voilà serving notebook 04 on 127.0.0.1:<random> with a token; stopped at module end,
+    whatever the tests did (the finalizer kills its process group, kernels included)."""
+    bs.require_module("voila", "pip install -e '.[test]'")
+    assert DLF_NOTEBOOK.exists(), DLF_NOTEBOOK
+    log = tmp_path_factory.mktemp("voila") / "voila.log"
+    server = bs.VoilaServer(DLF_NOTEBOOK, log)
+    server.start()
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+# ================================================================================ live
+def _slider(page, label):
+    return page.locator(".widget-slider").filter(
+        has=page.locator(".widget-label", has_text=label))
+
+
+def _dropdown(page, label):
+    return page.locator(".widget-dropdown").filter(
+        has=page.locator(".widget-label", has_text=label))
+
+
+def _wait_for_source_change(page, name, before, timeout=60.0):
+    """Poll BokehJS until source ``name`` differs from ``before``; return the new digest."""
+    now = {}
+
+    def changed():
+        now.update(bs.bokeh_sources(page) or {})
+        return name in now and now[name] != before
+    if not bs.wait_until(page, changed, timeout):
+        raise AssertionError(f"the {name!r} data did not change within {timeout} s")
+    return now[name]
+
+
+def _no_widget_errors(page, watch):
+    errs = page.locator(".jupyter-widgets-error-widget")
+    assert errs.count() == 0, errs.first.inner_text()
+    divs = bs.bokeh_divs(page)
+    assert not [d for d in divs if "cannot compute" in d], divs
+    text = page.inner_text("body")
+    assert "Traceback (most recent call last)" not in text, text[:3000]
+    assert not watch.errors(allow=VOILA_OUTSIDE_ALLOWED), watch.errors(allow=VOILA_OUTSIDE_ALLOWED)
+    assert not bs.outside(watch, VOILA_OUTSIDE_ALLOWED), bs.outside(watch, VOILA_OUTSIDE_ALLOWED)
+
+
+def _crossing_summary(page) -> str:
+    divs = [d for d in bs.bokeh_divs(page) if "Truck crossing" in d]
+    assert len(divs) == 1, divs
+    return divs[0]
+
+
+def test_live_dlf_widgets(browser, dlf_app):
+    """Notebook 04 in Voilà: the speed slider and the truck dropdown change the plotted data."""
+    page, watch = browser.page()
+    page.goto(dlf_app.url, wait_until="load", timeout=120_000)
+    speed = _slider(page, "speed")
+    speed.first.wait_for(state="visible", timeout=120_000)
+    info = bs.wait_for_bokeh(page, timeout=60)
+    bs.screenshot(page, "live-04-initial")
+    assert speed.count() == 1, f"{speed.count()} speed sliders"
+    plots = info["plots"]
+    assert len(plots) >= 3 and all(p["has_view"] and p["canvas_width"] > 0 and p["rows"] > 0
+                                   for p in plots), plots
+    _no_widget_errors(page, watch)
+    sources = bs.bokeh_sources(page)
+    assert {"deflection", "contact", "profile"} <= set(sources), sorted(sources)
+    before = sources["deflection"]
+    assert "55.0 mph" in _crossing_summary(page)
+
+    # 1. the speed slider, from the keyboard: 10 steps of 0.5 mph, 55 -> 60 mph
+    # the slider has no editable readout (it would clamp typed values silently); the number
+    # box beside it shows the value (issue #12)
+    readout = _entry(page, "speed")
+    assert float(readout.input_value()) == pytest.approx(55.0)
+    handle = speed.locator(".noUi-handle")
+    handle.focus()
+    for _ in range(10):
+        handle.press("ArrowRight")
+    bs.wait_until(page, lambda: float(readout.input_value()) == pytest.approx(60.0))
+    assert float(readout.input_value()) == pytest.approx(60.0)
+    after = _wait_for_source_change(page, "deflection", before)
+    bs.wait_until(page, lambda: "60.0 mph" in _crossing_summary(page))  # same update
+    summary = _crossing_summary(page)
+    bs.screenshot(page, "live-04-speed")
+    assert "60.0 mph" in summary, summary
+    # faster: the front axle covers the same road in fewer time steps; the peaks differ
+    assert after["dynamic"][0] < before["dynamic"][0], (before, after)   # fewer points
+    assert after["dynamic"][4] != pytest.approx(before["dynamic"][4])    # other max deflection
+    assert after["static"][4] == pytest.approx(before["static"][4], rel=1e-3)  # same peak static
+    _no_widget_errors(page, watch)
+
+    # 2. the truck dropdown: S2 has two axle groups instead of three, a lighter Table 2 mean
+    contact = bs.bokeh_sources(page)["contact"]
+    assert contact["xs"][0] == 3, contact
+    _dropdown(page, "truck").locator("select").select_option("S2")
+    _wait_for_source_change(page, "contact", contact)
+    bs.wait_until(page, lambda: bs.bokeh_sources(page)["contact"]["xs"][0] == 2)
+    contact_after = bs.bokeh_sources(page)["contact"]
+    weight = _entry(page, "gross weight")
+    bs.wait_until(page, lambda: "S2," in _crossing_summary(page))
+    bs.screenshot(page, "live-04-truck")
+    assert contact_after["xs"][0] == 2, contact_after
+    bs.wait_until(page, lambda: float(weight.input_value()) == pytest.approx(15.3))
+    assert float(weight.input_value()) == pytest.approx(15.3)   # Table 2's S2 mean, 0.1 steps
+    summary = _crossing_summary(page)
+    assert "S2, 15.3 kips at 60.0 mph" in summary, summary
+    assert bs.bokeh_sources(page)["deflection"] != after
+    _no_widget_errors(page, watch)
+    # the kernel logged no exception from a widget callback (its stderr is the server's log)
+    log = dlf_app.log_path.read_text(errors="replace")
+    assert "Traceback (most recent call last)" not in log, dlf_app.log_tail(60)
+
+
+# ------------------------------------------------------------------------------ live panel
+#: Width [px] of JupyterLab 4's notebook output column at 1366 px with the file browser open:
+#: 1366 - 33 (left activity bar) - 256 (file browser) - 33 (right activity bar)
+#: - 2 x 12 (notebook padding) - 64 (prompt) - 15 (scroll bar) = 941, rounded down.
+JUPYTERLAB_OUTPUT_WIDTH = 940
+
+#: JS: narrow the crossing panel's output area to ``width`` (the emulated JupyterLab column)
+#: and report each bokeh plot's box against it.
+NARROW_JS = r"""
+(width) => {
+  const panel = document.querySelector('.dlf-panel');
+  const area = panel.closest('.jp-OutputArea') || panel.parentElement;
+  area.style.maxWidth = width + 'px';
+  area.style.width = width + 'px';
+  window.dispatchEvent(new Event('resize'));
+  return true;
+}
+"""
+BOXES_JS = r"""
+() => {
+  const panel = document.querySelector('.dlf-panel');
+  const area = panel.closest('.jp-OutputArea') || panel.parentElement;
+  const a = area.getBoundingClientRect();
+  const B = window.Bokeh, Plot = B.require('models/plots/plot').Plot;
+  const plots = [];
+  for (const d of B.documents) for (const m of d.all_models) {
+    if (!(m instanceof Plot)) continue;
+    const v = B.index.find_one(m);
+    if (!v) continue;
+    const r = v.el.getBoundingClientRect();
+    plots.push({title: String(m.title.text), left: r.left, right: r.right, top: r.top,
+                width: r.width, height: r.height});
+  }
+  return {area: {left: a.left, right: a.right, width: a.width},
+          overflow: area.scrollWidth - area.clientWidth, plots};
+}
+"""
+
+
+def _crossing_page(browser, dlf_app, viewport=(1366, 768)):
+    page, watch = browser.page()
+    page.set_viewport_size({"width": viewport[0], "height": viewport[1]})
+    page.goto(dlf_app.url, wait_until="load", timeout=120_000)
+    _slider(page, "speed").first.wait_for(state="visible", timeout=120_000)
+    bs.wait_for_bokeh(page, timeout=60)
+    return page, watch
+
+
+#: JS: count the changes of the named ColumnDataSource's data from now on (window.__dlfChanges).
+COUNT_CHANGES_JS = r"""
+(name) => {
+  const B = window.Bokeh;
+  window.__dlfChanges = 0;
+  for (const d of B.documents) for (const m of d.all_models)
+    if (m.name === name && m.properties && m.properties.data)
+      m.properties.data.change.connect(() => { window.__dlfChanges += 1; });
+  window.__dlfBusySeen = 0;
+  new MutationObserver(() => { if (document.querySelector('.dlf-busy'))
+      window.__dlfBusySeen += 1; }).observe(document.body, {subtree: true,
+      attributes: true, attributeFilter: ['class'], childList: true});
+  return true;
+}
+"""
+
+
+def _latest_input_wins_beside_fig7(page, watch):
+    """At 1366x768 the speed slider and the whole of Fig 7 are on the screen together; five
+    quick key presses turn the panel busy at once and give one recompute, of the last value."""
+    page.evaluate("() => document.querySelector('.dlf-panel').scrollIntoView({block: 'start'})")
+    page.wait_for_timeout(500)
+    fig7 = [p for p in page.evaluate(BOXES_JS)["plots"]
+            if p["title"] == "Midspan deflection (Fig 7)"]
+    slider = _slider(page, "speed").first.bounding_box()
+    assert fig7 and slider, (fig7, slider)
+    f = fig7[0]
+    assert 0 <= f["top"] and f["top"] + f["height"] <= 768 and f["right"] <= 1366, f
+    assert 0 <= slider["y"] and slider["y"] + slider["height"] <= 768, slider
+    assert f["left"] >= slider["x"] + slider["width"], (f, slider)       # beside the controls
+    assert f["height"] >= 250 and f["width"] >= 600, f
+    page.evaluate(COUNT_CHANGES_JS, "deflection")
+    readout = _entry(page, "speed")
+    handle = _slider(page, "speed").locator(".noUi-handle")
+    handle.focus()
+    for _ in range(5):                                   # 55 -> 57.5 mph
+        handle.press("ArrowRight")
+    bs.wait_until(page, lambda: "57.5 mph" in _crossing_summary(page), timeout=60)
+    page.wait_for_timeout(1500)                           # anything still queued would land
+    bs.screenshot(page, "live20-latest-input")
+    assert float(readout.input_value()) == pytest.approx(57.5)
+    assert "57.5 mph" in _crossing_summary(page)
+    assert page.evaluate("() => window.__dlfBusySeen") > 0, "no busy state"
+    assert page.evaluate("() => window.__dlfChanges") == 1, "one recompute, of the last value"
+    assert "up to date" in page.locator(".dlf-status").inner_text()
+    _no_widget_errors(page, watch)
+
+
+def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
+    """Voilà at 1366x768: the latest input wins beside the whole of Fig 7 (issue #20, see
+    :func:`_latest_input_wins_beside_fig7`); then the panel's column narrowed to JupyterLab's
+    with the file browser open (emulated: :data:`JUPYTERLAB_OUTPUT_WIDTH`): every figure is
+    whole, beside the controls (one column of figures there)."""
+    page, watch = _crossing_page(browser, dlf_app)
+    _latest_input_wins_beside_fig7(page, watch)
+    page.evaluate(NARROW_JS, JUPYTERLAB_OUTPUT_WIDTH)
+    page.wait_for_timeout(1500)
+    boxes = page.evaluate(BOXES_JS)
+    bs.screenshot(page, "live12-1366-sidebar")
+    area = boxes["area"]
+    panel_titles = ("Midspan deflection (Fig 7)", "Axle-group loads on road and deck",
+                    "Road profile under the truck")
+    plots = [p for p in boxes["plots"] if p["title"] in panel_titles]
+    plots.sort(key=lambda p: panel_titles.index(p["title"]))
+    assert area["width"] <= JUPYTERLAB_OUTPUT_WIDTH + 1, area
+    assert len(plots) >= 3, plots
+    for p in plots:
+        assert p["left"] >= area["left"] - 1 and p["right"] <= area["right"] + 1, (p, area)
+        assert p["width"] >= 300 and p["height"] > 100, p
+    controls = page.locator(".dlf-controls").first.bounding_box()
+    assert all(p["left"] >= controls["x"] + controls["width"] - 1 for p in plots), (plots,
+                                                                                  controls)
+    assert boxes["overflow"] <= 1, boxes
+    legends = [p for p in bs.legends(page) if p["title"] in panel_titles]
+    assert len(legends) == 3 and not [p for p in legends if p["inside"] or p["overlap"]], legends
+    _no_widget_errors(page, watch)
+
+
+def _entry(page, label):
+    """The number box beside the slider labelled ``label`` (its own row, not the panel's)."""
+    cls = "contains(concat(' ', @class, ' '), ' {} ')".format
+    return page.locator(
+        f"xpath=//div[{cls('widget-hbox')}][div[{cls('widget-slider')}]/*[{cls('widget-label')}"
+        f" and contains(., '{label}')]]/div[{cls('dlf-entry')}]//input")
+
+
+def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
+    """Busy state appears and clears; a typed value out of range is reported in mph; the CSV
+    download gives the plotted numbers; the copied code, run, gives the panel's DLF."""
+    import csv
+    page, watch = _crossing_page(browser, dlf_app, (1366, 900))
+    page.evaluate("""() => { window.__dlfBusy = 0;
+        new MutationObserver(() => { if (document.querySelector('.dlf-busy'))
+            window.__dlfBusy += 1; }).observe(document.body, {subtree: true,
+            attributes: true, attributeFilter: ['class'], childList: true}); }""")
+    before = bs.bokeh_sources(page)["deflection"]
+    speed = _entry(page, "speed")
+    assert speed.count() == 1
+    speed.fill("50")
+    speed.press("Enter")
+    _wait_for_source_change(page, "deflection", before)
+    bs.wait_until(page, lambda: page.locator(".dlf-busy").count() == 0)
+    assert page.evaluate("() => window.__dlfBusy") > 0, "no busy state while computing"
+    assert page.locator(".dlf-busy").count() == 0
+    assert "up to date" in page.locator(".dlf-status").inner_text()
+    assert "50.0 mph" in _crossing_summary(page)
+
+    # out of range: reported in display units, nothing applied
+    digest = bs.bokeh_sources(page)["deflection"]
+    speed.fill("150")
+    speed.press("Enter")
+    status = page.locator(".dlf-status")
+    bs.wait_until(page, lambda: "outside" in status.inner_text())
+    assert "150 mph" in status.inner_text() and "80 mph" in status.inner_text(), \
+        status.inner_text()
+    bs.screenshot(page, "live12-out-of-range")
+    page.wait_for_timeout(500)
+    assert bs.bokeh_sources(page)["deflection"] == digest
+    assert "50.0 mph" in _crossing_summary(page)
+
+    # download data: the CSV holds the plotted numbers
+    with page.expect_download(timeout=60_000) as dl:
+        page.locator(".dlf-download-button").click()
+    path = tmp_path / "crossing.csv"
+    dl.value.save_as(path)
+    rows = list(csv.DictReader(path.open()))
+    dyn = [float(r["y"]) for r in rows if r["figure"] == "deflection" and r["series"] == "dynamic"]
+    n, _, total, lo, hi, first, last = digest["dynamic"]
+    assert len(dyn) == n and sum(dyn) == pytest.approx(total, rel=1e-12)
+    assert (min(dyn), max(dyn), dyn[0], dyn[-1]) == pytest.approx((lo, hi, first, last))
+
+    # copy as code: the snippet, run here, gives the DLF the panel shows
+    page.locator("button.dlf-copy").click()
+    code = page.locator("pre.dlf-code").inner_text()
+    ns = {}
+    exec(compile(code, "<copied>", "exec"), ns)
+    m = re.search(r"DLF = ([0-9.]+)", _crossing_summary(page))
+    assert m and ns["result"].dlf == pytest.approx(float(m.group(1)), abs=5e-4), (m, code)
+    bs.screenshot(page, "live12-export")
+    _no_widget_errors(page, watch)
+
+
+# ================================================================================ issue #20
+FIRST_RUN_NOTEBOOK = {
+    "cells": [{"cell_type": "code", "execution_count": None, "id": "first-run",
+               "metadata": {}, "outputs": [],
+               "source": "from dlfkit.ui import panels, plotting\nplotting.notebook_output()\n"
+                         "panels.prepare_engine()\n"
+                         "crossing = panels.crossing_panel()\ncrossing.show()\n"}],
+    "metadata": {"kernelspec": {"display_name": "Python 3 (ipykernel)", "language": "python",
+                                "name": "python3"}},
+    "nbformat": 4, "nbformat_minor": 5}
+
+
+def test_first_run_on_a_fresh_install_says_it_compiles(browser, tmp_path):
+    """An empty compile cache (a fresh install): the panel is on the page with "compiling the
+    engine once" before the first crossing, then draws it and says "up to date"."""
+    import json
+    bs.require_module("voila", "pip install -e '.[test]'")
+    nb = tmp_path / "first_run.ipynb"
+    nb.write_text(json.dumps(FIRST_RUN_NOTEBOOK))
+    cache = tmp_path / "numba-cache"
+    cache.mkdir()
+    server = bs.VoilaServer(nb, tmp_path / "voila.log", env={"NUMBA_CACHE_DIR": str(cache)})
+    with server:
+        page, watch = browser.page()
+        page.set_viewport_size({"width": 1366, "height": 768})
+        page.goto(server.url, wait_until="load", timeout=120_000)
+        status = page.locator(".dlf-status")
+        status.first.wait_for(state="visible", timeout=120_000)
+        text = status.first.inner_text()
+        bs.screenshot(page, "live20-first-run")
+        assert "compiling the engine once" in text, text
+        assert bs.wait_until(page, lambda: "up to date" in status.first.inner_text(), 180), \
+            status.first.inner_text()
+        assert "DLF = " in _crossing_summary(page)
+        bs.screenshot(page, "live20-first-run-done")
+        _no_widget_errors(page, watch)
