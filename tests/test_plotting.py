@@ -234,10 +234,38 @@ def test_psd_range_is_the_band_plus_a_decade():
     S[g > 3.0] = 1e-30                        # round-off beyond the band
     band_g = np.geomspace(0.05, 3.0, 50)
     fig = P.psd_figure(g, S, band_g, 1e-6 * band_g ** -2.0)
-    assert fig.x_range.start == pytest.approx(0.005) and fig.x_range.end == pytest.approx(30.0)
+    # a decade below the band; above it the window ends where the estimate drops to round-off
+    assert fig.x_range.start == pytest.approx(0.005)
+    assert fig.x_range.end == pytest.approx(3.0)            # the band's top: the drop follows
     decades = np.log10(fig.y_range.end / fig.y_range.start)
     assert decades < 8, decades               # not the 24 decades of the raw estimate
     assert fig.y_range.start <= 1e-6 * 3.0 ** -2 and fig.y_range.end >= 1e-6 * 0.05 ** -2
+    smooth = P.psd_figure(g, 1e-6 * g ** -2.0, band_g, 1e-6 * band_g ** -2.0)
+    # no cliff: the window goes on past the band until the curve falls a decade below it
+    assert 6.0 < smooth.x_range.end < 30.0
+    assert smooth.y_range.start <= 1e-6 * smooth.x_range.end ** -2.0
+
+
+def test_psd_estimate_and_target_stay_inside_the_frame():
+    """Notebook 02's figure (issue #20): a generated profile's estimate, whose band edge drops
+    from 1e-4 to 1e-14 within a few bins, does not run out of the frame."""
+    import numpy as np
+    import dlfkit
+    a = 1.8e-6
+    prof = dlfkit.RoadProfile.from_psd(a, 1.92, start=0.0, end=400.0, method="fft",
+                                       n_profiles=4, seed=1)
+    gamma, S = dlfkit.road.psd_estimate(prof)
+    g_t = np.geomspace(0.05, 3.0, 200)
+    fig = P.psd_figure(gamma, S / 1e-4, g_t, a * g_t ** -1.92 / 1e-4)
+    x0, x1, y0, y1 = fig.x_range.start, fig.x_range.end, fig.y_range.start, fig.y_range.end
+    assert x0 <= 0.05 and x1 >= 3.0                       # the whole band shows
+    for name in ("estimate", "target"):
+        d = P.source_of(fig, name).data
+        x, y = np.asarray(d["x"]), np.asarray(d["psd"])
+        shown = (x >= x0) & (x <= x1)
+        assert shown.sum() > 10, name
+        assert y[shown].min() >= y0 and y[shown].max() <= y1, (name, y[shown].min(), y0)
+    assert np.log10(y1 / y0) < 6                           # and the band is not a strip
 
 
 def test_probability_paper_shows_the_largest_sample():

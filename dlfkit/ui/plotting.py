@@ -223,18 +223,22 @@ def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None,
 
 # ------------------------------------------------------------------------------ plot ranges
 def psd_view_range(band, psd=None) -> tuple[float, float, float, float]:
-    """The PSD plot window: the band of interest +- one decade in frequency, and the PSD there.
+    """The PSD plot window: the band of interest +- up to a decade, and every PSD value in it.
 
-    A PSD estimate spans 20 or more decades (down to round-off beyond the band); the window
-    keeps the band readable instead of a strip.
+    A PSD estimate spans 20 or more decades (down to round-off beyond the band of a generated
+    profile). The window is the band widened by up to a decade each way, but only as far as
+    the PSD stays within a decade below its lowest value in the band: where an estimate drops
+    off a cliff (the band's edge) the window ends, so no curve runs out of the frame through
+    its top or bottom. The y range then holds every value inside the window.
 
     Parameters
     ----------
     band : (float, float)
         Lowest and highest spatial frequency of the band [c/m] (any frequency unit).
     psd : (array_like, array_like), optional
-        ``(gamma, S)`` pairs [c/m], [any PSD unit] whose values inside the window set the y
-        range; without it the y range is left to bokeh (returned as NaN).
+        ``(gamma, S)`` pairs [c/m], [any PSD unit] whose values set the window's extent
+        beyond the band and the y range; without it the window is the band +- one decade and
+        the y range is left to bokeh (returned as NaN).
 
     Returns
     -------
@@ -248,17 +252,27 @@ def psd_view_range(band, psd=None) -> tuple[float, float, float, float]:
     y_lo = y_hi = float("nan")
     if psd is not None:
         g, S = (np.asarray(a, dtype=float) for a in psd)
-        keep = (g >= x_lo) & (g <= x_hi) & (S > 0) & np.isfinite(S)
-        inside = (g >= lo) & (g <= hi) & (S > 0) & np.isfinite(S)
+        ok = (S > 0) & np.isfinite(S) & np.isfinite(g) & (g > 0)
+        g, S = g[ok], S[ok]
+        inside = (g >= lo) & (g <= hi)
         if inside.any():
-            # the band's own values set the range; outside it a decade of margin each way
-            y_lo = max(float(S[keep].min()), float(S[inside].min()) / 10.0) / 2.0
+            floor = float(S[inside].min()) / 10.0
+            order = np.argsort(g)
+            g, S = g[order], S[order]
+            low = np.flatnonzero((g > hi) & (S < floor))     # the first drop above the band
+            if low.size:
+                x_hi = max(hi, min(x_hi, float(g[low[0] - 1])))
+            low = np.flatnonzero((g < lo) & (S < floor))     # the last drop below it
+            if low.size:
+                x_lo = min(lo, max(x_lo, float(g[low[-1] + 1])))
+            keep = (g >= x_lo) & (g <= x_hi)
+            y_lo = float(S[keep].min()) / 2.0
             y_hi = float(S[keep].max()) * 2.0
     return x_lo, x_hi, y_lo, y_hi
 
 
 def set_psd_range(fig, target_gamma, target_psd, gamma=None, psd=None) -> None:
-    """Clip a :func:`psd_figure` to its target band +- a decade (see :func:`psd_view_range`).
+    """Clip a :func:`psd_figure` to its target band +- up to a decade (:func:`psd_view_range`).
 
     Parameters
     ----------
