@@ -432,9 +432,12 @@ class CrossingSettings:
 
     def _repr_html_(self):
         from .ui.plotting import format_number
+        from .ui.tables import table, words
         df = self.to_frame("US")
         df["value"] = [format_number(v) if isinstance(v, float) else str(v) for v in df["value"]]
-        return df.to_html()
+        df.index = [words(n) for n in df.index]
+        df.index.name = "setting"
+        return table(df, index=True).to_html()
 
     # ------------------------------------------------------------------ the model parts
     def bridge(self):

@@ -37,3 +37,68 @@ def test_repr_artefacts_finds_reprs_only():
     kinds = {h.split(":")[0] for h in T.repr_artefacts(text)}
     assert {"pandas Series repr", "dict repr", "16-digit float", "e-notation"} <= kinds
     assert T.repr_artefacts("<bound method X.y of <X object at 0x7f00>>")
+
+
+def _cells(sty):
+    import re
+    html = sty.to_html()
+    return html, [re.sub(r"<[^>]+>", "", c).strip()
+                  for c in re.findall(r"<t[dh][^>]*>.*?</t[dh]>", html, re.S)]
+
+
+def test_paper_tables_have_the_papers_units_digits_and_no_nan():
+    from dlfkit.data import load_table
+    for name in T.PAPER_HEADERS:
+        html, cells = _cells(T.paper_table(name))
+        assert "nan" not in html.lower() and "_" not in "".join(cells), name
+        assert "row_heading" not in html, name
+    _, cells = _cells(T.paper_table("gross_weight"))
+    assert {"mean [kips]", "SD [kips]", "15.26", "17.11", "90.0"} <= set(cells)
+    _, cells = _cells(T.paper_table("roughness"))
+    assert {"0.0098", "1.920", "0.283", "cm²/(c/m)", "–"} <= set(cells)     # a's SD: none
+    _, cells = _cells(T.paper_table("axles"))
+    assert "middle axle [% of W]" in cells and "39" in cells and "39.0" not in cells
+    html, cells = _cells(T.truck_tables())
+    for c in ("share of trucks [%]", "mean weight [kips]", "axle distance 1 [ft]", "S2", "T5"):
+        assert c in cells, c
+    assert cells.count("–") == 4                        # S2, S3: no middle axle, no distance 2
+    row = cells[cells.index("T5"):cells.index("T5") + 11]
+    gw, ax = load_table("gross_weight").loc["T5"], load_table("axles").loc["T5"]
+    assert row[1:4] == ["67", f"{gw.mean_kips:.2f}", f"{gw.sd_kips:.2f}"]
+    assert row[-2:] == [f"{ax.distance1_ft:.1f}", f"{ax.distance2_ft:.1f}"]
+
+
+def test_truck_bridge_and_study_frames_in_display_units():
+    import dlfkit
+    from dlfkit import scenario
+    from dlfkit.units import KIP
+    props = pd.concat([scenario.truck_properties(n, w * KIP)
+                       for n, w in (("S2", 15.26), ("T5", 44.41))], axis=1)
+    html, cells = _cells(T.truck_properties(props))
+    assert "gross weight [kips]" in cells and "15.26" in cells and "44.41" in cells
+    assert "tractor mass [kip·s²/ft]" in cells and "body mode 1, leaves locked [Hz]" in cells
+    t5_mass = props.loc["tractor_mass_kg", "T5"] / T.MASS_US
+    assert f"{t5_mass:.3f}" in cells and "–" in cells and "_" not in "".join(cells)
+    order = [c for c in cells if c.startswith(("gross weight", "body mode", "axle hop"))]
+    assert order[0] == "gross weight [kips]" and order[-1].startswith("axle hop 3")
+    _, cells = _cells(T.modes(dlfkit.Bridge.paper_example()))
+    assert {"frequency [Hz]", "modal mass [kip·s²/ft]", "3.935", "2.0"} <= set(cells)
+    _, cells = _cells(T.axle_groups(dlfkit.paper_truck("T5", 44.41 * KIP)))
+    assert "tire rate [lb/in]" in cells and "20,000" in cells       # two 10,000 lb/in tires
+    _, cells = _cells(T.assumptions(dlfkit.vehicles.paper_trucks.TruckAssumptions()))
+    i = cells.index("tire rate")
+    assert cells[i:i + 4] == ["tire rate", "10,000", "10,000", "lb/in"]
+    assert cells[cells.index("decay length") + 3] == "in"
+    study = pd.DataFrame({"value": [30.0, 55.0], "mean": [1.1, 1.2], "sd": [0.01, 0.02],
+                          "lift_off_fraction": [0.0, 0.5], "n": [4, 4],
+                          "dlf": [np.ones(4), np.ones(4)]})
+    html, cells = _cells(T.sweep(study, "speed [mph]"))
+    assert cells[:5] == ["speed [mph]", "mean DLF", "SD", "crossings with a wheel lift-off",
+                         "crossings"] and "30.0" in cells and "0.50" in cells
+    assert "[1." not in html
+
+
+def test_crossing_settings_show_as_a_formatted_table():
+    from dlfkit import scenario
+    html = scenario.CrossingSettings()._repr_html_()
+    assert 'class="dlf-table"' in html and "gross weight" in html and "gross_weight" not in html

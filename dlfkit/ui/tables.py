@@ -5,6 +5,9 @@ brackets), fixed decimals per column, no redundant index, "–" for a missing va
 round-off residue such as -4.48e-08; :func:`quantities` does the same for a few named numbers
 (a Series or a dict: one row per quantity). :func:`number` formats one number the same way for
 a sentence. A page shows these instead of a pandas repr (``Name: ..., dtype: float64``).
+:func:`paper_table` and :func:`truck_tables` show the paper's Tables 1-5 as the paper does
+(kips, ft, per cent); :func:`truck_properties`, :func:`axle_groups`, :func:`modes` and
+:func:`sweep` the package's frames of trucks, bridges and parameter studies in display units.
 :func:`repr_artefacts` finds such repr text (a report-wide check of ``dlfkit report`` and the
 tests).
 """
@@ -15,7 +18,8 @@ import math
 import re
 
 __all__ = ["table", "quantities", "number", "words", "calibration", "repr_artefacts",
-           "REPR_PATTERNS"]
+           "REPR_PATTERNS", "paper_table", "truck_tables", "truck_properties", "axle_groups",
+           "modes", "sweep", "assumptions", "PAPER_HEADERS", "MASS_US", "INERTIA_US"]
 
 #: Text that only a Python repr puts on a page: pandas Series and numpy reprs, bound methods,
 #: default object reprs, dicts of settings, 9+ significant decimals, e-notation exponents.
@@ -176,6 +180,9 @@ def table(frame, headers: dict | None = None, decimals=3, index: str | bool | No
     if numeric:
         sty = sty.set_properties(subset=numeric, **{"text-align": "right",
                                                     "font-variant-numeric": "tabular-nums"})
+    text = [c for c in df.columns if c not in numeric]
+    if text:                          # words read from the left (a page's CSS may say right)
+        sty = sty.set_properties(subset=text, **{"text-align": "left"})
     if caption:
         sty = sty.set_caption(caption)
     return sty
@@ -283,3 +290,331 @@ def calibration(result, units: str = "US", decimals: int = 3):
     return quantities(values, decimals={**digits, "*": decimals}, name="parameter",
                       value="best value",
                       units=unit_of, caption=f"Calibration target {reached}{extremes}")
+
+
+# ------------------------------------------------------------------------- the paper's tables
+#: A mass of 1 kip s²/ft [kg] (a weight of 1 kip per g, in ft/s²): masses on US pages.
+MASS_US = 4448.2216152605 / 0.3048
+#: A pitch inertia of 1 kip ft s² [kg m²]: inertias on US pages.
+INERTIA_US = 4448.2216152605 * 0.3048
+
+#: Headers of the paper's tables (``dlfkit.data.load_table(name)``), in the paper's units.
+PAPER_HEADERS = {
+    "occurrence": {"index": "truck", "description": "type",
+                   "frequency_percent": "share of trucks [%]"},
+    "gross_weight": {"index": "truck", "mean_kips": "mean [kips]", "sd_kips": "SD [kips]",
+                     "distribution": "distribution", "min_kips": "min [kips]",
+                     "max_kips": "max [kips]"},
+    "axles": {"index": "truck", "front_percent": "front axle [% of W]",
+              "middle_percent": "middle axle [% of W]", "rear_percent": "rear axle [% of W]",
+              "distance1_ft": "axle distance 1 [ft]", "distance2_ft": "axle distance 2 [ft]"},
+    "unsprung": {"index": "axle group", "weight_lb": "unsprung weight [lb]"},
+    "roughness": {"index": "parameter", "mean": "mean", "sd": "SD",
+                  "distribution": "distribution", "min": "min", "max": "max", "unit": "unit"},
+    "dlf": {"index": "truck", "mean": "mean DLF", "sd": "SD"},
+}
+_PAPER_DECIMALS = {"occurrence": 0, "unsprung": 0, "dlf": 3,
+                   "gross_weight": {"mean_kips": 2, "sd_kips": 2, "*": 1},
+                   "axles": {"middle_percent": 0, "*": 1}}
+_PAPER_CAPTIONS = {
+    "occurrence": "Table 1: frequency of occurrence of the truck types",
+    "gross_weight": "Table 2: gross weight W (normal, truncated at min and max)",
+    "axles": "Table 3: share of the gross weight per axle group, and the axle distances",
+    "unsprung": "Unsprung weight per axle (p. 87, from Fancher & Ervin)",
+    "roughness": "Table 4: roughness coefficient a and exponent n of S(γ) = a γ⁻ⁿ (Eq 17)",
+    "dlf": "Table 5: mean and standard deviation of the DLF",
+}
+#: Table 4's digits per parameter (the paper's: a to 0.0001 cm²/(c/m), n to 0.001).
+_ROUGHNESS_DECIMALS = {"a": 4, "n": 3}
+_UNIT_TEXT = {"cm^2/(c/m)": "cm²/(c/m)", "-": "–"}
+
+
+def _right(sty, columns):
+    return sty.set_properties(subset=list(columns), **{"text-align": "right",
+                                                      "font-variant-numeric": "tabular-nums"})
+
+
+def paper_table(name: str, caption: str | bool = True):
+    """One of the paper's tables as the paper prints it: units in the headers, its digits.
+
+    Parameters
+    ----------
+    name : {"occurrence", "gross_weight", "axles", "unsprung", "roughness", "dlf"}
+        The table (``dlfkit.data.load_table(name)``): Tables 1-5 and the unsprung weights.
+    caption : str or bool
+        A caption of your own, the table's number and title (True) or none (False).
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    from ..data import load_table
+    frame = load_table(name)
+    cap = _PAPER_CAPTIONS[name] if caption is True else (caption or None)
+    if name == "roughness":           # per-row digits: a and n differ by two orders
+        df = frame.copy().astype(object)
+        for row in df.index:
+            d = _ROUGHNESS_DECIMALS.get(row, 3)
+            for c in ("mean", "sd", "min", "max"):
+                df.loc[row, c] = number(float(frame.loc[row, c]), d)
+        df["unit"] = [_UNIT_TEXT.get(str(u), str(u)) for u in frame["unit"]]
+        sty = table(df, PAPER_HEADERS[name], index=True, caption=cap)
+        return _right(sty, ["mean", "sd", "min", "max"])
+    return table(frame, PAPER_HEADERS[name], decimals=_PAPER_DECIMALS[name], index=True,
+                 caption=cap)
+
+
+def truck_tables():
+    """Tables 1-3 side by side, one row per truck: share, gross weight, axle loads and distances.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+        Headers in words with the paper's units (%, kips, ft); a missing axle group "–".
+    """
+    import pandas as pd
+    from ..data import load_table
+    occ, gw, ax = load_table("occurrence"), load_table("gross_weight"), load_table("axles")
+    df = pd.concat([occ[["frequency_percent"]], gw.drop(columns="distribution"), ax], axis=1)
+    headers = {"index": "truck", "frequency_percent": "share of trucks [%]",
+               "mean_kips": "mean weight [kips]", "sd_kips": "SD of weight [kips]",
+               "min_kips": "min weight [kips]", "max_kips": "max weight [kips]",
+               **{k: v for k, v in PAPER_HEADERS["axles"].items() if k != "index"}}
+    decimals = {"mean_kips": 2, "sd_kips": 2, "middle_percent": 0, "*": 1}
+    return table(df, headers, decimals=decimals, index=True,
+                 caption="Table 1 (share of trucks), Table 2 (gross weight W: normal, truncated "
+                         "at min and max) and Table 3 (share of W per axle group, axle "
+                         "distances) side by side")
+
+
+# ------------------------------------------------------------------ the package's frames
+def _quantity(name: str, units: str):
+    """(label, factor to divide an SI value by, decimals) of a ``truck_properties`` row."""
+    import re
+    from ..units import unit_label, to_display
+    us = units == "US"
+    m = re.match(r"axle_load_(\d+)_n$", name)
+    if m:
+        return (f"load on axle group {int(m.group(1)) + 1} [{unit_label('force', units)}]",
+                1.0 / float(to_display(1.0, "force", units)), 2)
+    m = re.match(r"body_mode_(\d+)(_locked)?_hz$", name)
+    if m:
+        return (f"body mode {m.group(1)}{', leaves locked' if m.group(2) else ''} [Hz]", 1.0, 2)
+    m = re.match(r"axle_hop_(\d+)_hz$", name)
+    if m:
+        return f"axle hop {m.group(1)} [Hz]", 1.0, 2
+    stem = name.rsplit("_", 1)[0] if "_" in name else name
+    if name.endswith("_kg_m2"):
+        stem = name[:-len("_kg_m2")]
+        return ((f"{words(stem)} [kip·ft·s²]", INERTIA_US, 2) if us
+                else (f"{words(stem)} [kg·m²]", 1.0, 0))
+    if name.endswith("_kg"):
+        return ((f"{words(stem)} [kip·s²/ft]", MASS_US, 3) if us
+                else (f"{words(stem)} [kg]", 1.0, 0))
+    if name.endswith("_n"):
+        return (f"{words(stem)} [{unit_label('force', units)}]",
+                1.0 / float(to_display(1.0, "force", units)), 2)
+    if name.endswith("_m"):
+        return (f"{words(stem)} [{unit_label('length', units)}]",
+                1.0 / float(to_display(1.0, "length", units)), 2)
+    if name.endswith("_hz"):
+        return f"{words(stem)} [Hz]", 1.0, 2
+    if name.endswith("_kips"):
+        return f"{words(stem)} [kips]", 1.0, 2
+    return f"{words(name)} [–]", 1.0, 3
+
+
+_RANKS = ("gross_weight", "axle_load", "_kg", "_kg_m2", "fraction", "wheelbase", "body_mode",
+          "axle_hop")
+
+
+def _rank(name: str) -> int:
+    hits = [k for k, key in enumerate(_RANKS) if key in name or name.endswith(key)]
+    return hits[-1] if hits else len(_RANKS)
+
+
+def truck_properties(props, units: str = "US", caption: str | None = None):
+    """``scenario.truck_properties`` of several trucks (columns) as a table in display units.
+
+    Parameters
+    ----------
+    props : pandas.DataFrame or pandas.Series
+        Rows named as ``truck_properties`` names them (``gross_weight_n``, ``..._kg``,
+        ``..._kg_m2``, ``..._m``, ``..._hz``, fractions), SI values; one column per truck.
+    units : {"US", "SI"}
+        Display units: forces in kips or kN, masses in kip·s²/ft or kg, inertias in
+        kip·ft·s² or kg·m², lengths in ft or m; frequencies in Hz.
+    caption : str, optional
+        A caption above the table.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+        One row per quantity (its name in words with its unit), "–" where a truck has none.
+    """
+    import pandas as pd
+    frame = props.to_frame() if isinstance(props, pd.Series) else props
+    frame = frame.loc[sorted(frame.index, key=lambda n: (_rank(str(n)), str(n)))]
+    rows, labels = [], []
+    for name, row in frame.iterrows():
+        label, factor, d = _quantity(str(name), units)
+        labels.append(label)
+        rows.append([number(float(v) / factor if pd.notna(v) else float("nan"), d)
+                     for v in row.to_numpy()])
+    df = pd.DataFrame(rows, columns=[str(c) for c in frame.columns],
+                      index=pd.Index(labels, name="quantity"))
+    return _right(table(df, index="quantity", caption=caption), list(df.columns))
+
+
+def axle_groups(vehicle, units: str = "US", caption: str | None = None):
+    """A vehicle's axle groups (``vehicle.to_frame()``) in display units.
+
+    Parameters
+    ----------
+    vehicle : dlfkit.vehicles.Vehicle
+        The truck.
+    units : {"US", "SI"}
+        Offsets in ft or m, loads in kips or kN, tire rates in lb/in or kN/m, tire damping
+        in lb·s/in or kN·s/m.
+    caption : str, optional
+        A caption above the table.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    from ..units import to_display, unit_label
+    f = vehicle.to_frame()
+    us = units == "US"
+    damp = (4.4482216152605 / 0.0254) if us else 1e3          # N s/m per lb s/in or kN s/m
+    df = f.assign(group=range(1, len(f) + 1),
+                  offset=to_display(f["axle_offset_m"].to_numpy(), "length", units),
+                  load=to_display(f["static_load_n"].to_numpy(), "force", units),
+                  rate=to_display(f["tire_stiffness_n_m"].to_numpy(), "stiffness", units),
+                  damping=f["tire_damping_n_s_m"].to_numpy() / damp)
+    df = df[["group", "offset", "load", "rate", "damping"]]
+    headers = {"group": "axle group",
+               "offset": f"behind the front axle [{unit_label('length', units)}]",
+               "load": f"static load [{unit_label('force', units)}]",
+               "rate": f"tire rate [{unit_label('stiffness', units)}]",
+               "damping": f"tire damping [{'lb·s/in' if us else 'kN·s/m'}]"}
+    return table(df, headers, decimals={"offset": 2, "load": 2, "rate": 0, "damping": 1},
+                 index=False, caption=caption)
+
+
+def modes(bridge, units: str = "US", caption: str | None = None):
+    """A beam's modes (``bridge.to_frame()``): frequency, damping and modal mass.
+
+    Parameters
+    ----------
+    bridge : dlfkit.Bridge
+        The bridge.
+    units : {"US", "SI"}
+        Modal mass in kip·s²/ft or kg.
+    caption : str, optional
+        A caption above the table.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    f = bridge.to_frame()
+    us = units == "US"
+    df = f.assign(mass=f["modal_mass_kg"] / (MASS_US if us else 1.0),
+                  damping=100.0 * f["damping_ratio"])
+    df = df[["mode", "frequency_hz", "angular_frequency_rad_s", "damping", "mass"]]
+    headers = {"mode": "mode", "frequency_hz": "frequency [Hz]",
+               "angular_frequency_rad_s": "angular frequency [rad/s]",
+               "damping": "damping [% of critical]",
+               "mass": f"modal mass [{'kip·s²/ft' if us else 'kg'}]"}
+    return table(df, headers, decimals={"frequency_hz": 3, "angular_frequency_rad_s": 2,
+                                        "damping": 1, "mass": 3 if us else 0},
+                 index=False, caption=caption)
+
+
+#: Headers of the statistics of ``scenario.sweep`` and ``dlf_spectrum(...).summary()``.
+_SWEEP_HEADERS = {"mean": "mean DLF", "sd": "SD", "min": "min", "max": "max",
+                  "p95": "95th percentile", "lift_off_fraction": "crossings with a wheel lift-off",
+                  "n": "crossings"}
+
+
+def sweep(frame, value: str, headers: dict | None = None, decimals=None,
+          caption: str | None = None):
+    """A parameter study (``dlfkit.scenario.sweep``) as a table: one row per point.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The study (``value``, ``mean``, ``sd``, ``min``, ``max``, ``p95``,
+        ``lift_off_fraction``, ``n`` and the per-crossing ``dlf`` arrays, which are left out);
+        other columns are kept.
+    value : str
+        Header of the studied value (e.g. ``"speed [mph]"``).
+    headers : dict, optional
+        Headers of the other columns (column -> text).
+    decimals : int or dict, optional
+        Digits (default 3; the lift-off share 2, a numeric studied value 1).
+    caption : str, optional
+        A caption above the table.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    df = frame.drop(columns=[c for c in ("dlf",) if c in frame.columns]).reset_index(drop=True)
+    if isinstance(decimals, dict):
+        digits = {"value": 1, "lift_off_fraction": 2, "*": 3, **decimals}
+    else:
+        digits = {"value": 1, "lift_off_fraction": 2, "*": 3 if decimals is None else decimals}
+    return table(df, {**_SWEEP_HEADERS, "value": value, **(headers or {})}, decimals=digits,
+                 index=False, caption=caption)
+
+
+#: The display quantity (``dlfkit.units``) of each dimensioned truck assumption (SI inside).
+_ASSUMPTION_QUANTITY = {"spring_rate_front": "stiffness", "spring_rate_drive": "stiffness",
+                        "spring_rate_trailer": "stiffness", "tire_rate": "stiffness",
+                        "decay_length": "short", "unsprung_front": "force",
+                        "unsprung_mid": "force", "unsprung_rear": "force",
+                        "tandem_spread": "length", "track_width": "length",
+                        "body_roll_gyration": "length", "axle_roll_gyration": "length",
+                        "suspension_spread": "length", "fifth_wheel_roll_stiffness": "moment"}
+
+
+def assumptions(values, units: str = "US", caption: str | None = None):
+    """Open modelling choices (``TruckAssumptions().table()``: name, value, default; SI) in
+    display units, one row per choice with its unit.
+
+    Parameters
+    ----------
+    values : pandas.DataFrame or dataclass
+        A frame with ``name``, ``value`` and ``default`` columns, or an object with a
+        ``table()`` method giving one (e.g. ``dlfkit.vehicles.paper_trucks.TruckAssumptions``).
+    units : {"US", "SI"}
+        Spring and tire rates in lb/in or kN/m, β in in or mm, weights in kips or kN, lengths
+        in ft or m, the fifth wheel's roll stiffness in kip ft/rad or kN m/rad.
+    caption : str, optional
+        A caption above the table.
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    import pandas as pd
+    from ..units import to_display, unit_label
+    from .plotting import format_number
+    frame = values.table() if hasattr(values, "table") else values
+    rows = []
+    for _, r in frame.iterrows():
+        q = _ASSUMPTION_QUANTITY.get(r["name"])
+        unit = unit_label(q, units) + ("/rad" if r["name"].endswith("roll_stiffness") else "") \
+            if q else ""
+
+        def show(v):
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                return ", ".join(map(str, v)) if isinstance(v, tuple) else str(v)
+            v = float(to_display(v, q, units)) if q else v
+            return number(int(v)) if isinstance(v, int) else format_number(v)
+        rows.append({"name": words(r["name"]), "value": show(r["value"]),
+                     "default": show(r["default"]), "unit": unit})
+    sty = table(pd.DataFrame(rows), {"name": "assumption"}, index=False, caption=caption)
+    return _right(sty, ["value", "default"])
