@@ -191,3 +191,21 @@ def test_interrupt_keeps_evaluations_and_says_how_to_resume(tmp_path, monkeypatc
     monkeypatch.setattr(cal, "dlf_spectrum", real)
     res = calibrate(target, ["friction_ratio"], resume=True, **kw)
     assert len(res.evaluations) == 4
+
+
+def test_calibration_verdict_in_words():
+    """Issue #20: the figure's title says the outcome in words, not "(reached: False)"."""
+    from dlfkit.ui.captions import calibration_verdict
+    assert calibration_verdict(False, 6, 0.03) == \
+        "target (every statistic within ±0.03) not reached within 6 evaluations"
+    assert calibration_verdict(True, 1200) == "target reached within 1,200 evaluations"
+    from pathlib import Path
+    from dlfkit.calibration import CalibrationResult
+    saved = Path(__file__).resolve().parents[1] / "docs/scripts/out/calibration_table5.json"
+    if not saved.exists():
+        pytest.skip("no committed Table 5 calibration")
+    result = CalibrationResult.load(saved)
+    title = result.figure().children[1].title.text
+    assert "reached:" not in title and "False" not in title and "True" not in title
+    assert f"within {len(result.evaluations):,} evaluations" in title
+    assert ("not reached" in title) == (not result.reached)

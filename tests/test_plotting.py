@@ -314,3 +314,27 @@ def test_multi_line_legend_entry_hides_its_own_curve():
     assert P.source_of(empty).data["xs"] == [] and not empty.legend
     P.set_multi_line(empty, P.multi_line_data([x], [x], ["one"]))
     assert len(empty.legend) == 1 and not P.legend_inside(empty)
+
+
+def test_paper_table5_on_probability_paper():
+    """Fig 9 with the paper's values (issue #20): Table 5's mean at z = 0 and mean ∓ SD at
+    z = ∓1 per truck, in the truck's colour, one legend entry "paper"."""
+    import numpy as np
+    from dlfkit.data import load_table
+    rng = np.random.default_rng(1)
+    fig = P.probability_paper_figure({t: 1.2 + 0.1 * rng.standard_normal(50)
+                                      for t in ("S2", "S3", "T4", "T5")})
+    paper = load_table("dlf")
+    P.add_normal_points(fig, paper, label="paper (Table 5)")
+    d = P.source_of(fig, "paper (Table 5)").data
+    t5 = [i for i, s in enumerate(d["series"]) if s == "T5"]
+    np.testing.assert_allclose(np.asarray(d["x"])[t5], [1.271 - 0.171, 1.271, 1.271 + 0.171])
+    np.testing.assert_allclose(np.asarray(d["z"])[t5], [-1, 0, 1])
+    points = P.source_of(fig, "points").data
+    t5_color = points["color"][list(points["series"]).index("T5")]
+    assert {d["color"][i] for i in t5} == {t5_color}
+    labels = [getattr(it.label, "value", None) for lg in fig.legend for it in lg.items]
+    assert labels.count("paper (Table 5)") == 1
+    from bokeh.models import DataRange1d                # inside the frame: x follows all data
+    assert isinstance(fig.x_range, DataRange1d) and not fig.x_range.renderers
+    assert fig.y_range.start < -1 and fig.y_range.end > 1

@@ -90,6 +90,14 @@ class CalibrationResult:
         return (r.loc[r["target"].idxmax(), "truck"] == r.loc[r["fitted"].idxmax(), "truck"]
                 and r.loc[r["target"].idxmin(), "truck"] == r.loc[r["fitted"].idxmin(), "truck"])
 
+    def verdict(self) -> str:
+        """The outcome in words: ``"target (every statistic within ±0.03) not reached within
+        6 evaluations"`` (the tolerance and the number of evaluations of this search)."""
+        from ..ui.captions import calibration_verdict
+        res = self.residuals
+        tol = float(np.nanmax(res["tolerance"])) if len(res) and "tolerance" in res else None
+        return calibration_verdict(bool(self.reached), int(len(self.evaluations)), tol)
+
     def summary(self) -> str:
         """A few lines: reached or not, the best set and the residuals."""
         lines = [f"reached: {self.reached} (extremes of the mean match: "
@@ -245,12 +253,12 @@ class CalibrationResult:
                                 "tol": res["tolerance"],
                                 "color": [PALETTE[2] if w else PALETTE[3]
                                           for w in res["within"]]}, name="residuals")
+        tol = float(np.nanmax(res["tolerance"])) if len(res) else 0.0
         f2 = bk_figure(x_range=labels, width=width, height=height,
-                       title=f"residuals of the best set ± 2 SE (reached: {self.reached})",
+                       title=f"residuals of the best set ± 2 SE: {self.verdict()}",
                        y_axis_label="fitted − target [-]", tools="save")
         f2.vbar(x="label", top="residual", width=0.6, source=src, color="color")
         f2.add_layout(Whisker(source=src, base="label", lower="lower", upper="upper"))
-        tol = float(np.nanmax(res["tolerance"])) if len(res) else 0.0
         f2.line(x=labels, y=[tol] * len(labels), line_dash="dashed", color="black")
         f2.line(x=labels, y=[-tol] * len(labels), line_dash="dashed", color="black")
         f2.xaxis.major_label_orientation = 0.8

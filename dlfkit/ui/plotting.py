@@ -43,7 +43,8 @@ __all__ = [
     "multi_line_figure", "psd_figure", "mode_shape_figure", "hysteresis_figure",
     "probability_paper_figure", "band_figure", "category_figure", "add_points", "points_figure",
     "notebook_output", "inline_resources", "BOKEH_COMPONENTS", "MIN_WIDTH", "MAX_WIDTH",
-    "LEGEND_PLACE", "finish_figure", "legend_inside", "psd_view_range", "probability_range",
+    "LEGEND_PLACE", "finish_figure", "add_normal_points", "legend_inside", "psd_view_range",
+    "probability_range",
     "format_number", "tidy_tables", "set_multi_line", "set_psd_range", "set_probability_range",
     "multi_line_data",
 ]
@@ -747,6 +748,48 @@ def probability_paper_figure(samples, *, x_label: str = "DLF", x_unit: str = "",
     _hover(fig, spec)
     set_probability_range(fig, src.data["z"])
     return finish_figure(fig, _place(legend_location))
+
+
+def add_normal_points(fig, stats, *, label: str = "paper", marker: str = "diamond",
+                      size: int = 12):
+    """Means and SDs (e.g. the paper's Table 5) as points on a :func:`probability_paper_figure`.
+
+    A normal distribution is a straight line on probability paper: its mean is at z = 0
+    (50 %) and mean ∓ SD at z = ∓1 (15.9 % and 84.1 %). Each row of ``stats`` gives these three
+    points, in the colour of the figure's series of the same name (black if none).
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        A probability-paper figure.
+    stats : pandas.DataFrame
+        Columns ``mean`` and ``sd`` [unit of the x axis], index the series names.
+    label : str
+        The legend entry (one for all rows).
+    marker : str
+        Bokeh marker type.
+    size : int
+        Marker size [px].
+    """
+    colors = {}
+    for r in fig.renderers:
+        d = getattr(r.data_source, "data", {})
+        if r.data_source.name == "points" and "series" in d:
+            for name, c in zip(d["series"], d["color"]):
+                colors.setdefault(str(name), c)
+    x, z, series, color = [], [], [], []
+    for name, row in stats.iterrows():
+        m, s = float(row["mean"]), float(row["sd"])
+        for k in (-1.0, 0.0, 1.0):
+            x.append(m + k * s)
+            z.append(k)
+            series.append(str(name))
+            color.append(colors.get(str(name), "black"))
+    src = ColumnDataSource({"x": np.array(x), "z": np.array(z), "series": series,
+                            "color": color}, name=label)
+    fig.scatter("x", "z", source=src, marker=marker, size=size, fill_color="color",
+                line_color="black", line_width=1.2, legend_label=label)
+    return finish_figure(fig)
 
 
 def band_data(x, mean, sd) -> dict:
