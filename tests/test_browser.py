@@ -159,9 +159,9 @@ def _check(table, row, column, expected, checked):
 
 def _tables_00(tables, checked):
     from dlfkit.data import load_table
-    t = _find(tables, "frequency_percent")                     # Table 1
+    t = _find(tables, "share of trucks [%]")                   # Table 1
     for truck, pct in load_table("occurrence")["frequency_percent"].items():
-        _check(t, truck, "frequency_percent", pct, checked)
+        _check(t, truck, "share of trucks [%]", pct, checked)
     nb = _find(tables, "paper", "what it covers")              # the notebooks it lists
     assert [p for p in PAGES if p != "00_index"] == nb.index, nb.index
     checked.append(("notebooks", nb.index))
@@ -169,12 +169,12 @@ def _tables_00(tables, checked):
 
 def _tables_01(tables, checked):
     from dlfkit.data import load_table
-    t = _find(tables, "mean_kips", "distance1_ft")             # Tables 1-3 side by side
+    t = _find(tables, "mean weight [kips]", "axle distance 1 [ft]")   # Tables 1-3 side by side
     for truck, row in load_table("gross_weight").iterrows():
-        _check(t, truck, "mean_kips", row["mean_kips"], checked)
-        _check(t, truck, "sd_kips", row["sd_kips"], checked)
+        _check(t, truck, "mean weight [kips]", row["mean_kips"], checked)
+        _check(t, truck, "SD of weight [kips]", row["sd_kips"], checked)
     for truck, row in load_table("axles").iterrows():
-        _check(t, truck, "distance1_ft", row["distance1_ft"], checked)
+        _check(t, truck, "axle distance 1 [ft]", row["distance1_ft"], checked)
 
 
 def _tables_02(tables, checked):
@@ -183,26 +183,26 @@ def _tables_02(tables, checked):
     t = _find(tables, "mean", "distribution", "unit")         # Table 4
     for name, row in load_table("roughness").iterrows():
         _check(t, name, "mean", row["mean"], checked)
-    iso = _find(tables, "Gd(n0) [1e-6 m^3]", "IRI [m/km]")
+    iso = _find(tables, "Gd(n₀) [10⁻⁶ m³]", "IRI [m/km]")
     classes = [c for c in iso.index if c in ISO8608_CLASSES]
     assert classes[:3] == ["A", "B", "C"], iso.index
     for cls in classes:
-        _check(iso, cls, "Gd(n0) [1e-6 m^3]", ISO8608_CLASSES[cls][1] * 1e6, checked)
+        _check(iso, cls, "Gd(n₀) [10⁻⁶ m³]", ISO8608_CLASSES[cls][1] * 1e6, checked)
 
 
 def _tables_03(tables, checked):
     import dlfkit
     from dlfkit.units import FT
-    t = _find(tables, "f1 Cantieni [Hz]")
+    t = _find(tables, "f1, Cantieni (Eq 22) [Hz]")
     for span_ft in t.index:
-        _check(t, span_ft, "f1 Cantieni [Hz]",
+        _check(t, span_ft, "f1, Cantieni (Eq 22) [Hz]",
                float(dlfkit.cantieni_frequency(float(span_ft) * FT)), checked)
     assert "100" in t.index
-    modes = _find(tables, "frequency_hz", "modal_mass_kg")    # the default 100-ft bridge
+    modes = _find(tables, "frequency [Hz]", "modal mass [kip·s²/ft]")  # the default 100-ft bridge
     paper = dlfkit.Bridge.paper_example()
     f = dlfkit.Bridge.from_span(100 * FT, paper.mass_per_length).natural_frequencies
-    _check(modes, "0", "frequency_hz", f[0], checked)
-    assert abs(float(modes.cell("0", "frequency_hz")) - 3.935) < 1e-3   # the paper's f1 [P]
+    _check(modes, "1", "frequency [Hz]", f[0], checked)                 # mode 1
+    assert abs(float(modes.cell("1", "frequency [Hz]")) - 3.935) < 1e-3   # the paper's f1 [P]
 
 
 def _tables_04(tables, checked):
@@ -225,11 +225,13 @@ def _tables_04(tables, checked):
 def _tables_05(tables, checked):
     import dlfkit
     from dlfkit.units import FT
-    t = _find(tables, "value", "f1 [Hz]", "AASHTO 1 + I")     # the span study
-    for i, label in enumerate(t.index):
-        span = float(t.body[i][t.columns.index("value")]) * FT
-        _check(t, label, "f1 [Hz]", float(dlfkit.cantieni_frequency(span)), checked)
-        _check(t, label, "AASHTO 1 + I",
+    f1, aashto = "f1, Cantieni (Eq 22) [Hz]", "AASHTO Eq 1: 1 + I"
+    t = _find(tables, f1, aashto)                             # the span study, a row per span
+    assert len(t.index) >= 2, t.index
+    for label in t.index:
+        span = float(label) * FT                              # first column: span [ft]
+        _check(t, label, f1, float(dlfkit.cantieni_frequency(span)), checked)
+        _check(t, label, aashto,
                1 + float(dlfkit.codes.aashto_standard_impact(span)), checked)
 
 
@@ -570,7 +572,11 @@ def test_report_index_lists_headlines_and_times(browser, report_dir):
     for n in PAGES:
         assert t.cell(n, "headline result").strip(), n
         assert float(t.cell(n, "time [s]")) > 0
-    assert "paper mean" in t.cell("04_dynamic_load_factor", "headline result")  # Table 5
+    # issue #20: each headline is one sentence (no table); 04's gives Table 5 with the paper's
+    for n in PAGES:
+        assert page.locator(f"tr:has(a[href='{n}.html']) td.headline table").count() == 0, n
+        assert t.cell(n, "headline result").strip().endswith("."), (n, t.cell(n, "headline result"))
+    assert "(paper 1.271)" in t.cell("04_dynamic_load_factor", "headline result")  # T5, Table 5
     assert "MathJax" not in page.inner_text("body")
     assert not watch.blocked and not watch.errors()
 

@@ -251,3 +251,45 @@ def test_report_page_helpers():
     table = report.parameters_table({"speed_mph": 60.0}, declared)
     assert "speed_mph" in table and "60.0" in table and "set for this report" in table
     assert "report_mode" not in table and table.count("<tr") == 3
+
+
+#: Notebooks whose every figure has a caption saying what to notice (issue #20).
+CAPTIONED = ("00_index", "01_truck_models", "02_road_roughness", "03_bridge_dynamics",
+             "04_dynamic_load_factor", "05_parameter_studies")
+
+
+@pytest.mark.parametrize("stem", CAPTIONED)
+def test_every_figure_has_a_caption_saying_what_to_notice(stem):
+    """A cell that shows a figure or a panel is followed by a "*What to notice:*" Markdown
+    cell, or shows its caption itself (``captions.notice``, for a sentence from the run)."""
+    from dlfkit.ui.captions import is_caption
+    nb = _read(NOTEBOOKS / f"{stem}.ipynb")
+    shown = 0
+    for i, cell in enumerate(nb.cells):
+        if cell.cell_type != "code" or not re.search(r"\bshow\(|\.show\(static=", cell.source):
+            continue
+        shown += 1
+        nxt = nb.cells[i + 1] if i + 1 < len(nb.cells) else None
+        own = "captions.notice(" in cell.source
+        follows = nxt is not None and nxt.cell_type == "markdown" and is_caption(nxt.source)
+        assert own or follows, f"{stem}: no caption after the figure of cell {i}: " \
+                               f"{cell.source[:80]!r}"
+        if follows:
+            assert len(nxt.source.split()) >= 12, f"{stem}: caption of cell {i} too short"
+    assert shown, stem
+
+
+@pytest.mark.parametrize("book", BOOKS, ids=lambda p: p.stem)
+def test_headline_is_one_printed_sentence(book):
+    """The index shows each notebook's headline (issue #20): one sentence, printed by the one
+    cell tagged ``headline``, never a table or a figure."""
+    nb = _read(book)
+    cells = [c for c in nb.cells if "headline" in c.metadata.get("tags", [])]
+    assert len(cells) == 1, f"{book.stem}: {len(cells)} headline cells"
+    src = cells[0].source
+    assert src.count("print(") == 1, book.stem
+    assert not re.search(r"\b(tables\.|display\(|show\()", src), book.stem
+    last = src.rstrip().splitlines()[-1]
+    assert last.startswith((" ", "print(", "assert ")) or last.endswith(")"), last
+    assert re.search(r"""\.["']\)*\s*$|\.["']\)""", src[src.index("print("):]), \
+        f"{book.stem}: the headline sentence ends with a full stop"
