@@ -221,7 +221,8 @@ def test_report_writes_offline_html_and_index(tmp_path, kernel_env, capsys):
     assert "download='01_truck_models.ipynb'" in page and "@media print" in page
     # the math: KaTeX shipped with dlfkit, copied beside the pages, display equations numbered
     assert (out / "katex" / "katex.min.js").is_file() and "katex/katex.min.css" in page
-    assert re.search(r"\\tag\{1\}", page) and "cdn.jsdelivr" not in page
+    assert re.search(r"\\tag\{1\.1\}", page) and "cdn.jsdelivr" not in page  # own numbers
+    assert re.search(r"\\tag\{Eq 2\}", page)                   # the paper's, its numbers
     index = (out / "index.html").read_text()
     assert "00_index.html" in index and "01_truck_models.html" in index
     assert "bump_height_in = 0.4" in index

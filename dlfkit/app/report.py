@@ -35,7 +35,8 @@ __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebook
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
            "parse_value", "math_to_mathml", "parameters_table", "bokehjs_file", "plotted_data",
            "data_csv", "headline", "nbformat_output", "dedupe_bokehjs", "visible_output_text",
-           "figure_tables", "write_figure_csvs", "number_equations", "katex_folder",
+           "figure_tables", "write_figure_csvs", "number_equations", "equation_prefix",
+           "katex_folder",
            "show_parameters_used"]
 
 #: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
@@ -231,11 +232,13 @@ def math_to_mathml(markdown: str) -> str:
 _DISPLAY = re.compile(r"(`+)(?:.|\n)*?\1|\$\$(.+?)\$\$", re.S)
 
 
-def number_equations(markdown: str, start: int = 1) -> tuple[str, int]:
+def number_equations(markdown: str, start: int = 1, prefix: str = "") -> tuple[str, int]:
     """Number the display equations (``$$...$$``) of a Markdown cell: ``\\tag{n}`` added.
 
-    An equation with its own ``\\tag`` keeps it (e.g. the paper's number). Code spans are left
-    alone.
+    An equation with its own ``\\tag`` keeps it: the paper's equations carry the paper's
+    number (``\\tag{Eq 17}``), so the page's own numbering, for the equations derived here, is
+    told apart by its ``prefix`` (the notebook's number: ``(1.1)`` on notebook 01). Code spans
+    are left alone.
 
     Parameters
     ----------
@@ -243,6 +246,8 @@ def number_equations(markdown: str, start: int = 1) -> tuple[str, int]:
         A Markdown cell's source.
     start : int
         Number of the first equation.
+    prefix : str
+        Text before each number (e.g. ``"1."``).
 
     Returns
     -------
@@ -255,10 +260,22 @@ def number_equations(markdown: str, start: int = 1) -> tuple[str, int]:
         nonlocal n
         if m.group(1) or "\\tag" in m.group(2):
             return m.group(0)
-        out = f"$${m.group(2).rstrip()} \\tag{{{n}}}$$"
+        out = f"$${m.group(2).rstrip()} \\tag{{{prefix}{n}}}$$"
         n += 1
         return out
     return _DISPLAY.sub(sub, markdown), n
+
+
+def equation_prefix(stem: str) -> str:
+    """The prefix of a page's own equation numbers: ``"1."`` for ``01_truck_models``.
+
+    Parameters
+    ----------
+    stem : str
+        The notebook's file name without extension.
+    """
+    m = re.match(r"(\d+)_", stem)
+    return f"{int(m.group(1))}." if m else ""
 
 
 def katex_folder(folder: Path) -> str:
@@ -595,7 +612,8 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
     for cell in nb.cells:
         if cell.cell_type == "markdown":
             if katex:
-                cell.source, equation = number_equations(cell.source, equation)
+                cell.source, equation = number_equations(cell.source, equation,
+                                                         equation_prefix(Path(path).stem))
             else:
                 cell.source = math_to_mathml(cell.source)
         elif cell.cell_type == "code" and not _visible_outputs(cell):
@@ -904,6 +922,14 @@ td.headline {{ font-size: 85%; overflow-x: auto; }}
 td.headline table {{ border-collapse: collapse; }}
 td.headline td, td.headline th {{ padding: .1rem .4rem; border-bottom: 1px solid #eee; }}
 td.headline pre {{ white-space: pre-wrap; margin: 0; font: inherit; }}
+@media print {{
+  body {{ max-width: none; margin: 0; padding: 0; }}
+  table.dlf-index {{ table-layout: auto; }}
+  table.dlf-index th:nth-child(n) {{ width: auto; }}
+  table.dlf-index td {{ overflow-wrap: break-word; }}
+  table.dlf-index th:nth-child(3) {{ width: 40%; }}
+  tr {{ break-inside: avoid; page-break-inside: avoid; }}
+}}
 </style></head><body>
 <h1>dlfkit report</h1>
 <p>Hwang &amp; Nowak (1989), <i>Dynamic Analysis of Girder Bridges</i>, reproduced with dlfkit
@@ -915,8 +941,8 @@ with {esc(meta['mode'])}.</p>
 </table>
 <p><small>Python {esc(meta['python'])}. Every page opens offline from disk: the figures use
 the one local copy of BokehJS beside the pages ({esc(meta.get('bokeh_js', 'inline'))}), the
-equations are typeset by the copy of KaTeX beside them (katex/, with its fonts), numbered per
-page, and the plotted data of each page are in its CSV files. Code is hidden on the pages; each has a "show code" button.</small></p>
+equations are typeset by the copy of KaTeX beside them (katex/, with its fonts) — the paper's
+with the paper's numbers (Eq 17), the others numbered per page (1.1, 1.2, … on notebook 01) — and the plotted data of each page are in its CSV files. Code is hidden on the pages; each has a "show code" button.</small></p>
 </body></html>
 """
 
@@ -956,6 +982,9 @@ def add_report_parser(subparsers):
                    help="folder holding the notebooks (default: dlfkit's notebooks/)")
     r.add_argument("--timeout", type=float, default=1800.0,
                    help="time limit per notebook cell [s] (default 1800)")
+    r.add_argument("--pdf", action="store_true",
+                   help="also print every page and the index to PDF (NN_name.pdf) with the "
+                        "system Chromium through Playwright, figures drawn and scaled to fit")
     r.set_defaults(func=run_report)
     return r
 
@@ -1019,6 +1048,9 @@ def run_report(args) -> int:
             params["report_mode"] = True
         plans.append((b, params))
 
+    if getattr(args, "pdf", False):
+        from .pdf import require
+        require()                        # no Playwright or Chromium: say so before the run
     out.mkdir(parents=True, exist_ok=True)
     mode = "the notebooks' quick defaults" if args.quick else "the paper's sample sizes"
     print(f"dlfkit report: {len(books)} notebooks from {source} -> {out} ({mode})", flush=True)
@@ -1072,6 +1104,15 @@ def run_report(args) -> int:
     failed = [r["name"] for r in rows if not r["ok"]]
     print(f"dlfkit report: {len(rows) - len(failed)}/{len(rows)} notebooks ok in {total:.1f} s; "
           f"open {out / 'index.html'}", flush=True)
+    if getattr(args, "pdf", False):
+        from .pdf import PdfError, print_pages
+        print("dlfkit report: printing the pages to PDF (Chromium)", flush=True)
+        try:
+            print_pages([out / r["html"] for r in rows] + [out / "index.html"],
+                        log=lambda line: print(line, flush=True))
+        except PdfError as exc:
+            print(f"dlfkit report --pdf: {exc}", file=sys.stderr)
+            return 2
     if failed:
         print(f"dlfkit report: failed: {', '.join(failed)}", file=sys.stderr)
         return 1
