@@ -369,10 +369,12 @@ def main(argv=None) -> int:
         print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except RuntimeError as exc:
+        from dlfkit.app.pdf import PdfError
         from dlfkit.runstore import RunLockedError
-        if not isinstance(exc, RunLockedError):
+        if not isinstance(exc, (RunLockedError, PdfError)):
             raise
-        print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)   # another process
+        # another process holds the run, or --pdf lacks Playwright or Chromium
+        print(f"dlfkit {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
         print(f"dlfkit {args.command}: {exc or 'interrupted'}", file=sys.stderr)

@@ -1,0 +1,70 @@
+"""``dlfkit report --pdf`` (issue #20): every page and the index printed by the system Chromium,
+figures drawn and scaled to fit the paper, not cut at its margin."""
+
+import argparse
+import contextlib
+import io
+
+import pytest
+
+import browser_support as bs
+from dlfkit.app import pdf
+
+pytestmark = pytest.mark.browser
+
+
+def test_print_scale_fits_the_widest_figure():
+    assert pdf.print_scale(700.0) == 1.0
+    s = pdf.print_scale(960.0)
+    assert s < 1.0 and 960.0 * s <= pdf.PAPER_WIDTH_PX
+    assert pdf.print_scale(1e5) == 0.3
+
+
+def test_missing_chromium_is_a_clear_error(monkeypatch, tmp_path):
+    monkeypatch.setenv("DLFKIT_CHROMIUM", str(tmp_path / "no-such-chromium"))
+    with pytest.raises(pdf.PdfError, match="needs Chromium: apt-get install chromium"):
+        pdf.require()
+
+
+def test_report_pdf_prints_pages_whole(tmp_path):
+    exe = bs.require_chromium()
+    bs.require_module("papermill", "pip install -e '.[notebooks]'")
+    from dlfkit.app.report import add_report_parser
+    parser = argparse.ArgumentParser(prog="dlfkit")
+    add_report_parser(parser.add_subparsers())
+    out = tmp_path / "report"
+    args = parser.parse_args(["report", "--out", str(out), "--quick", "--notebooks", "00",
+                              "01", "--pdf"])
+    log = io.StringIO()
+    with contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        status = args.func(args)
+    assert status == 0, log.getvalue()
+    for name in ("00_index", "01_truck_models", "index"):
+        f = out / f"{name}.pdf"
+        assert f.is_file(), (name, log.getvalue())
+        assert f.read_bytes()[:5] == b"%PDF-"
+        assert pdf.pdf_page_count(f) >= 1, name
+        assert f.stat().st_size > 10_000, (name, f.stat().st_size)
+        assert f"{name}.pdf" in log.getvalue()
+    # 01 has four figures and tables: several pages of drawn canvases, not an empty print
+    assert pdf.pdf_page_count(out / "01_truck_models.pdf") >= 3
+    assert (out / "01_truck_models.pdf").stat().st_size > 100_000
+    # figures whole: printed at the scale --pdf chose, every figure lies inside the paper's
+    # printable width (an independent measurement in a print-emulated page)
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=exe, headless=True, args=bs.LAUNCH_ARGS)
+        try:
+            page = b.new_page(viewport={"width": int(pdf.PAPER_WIDTH_PX), "height": 900})
+            page.goto((out / "01_truck_models.html").as_uri(), wait_until="load")
+            page.emulate_media(media="print")
+            info = bs.wait_for_bokeh(page, 4, timeout=30)
+            assert len(info["plots"]) == 4, info
+            right = page.evaluate("""() => Math.max(...[...document.querySelectorAll(
+                '.bk-Figure, .bk-Row, .bk-Column')].map(e => e.getBoundingClientRect().right))""")
+            scale = pdf.print_scale(page.evaluate(
+                "() => document.documentElement.scrollWidth"))
+            assert right * min(scale, 1.0) <= pdf.PAPER_WIDTH_PX + 1, (right, scale)
+            assert not page.locator("nav.dlf-nav").is_visible()      # navigation not printed
+        finally:
+            b.close()
