@@ -197,7 +197,7 @@ def test_calibration_verdict_in_words():
     """Issue #20: the figure's title says the outcome in words, not "(reached: False)"."""
     from dlfkit.ui.captions import calibration_verdict
     assert calibration_verdict(False, 6, 0.03) == \
-        "target (every statistic within ±0.03) not reached within 6 evaluations"
+        "target (±0.03) not reached within 6 evaluations"
     assert calibration_verdict(True, 1200) == "target reached within 1,200 evaluations"
     from pathlib import Path
     from dlfkit.calibration import CalibrationResult
@@ -209,3 +209,4 @@ def test_calibration_verdict_in_words():
     assert "reached:" not in title and "False" not in title and "True" not in title
     assert f"within {len(result.evaluations):,} evaluations" in title
     assert ("not reached" in title) == (not result.reached)
+    assert len(title) * 7.5 < result.figure().children[1].width     # the whole title shows

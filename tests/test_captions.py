@@ -19,7 +19,7 @@ def test_tandem_lift_off_explains_the_walking_beams_hop():
     assert "lumped tandems 0 %, walking beams 98 %, independent axles 5 %" in text
     assert "Walking beams lift a wheel in most crossings" in text
     assert "at 9–11 Hz" in text and "light" in text and "unloads the other" in text
-    assert "moves by −0.050" in text.replace("-", "−")
+    assert "moves by −0.050 against lumped" in text
     calm = study.assign(lift_off_fraction=[0.0, 0.2, 0.0])
     assert "most crossings" not in C.tandem_lift_off(calm)       # no hop: no explanation
     assert "at about 9 Hz" in C.tandem_lift_off(study, 8.85)

@@ -91,8 +91,8 @@ class CalibrationResult:
                 and r.loc[r["target"].idxmin(), "truck"] == r.loc[r["fitted"].idxmin(), "truck"])
 
     def verdict(self) -> str:
-        """The outcome in words: ``"target (every statistic within ±0.03) not reached within
-        6 evaluations"`` (the tolerance and the number of evaluations of this search)."""
+        """The outcome in words: ``"target (±0.03) not reached within 6 evaluations"`` (the
+        tolerance on every statistic and the number of evaluations of this search)."""
         from ..ui.captions import calibration_verdict
         res = self.residuals
         tol = float(np.nanmax(res["tolerance"])) if len(res) and "tolerance" in res else None
@@ -255,7 +255,7 @@ class CalibrationResult:
                                           for w in res["within"]]}, name="residuals")
         tol = float(np.nanmax(res["tolerance"])) if len(res) else 0.0
         f2 = bk_figure(x_range=labels, width=width, height=height,
-                       title=f"residuals of the best set ± 2 SE: {self.verdict()}",
+                       title=f"residuals ± 2 SE: {self.verdict()}",
                        y_axis_label="fitted − target [-]", tools="save")
         f2.vbar(x="label", top="residual", width=0.6, source=src, color="color")
         f2.add_layout(Whisker(source=src, base="label", lower="lower", upper="upper"))

@@ -93,7 +93,7 @@ def tandem_lift_off(study, pitch_hz=None, truck: str = "") -> str:
              "independent": "independent axles"}
     parts = [f"{names.get(k, k.replace('_', ' '))} {_percent(f)}" for k, f in share.items()]
     who = f"the {truck}" if truck else "the truck"
-    text = f"A wheel of {who} leaves the deck in " + ", ".join(parts) + " of the crossings."
+    text = f"Crossings in which a wheel of {who} leaves the deck: " + ", ".join(parts) + "."
     beam = share.get("walking_beam")
     if beam is not None and beam > 0.5:
         freq = ""
@@ -107,9 +107,8 @@ def tandem_lift_off(study, pitch_hz=None, truck: str = "") -> str:
                  "its own inertia: a bump under one axle unloads the other until its wheel "
                  "leaves the deck (docs/model.md §2.7, docs/calibration.md §9).")
         if "lumped" in mean:
-            text += (f" With walking beams the mean "
-                     f"DLF moves by {mean['walking_beam'] - mean['lumped']:+.3f} against the "
-                     "lumped tandems.")
+            change = f"{mean['walking_beam'] - mean['lumped']:+.3f}".replace("-", "−")
+            text += f" With walking beams the mean DLF moves by {change} against lumped tandems."
     return text
 
 
@@ -124,16 +123,16 @@ def calibration_verdict(reached: bool, evaluations: int | None = None,
     evaluations : int, optional
         Evaluations the search used.
     tolerance : float, optional
-        The target's tolerance on every statistic [-].
+        The target's tolerance, the same on every statistic [-].
 
     Returns
     -------
     str
-        E.g. ``"target not reached within 6 evaluations"`` or
-        ``"target reached (every statistic within ±0.03)"``.
+        E.g. ``"target (±0.03) not reached within 6 evaluations"`` or
+        ``"target reached within 361 evaluations"`` (short enough for a figure's title).
     """
     within = f" within {evaluations:,} evaluations" if evaluations is not None else ""
-    tol = f" (every statistic within ±{tolerance:g})" if tolerance is not None else ""
+    tol = f" (±{tolerance:g})" if tolerance is not None else ""
     if reached:
         return f"target reached{tol}{within}"
     return f"target{tol} not reached{within}"
