@@ -256,7 +256,7 @@ def test_report_page_helpers():
 
 #: Notebooks whose every figure has a caption saying what to notice (issue #20).
 CAPTIONED = ("00_index", "01_truck_models", "02_road_roughness", "03_bridge_dynamics",
-             "04_dynamic_load_factor", "05_parameter_studies")
+             "04_dynamic_load_factor", "05_parameter_studies", "06_girder_bridges")
 
 
 @pytest.mark.parametrize("stem", CAPTIONED)
