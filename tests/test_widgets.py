@@ -261,6 +261,8 @@ def test_truck_panel_loops_and_frequencies():
     np.testing.assert_allclose(p.summary["f_lockup"], p.summary["f_envelope"])
     f = p.summary["free_vibration_frequency"]
     assert np.min(np.abs(p.summary["f_envelope"] - f)) < 0.25 * f
+    labels = list(p.sources["free_vibration"].data["label"])   # issue #20: legends in words
+    assert labels and not [t for t in labels if "_" in t], labels
 
 
 def test_bad_settings_report_an_error_not_an_exception():

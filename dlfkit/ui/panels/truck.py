@@ -89,7 +89,7 @@ class _TruckPanel(_TruckWeight):
         q, names = self.bump["q"], self.bump["names"]
         P.set_multi_line(self.figures["free_vibration"], P.multi_line_data(
             [self.bump["t"]] * len(names), [self._d(q[:, j], "short") for j in range(len(names))],
-            list(names)))
+            [n.replace("_", " ") for n in names]))           # legend in words
         P.set_units(self.figures["free_vibration"], y_unit=self._u("short"))
 
     def _summary_lines(self):
