@@ -26,7 +26,7 @@ from .road import (DEFAULT_FADE_IN_LENGTH, DEFAULT_GAMMA_RANGE, ISO8608_CLASSES,
                    TABLE4_MEAN_N, RoadProfile, coefficient_per_cycle)
 from .simulation import (DEFAULT_APPROACH_LENGTH, DEFAULT_DT, largest_time_step,
                          required_profile_range, simulate)
-from .units import FT, KIP, MPH
+from .units import FT, G, KIP, MPH
 from .vehicles.models import Convoy
 from .vehicles.paper_trucks import PAPER_TRUCKS, TruckAssumptions, paper_truck
 
@@ -424,18 +424,24 @@ class CrossingSettings:
             q = quantities.get(f.name)
             if q is not None:
                 rows.append((f.name, to_display(v, q, units), unit_label(q, units)))
-            elif f.name == "mass_per_length":
-                rows.append((f.name, v, "kg/m"))
+            elif f.name == "mass_per_length":        # US: as a weight per length, kip/ft
+                rows.append((f.name, v * G / (KIP / FT), "kip/ft (weight)") if units == "US"
+                            else (f.name, v, "kg/m"))
             else:
-                rows.append((f.name, v, "-" if isinstance(v, float) else ""))
+                rows.append((f.name, v, "–" if isinstance(v, float) else ""))
         return pd.DataFrame(rows, columns=["setting", "value", "unit"]).set_index("setting")
 
     def _repr_html_(self):
         from .ui.plotting import format_number
-        from .ui.tables import table, words
+        from .ui.tables import table
         df = self.to_frame("US")
-        df["value"] = [format_number(v) if isinstance(v, float) else str(v) for v in df["value"]]
-        df.index = [words(n) for n in df.index]
+        df["value"] = [format_number(v) if isinstance(v, float) else
+                       ("none" if isinstance(v, dict) and not v else
+                        ", ".join(f"{k.replace('_', ' ')} = {x}" for k, x in v.items())
+                        if isinstance(v, dict) else
+                        ", ".join(map(str, v)) if isinstance(v, tuple) else str(v))
+                       for v in df["value"]]
+        df.index = [n.replace("_", " ") for n in df.index]      # "n" stays "n"
         df.index.name = "setting"
         return table(df, index=True).to_html()
 

@@ -102,3 +102,10 @@ def test_crossing_settings_show_as_a_formatted_table():
     from dlfkit import scenario
     html = scenario.CrossingSettings()._repr_html_()
     assert 'class="dlf-table"' in html and "gross weight" in html and "gross_weight" not in html
+    import re
+    cells = [re.sub(r"<[^>]+>", "", c).strip() for c in re.findall(r"<td[^>]*>.*?</td>", html, re.S)]
+    i = cells.index("n")                                  # the PSD exponent, not "crossings"
+    assert cells[i + 1] == "1.92" and "crossings" not in cells
+    assert cells[cells.index("extra assumptions") + 1] == "none"          # no "{}"
+    j = cells.index("mass per length")
+    assert cells[j + 1:j + 3] == ["1.733", "kip/ft (weight)"]              # the paper's [P]
