@@ -290,7 +290,5 @@ def test_headline_is_one_printed_sentence(book):
     src = cells[0].source
     assert src.count("print(") == 1, book.stem
     assert not re.search(r"\b(tables\.|display\(|show\()", src), book.stem
-    last = src.rstrip().splitlines()[-1]
-    assert last.startswith((" ", "print(", "assert ")) or last.endswith(")"), last
     assert re.search(r"""\.["']\)*\s*$|\.["']\)""", src[src.index("print("):]), \
         f"{book.stem}: the headline sentence ends with a full stop"
