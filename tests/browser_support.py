@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -58,15 +57,8 @@ LAUNCH_ARGS = [
 ]
 
 
-def chromium_executable() -> str | None:
-    """Path of the system Chromium (``$DLFKIT_CHROMIUM``, Debian's, or on PATH), or None."""
-    env = os.environ.get("DLFKIT_CHROMIUM")
-    if env:
-        return env if os.access(env, os.X_OK) else None
-    for cand in ("/usr/bin/chromium", "/usr/bin/chromium-browser"):
-        if os.access(cand, os.X_OK):
-            return cand
-    return shutil.which("chromium") or shutil.which("chromium-browser")
+# the same lookup as ``dlfkit report --pdf`` ($DLFKIT_CHROMIUM, Debian's, or on PATH)
+from dlfkit.app.pdf import chromium_executable  # noqa: E402
 
 
 def _missing(reason: str):
@@ -360,13 +352,20 @@ def free_port() -> int:
 class VoilaServer:
     """``voila NOTEBOOK`` on 127.0.0.1, a random free port and a token, in its own process group.
 
+    Two ways in: ``plain=False`` is what ``dlfkit voila`` runs (``--template=dlfkit``, the
+    template found through ``JUPYTER_PATH``, in the notebook's folder); ``plain=True`` is a
+    student's ``voila notebooks/NAME.ipynb`` typed in the repository's root, no option: the
+    template comes from the root's ``voila.json`` and the installed environment's Jupyter data
+    path (pyproject's shared-data).
+
     Use as a context manager (or call :meth:`stop`): the server and its kernels are terminated
     on exit, whatever happened, SIGKILL after a grace period.
     """
 
     def __init__(self, notebook: Path, log_path: Path, startup_timeout: float = 90.0,
-                 env: dict | None = None):
+                 env: dict | None = None, plain: bool = False):
         import secrets
+        self.plain = bool(plain)
         self.extra_env = dict(env or {})
         self.notebook = Path(notebook)
         self.log_path = Path(log_path)
@@ -392,9 +391,10 @@ class VoilaServer:
             path.mkdir(parents=True, exist_ok=True)
             env[var] = str(path)
         env.pop("JUPYTER_PATH", None)
-        # dlfkit's Voilà template (`dlfkit voila`): the stock one without its CDN style sheets
-        from dlfkit.app.classroom import voila_env
-        env = voila_env(env)
+        if not self.plain:
+            # dlfkit's Voilà template (`dlfkit voila`): the stock one without its CDN sheets
+            from dlfkit.app.classroom import voila_env
+            env = voila_env(env)
         env.setdefault("OMP_NUM_THREADS", "1")
         env.setdefault("OPENBLAS_NUM_THREADS", "1")
         env["PYDEVD_DISABLE_FILE_VALIDATION"] = "1"
@@ -406,12 +406,15 @@ class VoilaServer:
         for _attempt in range(3):   # a port taken between free_port() and bind: try another
             self.port = free_port()
             self._log = open(self.log_path, "ab")
+            if self.plain:
+                where = [str(self.notebook.resolve().relative_to(REPO))], REPO
+            else:
+                where = [self.notebook.name, "--template=dlfkit"], self.notebook.parent
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "voila", self.notebook.name, "--template=dlfkit",
-                 f"--port={self.port}",
+                [sys.executable, "-m", "voila", *where[0], f"--port={self.port}",
                  "--no-browser", "--Voila.ip=127.0.0.1", f"--token={self.token}",
                  "--show_tracebacks=True"],
-                cwd=self.notebook.parent, env=self._env(), stdin=subprocess.DEVNULL,
+                cwd=where[1], env=self._env(), stdin=subprocess.DEVNULL,
                 stdout=self._log, stderr=subprocess.STDOUT, start_new_session=True)
             try:
                 self._wait_ready()

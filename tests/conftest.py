@@ -113,7 +113,7 @@ def quick_report(tmp_path_factory, kernel_env):
 
 
 #: Test files whose tests share one pytest-xdist worker: they share ``quick_report``.
-REPORT_GROUP = ("test_notebooks.py", "test_browser.py")
+REPORT_GROUP = ("test_notebooks.py", "test_browser.py", "test_pdf.py")
 
 
 #: Files started before the rest: the longest units of work after the report's.
@@ -139,10 +139,10 @@ def pytest_collection_modifyitems(config, items):
 
 @pytest.hookimpl(optionalhook=True)        # a plain run (-p no:xdist) has no such hook
 def pytest_xdist_make_scheduler(config, log):
-    """``--dist loadscope`` (pyproject's addopts) with the report's two files as one unit.
+    """``--dist loadscope`` (pyproject's addopts) with the report's files as one unit.
 
     loadscope keeps each file on one worker: a notebook's nbval cells share one kernel and
-    must run in order, and a module's fixtures are built once. The two files that read the
+    must run in order, and a module's fixtures are built once. The files that read the
     session's ``quick_report`` go together, so it is built once. Units are handed out in
     collection order (longest first, see :func:`pytest_collection_modifyitems`).
     """

@@ -25,20 +25,24 @@ pytestmark = pytest.mark.browser
 NOTEBOOKS = bs.REPO / "notebooks"
 DLF_NOTEBOOK = NOTEBOOKS / "04_dynamic_load_factor.ipynb"
 
-#: Outside requests a Voilà page may make: none with dlfkit's template (`dlfkit voila`), which
-#: drops the stock template's two Font Awesome style sheets from a CDN (issue #20).
+#: Outside requests a Voilà page may make: none with dlfkit's template (`dlfkit voila`, or plain
+#: `voila notebooks/` in the repository's root, whose voila.json names it), which drops the
+#: stock template's two Font Awesome style sheets from a CDN (issue #20).
 VOILA_OUTSIDE_ALLOWED = ()
 
 
 # ================================================================================ fixtures
 @pytest.fixture(scope="module")
 def dlf_app(tmp_path_factory, browser):
-    """Voilà serving notebook 04 on 127.0.0.1:<random> with a token; stopped at module end,
-    whatever the tests did (the finalizer kills its process group, kernels included)."""
+    """Voilà serving notebook 04 on 127.0.0.1:<random> with a token, started as a student
+    would, ``voila notebooks/04_dynamic_load_factor.ipynb`` in the repository's root with no
+    option (so every live test also checks that plain Voilà asks nothing of the outside world);
+    stopped at module end, whatever the tests did (the finalizer kills its process group,
+    kernels included). The first-run test below serves through ``dlfkit voila``'s way."""
     bs.require_module("voila", "pip install -e '.[test]'")
     assert DLF_NOTEBOOK.exists(), DLF_NOTEBOOK
     log = tmp_path_factory.mktemp("voila") / "voila.log"
-    server = bs.VoilaServer(DLF_NOTEBOOK, log)
+    server = bs.VoilaServer(DLF_NOTEBOOK, log, plain=True)
     server.start()
     try:
         yield server
@@ -94,6 +98,9 @@ def test_live_dlf_widgets(browser, dlf_app):
     speed.first.wait_for(state="visible", timeout=120_000)
     info = bs.wait_for_bokeh(page, timeout=60)
     bs.screenshot(page, "live-04-initial")
+    import nbformat
+    title = nbformat.read(DLF_NOTEBOOK, as_version=4).metadata["title"]   # titled page
+    assert page.title() == title and title.startswith("04 — "), page.title()
     assert speed.count() == 1, f"{speed.count()} speed sliders"
     plots = info["plots"]
     assert len(plots) >= 3 and all(p["has_view"] and p["canvas_width"] > 0 and p["rows"] > 0
