@@ -318,8 +318,11 @@ def bokeh_sources(page) -> dict | None:
     return page.evaluate(BOKEH_SOURCES_JS)
 
 
-def wait_for_bokeh(page, n_plots: int | None = None, timeout: float = 60.0) -> dict:
-    """Wait until BokehJS has views for all plots (at least ``n_plots``), with non-zero canvases.
+def wait_for_bokeh(page, n_plots: int | None = None, timeout: float = 60.0,
+                   with_data: bool = False) -> dict:
+    """Wait until BokehJS has views for all plots (at least ``n_plots``), with non-zero canvases
+    (and, ``with_data``, data in every plot: a live panel fills its figures after its first
+    computation, which a loaded machine delays).
 
     Returns the last :func:`bokeh_plots` reading even when it times out, so the caller's
     assertion shows what was missing.
@@ -331,7 +334,8 @@ def wait_for_bokeh(page, n_plots: int | None = None, timeout: float = 60.0) -> d
         plots = info["plots"]
         if info["loaded"] and plots and (n_plots is None or len(plots) >= n_plots) and all(
                 p["has_view"] and min(p["width"], p["height"], p["canvas_width"],
-                                    p["canvas_height"]) > 0 for p in plots):
+                                    p["canvas_height"]) > 0 and (p["rows"] > 0 or not with_data)
+                for p in plots):
             # settle: a second reading a moment later must agree
             page.wait_for_timeout(250)
             again = bokeh_plots(page)

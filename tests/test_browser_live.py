@@ -96,7 +96,7 @@ def test_live_dlf_widgets(browser, dlf_app):
     page.goto(dlf_app.url, wait_until="load", timeout=120_000)
     speed = _slider(page, "speed")
     speed.first.wait_for(state="visible", timeout=120_000)
-    info = bs.wait_for_bokeh(page, timeout=60)
+    info = bs.wait_for_bokeh(page, timeout=120, with_data=True)
     bs.screenshot(page, "live-04-initial")
     import nbformat
     title = nbformat.read(DLF_NOTEBOOK, as_version=4).metadata["title"]   # titled page
