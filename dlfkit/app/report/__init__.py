@@ -56,7 +56,7 @@ PAPER_PARAMETERS = {
 # ------------------------------------------------------------------------------ discovery
 def notebook_dir() -> Path:
     """The workbench's ``notebooks/`` folder (beside the package in a checkout or a wheel)."""
-    here = Path(__file__).resolve().parents[1]        # the dlfkit package
+    here = Path(__file__).resolve().parents[2]        # the dlfkit package
     for candidate in (here / "notebooks", here.parent / "notebooks"):
         if candidate.is_dir() and any(candidate.glob("[0-9][0-9]_*.ipynb")):
             return candidate
@@ -154,7 +154,7 @@ def current_env_kernel_manager():
 def _kernel_env() -> dict:
     """Environment for kernels: they must import this very dlfkit, even from a plain checkout."""
     env = dict(os.environ)
-    root = str(Path(__file__).resolve().parents[2])
+    root = str(Path(__file__).resolve().parents[3])   # the folder holding dlfkit/
     paths = [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
     import site
     site_dirs = set(site.getsitepackages() + [site.getusersitepackages()])
@@ -292,7 +292,7 @@ def katex_folder(folder: Path) -> str:
         The copy's folder name, relative to the pages.
     """
     import shutil
-    source = Path(__file__).parent / "static" / "katex"
+    source = Path(__file__).parent.parent / "static" / "katex"      # dlfkit/app/static
     target = Path(folder) / "katex"
     shutil.copytree(source, target, dirs_exist_ok=True)
     return "katex"
@@ -539,7 +539,7 @@ def bokehjs_file(folder: Path) -> str:
         The report folder.
     """
     import bokeh
-    from ..ui.plotting import inline_resources
+    from ...ui.plotting import inline_resources
     name = f"bokeh-{bokeh.__version__}.min.js"
     target = Path(folder) / name
     if not target.exists():
@@ -625,8 +625,9 @@ def to_html(notebook, path: Path, *, nav: dict | None = None, parameters: dict |
         if table:
             at = 1 if nb.cells and nb.cells[0].cell_type == "markdown" else 0
             nb.cells.insert(at, nbformat.v4.new_markdown_cell(table))
+    templates = Path(__file__).parent.parent / "templates"            # dlfkit/app/templates
     exporter = HTMLExporter(template_name="dlfkit_offline",
-                            extra_template_basedirs=[str(Path(__file__).parent / "templates")])
+                            extra_template_basedirs=[str(templates)])
     body, _ = exporter.from_notebook_node(nb)
     body = body.replace("celltag_dlf-no-output", "dlf-no-output")
     body = re.sub(r"<td>NaN</td>", "<td>–</td>", body)
@@ -1017,7 +1018,7 @@ def run_report(args) -> int:
         raise ValueError(f"dlfkit report needs papermill and nbconvert ({exc}); install them "
                          "with: pip install 'dlfkit[notebooks]'") from None
 
-    from .. import __version__
+    from ... import __version__
 
     source = Path(args.source) if args.source else notebook_dir()
     if not source.is_dir():
@@ -1049,7 +1050,7 @@ def run_report(args) -> int:
         plans.append((b, params))
 
     if getattr(args, "pdf", False):
-        from .pdf import require
+        from ..pdf import require
         require()                        # no Playwright or Chromium: say so before the run
     out.mkdir(parents=True, exist_ok=True)
     mode = "the notebooks' quick defaults" if args.quick else "the paper's sample sizes"
@@ -1073,7 +1074,7 @@ def run_report(args) -> int:
                 nbformat.read(executed, as_version=4)
         if dedupe_bokehjs(nb):
             nbformat.write(nb, executed)
-        from ..ui.tables import repr_artefacts
+        from ...ui.tables import repr_artefacts
         reprs = repr_artefacts(visible_output_text(nb))
         if reprs:
             print(f"  {b.stem}: {len(reprs)} output(s) read like a Python repr, e.g. {reprs[0]}",
@@ -1105,7 +1106,7 @@ def run_report(args) -> int:
     print(f"dlfkit report: {len(rows) - len(failed)}/{len(rows)} notebooks ok in {total:.1f} s; "
           f"open {out / 'index.html'}", flush=True)
     if getattr(args, "pdf", False):
-        from .pdf import PdfError, print_pages
+        from ..pdf import PdfError, print_pages
         print("dlfkit report: printing the pages to PDF (Chromium)", flush=True)
         try:
             print_pages([out / r["html"] for r in rows] + [out / "index.html"],
