@@ -30,6 +30,7 @@ import sys
 import time
 from functools import lru_cache
 from pathlib import Path
+from .contents import (headline, _title, visible_output_text)
 
 __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebooks",
            "notebook_dir", "current_env_kernel_manager", "execute_notebook", "to_html",
@@ -490,34 +491,6 @@ def dedupe_bokehjs(nb) -> int:
     return dropped
 
 
-def visible_output_text(nb) -> str:
-    """The text a reader sees of a notebook's outputs (HTML without tags, else plain text).
-
-    Parameters
-    ----------
-    nb : nbformat.NotebookNode
-        An executed notebook.
-    """
-    parts = []
-    for cell in nb.cells:
-        if cell.cell_type != "code":
-            continue
-        for out in cell.get("outputs", []):
-            data = out.get("data", {})
-            if out.get("output_type") == "stream":
-                parts.append("".join(out.get("text", "")))
-            elif "text/html" in data:
-                text = "".join(data["text/html"])
-                text = re.sub(r"<(script|style)\b.*?</\1>", " ", text, flags=re.S | re.I)
-                parts.append(html.unescape(re.sub(r"<[^>]+>", " ", text)))
-            elif "application/javascript" in data or "application/vnd.bokehjs_exec.v0+json" \
-                    in data or "application/vnd.bokehjs_load.v0+json" in data:
-                continue
-            elif "text/plain" in data:
-                parts.append("".join(data["text/plain"]))
-    return "\n".join(parts)
-
-
 def nbformat_output(html_text: str):
     """A ``display_data`` output holding only ``text/html``.
 
@@ -850,38 +823,6 @@ def write_figure_csvs(notebook, folder: Path) -> list[str]:
         frame.to_csv(folder / name, index=False)
         names.append(name)
     return names
-
-
-def headline(notebook) -> str:
-    """HTML of the outputs of the cells tagged ``headline`` (the page's main result).
-
-    Parameters
-    ----------
-    notebook : nbformat.NotebookNode
-        An executed notebook.
-    """
-    parts = []
-    for cell in notebook.cells:
-        if "headline" not in cell.get("metadata", {}).get("tags", []):
-            continue
-        for o in cell.get("outputs", []):
-            data = o.get("data", {})
-            if "text/html" in data:
-                parts.append("".join(data["text/html"]))
-            elif o.get("output_type") == "stream":
-                parts.append(f"<pre>{html.escape(''.join(o.get('text', '')))}</pre>")
-            elif "text/plain" in data:
-                parts.append(f"<pre>{html.escape(''.join(data['text/plain']))}</pre>")
-    return "".join(parts)
-
-
-def _title(nb) -> str:
-    for cell in nb.cells:
-        if cell.cell_type == "markdown":
-            for line in cell.source.splitlines():
-                if line.startswith("# "):
-                    return line[2:].strip()
-    return ""
 
 
 def _index_page(rows, meta) -> str:
