@@ -30,6 +30,7 @@ import sys
 import time
 from functools import lru_cache
 from pathlib import Path
+from .parameters import (PAPER_PARAMETERS, parse_value, _coerce, parameters_table, show_parameters_used)
 from .bokehjs import (_share_bokehjs, dedupe_bokehjs, nbformat_output, bokehjs_file)
 from .equations import (_MATH, math_to_mathml, _DISPLAY, number_equations, equation_prefix, katex_folder, _katex_head)
 from .contents import (headline, _title, visible_output_text)
@@ -41,19 +42,6 @@ __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebook
            "figure_tables", "write_figure_csvs", "number_equations", "equation_prefix",
            "katex_folder",
            "show_parameters_used"]
-
-#: Parameters of the full report (the paper's sample sizes); ``--quick`` uses none of them.
-PAPER_PARAMETERS = {
-    "02_road_roughness": {"n_profiles": 20, "length_m": 1000.0, "iri_length_m": 1000.0},
-    "03_bridge_dynamics": {"n_speeds": 60},
-    "04_dynamic_load_factor": {"n_weights": 50, "n_profiles": 20,
-                               "profile_counts": [10, 20, 40]},
-    "05_parameter_studies": {"n_samples": 40, "speeds_mph": [25, 35, 45, 55, 65, 75],
-                             "spans_ft": [30, 50, 70, 100, 130, 160, 200],
-                             "iso_classes": ["A", "B", "C", "D", "E"]},
-    "06_girder_bridges": {"n_lateral": 17, "n_weights": 10, "n_profiles": 10,
-                          "wander_sds": [0.1, 0.25, 0.5]},
-}
 
 
 # ------------------------------------------------------------------------------ discovery
@@ -91,36 +79,6 @@ def find_notebooks(source: Path, only=None) -> list[Path]:
             keep += [m for m in match if m not in keep]
         books = sorted(keep)
     return books
-
-
-def parse_value(text: str):
-    """A command-line parameter value: a Python literal or else the text itself.
-
-    Parameters
-    ----------
-    text : str
-        As typed: ``60``, ``0.5``, ``[10, 20]``, ``True``, ``'T5'`` or plain ``T5``.
-    """
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
-
-
-def _coerce(name: str, value, declared: dict, notebook: str):
-    """Match an override to the type the notebook's parameters cell annotates."""
-    kind = declared.get("inferred_type_name", "None")
-    if kind == "float" and isinstance(value, (int, float)) and not isinstance(value, bool):
-        return float(value)
-    if kind == "int" and isinstance(value, float) and value.is_integer():
-        return int(value)
-    expected = {"int": int, "float": float, "bool": bool, "str": str, "list": list,
-                "dict": dict}.get(kind)
-    if expected is not None and (not isinstance(value, expected)
-                                 or (expected is int and isinstance(value, bool))):
-        raise ValueError(f"parameter {name} of {notebook} is {kind} "
-                         f"({declared.get('help', '').strip()}), got {value!r}")
-    return value
 
 
 # ------------------------------------------------------------------------------ execution
@@ -267,65 +225,6 @@ def _nav_bar(nav: dict) -> str:
     parts.append("<button type='button' id='dlf-toggle-code' aria-pressed='false' "
                  "onclick='dlfToggleCode(this)'>show code</button></nav>")
     return "".join(parts)
-
-
-def parameters_table(used: dict, declared: dict) -> str:
-    """The parameters a page ran with, as a small HTML table (name, value, what it is).
-
-    Parameters
-    ----------
-    used : dict
-        Values injected by papermill (they win over the notebook's defaults).
-    declared : dict
-        ``papermill.inspect_notebook`` of the notebook: name -> default, type and help.
-    """
-    esc = html.escape
-    rows = []
-    for name, info in declared.items():
-        if name == "report_mode":
-            continue
-        set_here = name in used
-        value = used[name] if set_here else info.get("default")
-        if not set_here:
-            try:
-                value = ast.literal_eval(str(value))
-            except (ValueError, SyntaxError):
-                pass
-        rows.append(f"<tr class='{'dlf-set' if set_here else ''}'><td><code>{esc(name)}</code>"
-                    f"</td><td>{esc(repr(value) if isinstance(value, str) else str(value))}</td>"
-                    f"<td>{esc((info.get('help') or '').strip())}"
-                    f"{' (set for this report)' if set_here else ''}</td></tr>")
-    if not rows:
-        return ""
-    return ("<details class='dlf-parameters' open><summary>Parameters of this run</summary>"
-            "<table class='dlf-params'><tr><th>parameter</th><th>value</th><th>meaning</th></tr>"
-            + "".join(rows) + "</table></details>")
-
-
-def show_parameters_used(source: str, used: dict) -> str:
-    """The ``parameters`` cell's source with the values this run used in place of the defaults.
-
-    ``n_weights: int = 5  # ...`` reads ``n_weights: int = 50  # ... (this report; default 5)``
-    when the report injected 50, so "show code" shows what the page ran with.
-
-    Parameters
-    ----------
-    source : str
-        The parameters cell.
-    used : dict
-        Values injected for this run.
-    """
-    lines = []
-    for line in source.splitlines():
-        m = re.match(r"^(\s*)([A-Za-z_]\w*)(\s*(?::[^=]+)?=\s*)([^#]*?)(\s*)(#.*)?$", line)
-        if m and m.group(2) in used and m.group(2) != "report_mode":
-            value = repr(used[m.group(2)])
-            if value != m.group(4).strip():
-                note = f"(this report; default {m.group(4).strip()})"
-                comment = f"{m.group(6)} {note}" if m.group(6) else f"# {note}"
-                line = f"{m.group(1)}{m.group(2)}{m.group(3)}{value}  {comment}"
-        lines.append(line)
-    return "\n".join(lines)
 
 
 def _visible_outputs(cell) -> bool:
