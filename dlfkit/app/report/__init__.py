@@ -30,6 +30,7 @@ import sys
 import time
 from functools import lru_cache
 from pathlib import Path
+from .notebooks import (notebook_dir, find_notebooks)
 from .parameters import (PAPER_PARAMETERS, parse_value, _coerce, parameters_table, show_parameters_used)
 from .bokehjs import (_share_bokehjs, dedupe_bokehjs, nbformat_output, bokehjs_file)
 from .equations import (_MATH, math_to_mathml, _DISPLAY, number_equations, equation_prefix, katex_folder, _katex_head)
@@ -45,40 +46,6 @@ __all__ = ["PAPER_PARAMETERS", "add_report_parser", "run_report", "find_notebook
 
 
 # ------------------------------------------------------------------------------ discovery
-def notebook_dir() -> Path:
-    """The workbench's ``notebooks/`` folder (beside the package in a checkout or a wheel)."""
-    here = Path(__file__).resolve().parents[2]        # the dlfkit package
-    for candidate in (here / "notebooks", here.parent / "notebooks"):
-        if candidate.is_dir() and any(candidate.glob("[0-9][0-9]_*.ipynb")):
-            return candidate
-    raise ValueError(f"the workbench notebooks were not found beside {here}; "
-                     "give their folder with --source DIR")
-
-
-def find_notebooks(source: Path, only=None) -> list[Path]:
-    """The numbered notebooks ``NN_name.ipynb`` in ``source``, in order, optionally filtered.
-
-    Parameters
-    ----------
-    source : pathlib.Path
-        Folder to search.
-    only : sequence of str, optional
-        Names or number prefixes to keep (``"04"``, ``"04_dynamic_load_factor"``).
-    """
-    books = sorted(p for p in Path(source).glob("[0-9][0-9]_*.ipynb"))
-    if not books:
-        raise ValueError(f"no notebooks named NN_*.ipynb in {source}")
-    if only:
-        keep = []
-        for key in only:
-            match = [b for b in books if b.stem == key or b.stem.split("_")[0] == key
-                     or b.name == key]
-            if not match:
-                raise ValueError(f"--notebooks {key!r} matches none of "
-                                 f"{[b.stem for b in books]}")
-            keep += [m for m in match if m not in keep]
-        books = sorted(keep)
-    return books
 
 
 # ------------------------------------------------------------------------------ execution
