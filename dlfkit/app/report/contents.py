@@ -1,7 +1,8 @@
 """What an executed notebook says to its reader: its title, headline result and output text.
 
-The report reads these from the executed notebook itself (not from the page), so the index, the
-navigation bar and the check for outputs that read like a Python repr see what the reader sees.
+They are read from the notebook, not from its HTML page, because the report needs them before
+and beside the pages: the navigation bar's titles, the index's rows and the check for outputs
+that read like a Python repr.
 """
 
 from __future__ import annotations

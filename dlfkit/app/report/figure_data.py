@@ -1,7 +1,7 @@
 """The data beside the pages: what each bokeh figure plotted, read back from the executed notebook.
 
 A figure shown with ``bokeh.io.show`` carries its data sources in the output's JavaScript
-(``docs_json``, large arrays base64 and gzipped); :func:`plotted_data` decodes them, and the
+(``docs_json``; arrays as base64, large ones gzipped); :func:`plotted_data` decodes them, and the
 report writes them as one long CSV per page (:func:`data_csv`) and one wide CSV per figure
 with the axes' names and units as column names (:func:`figure_tables`,
 :func:`write_figure_csvs`).

@@ -1,5 +1,4 @@
-"""The report's index page: one row per notebook with its headline result, status, time and files.
-"""
+"""The report's index page: one row per notebook with its headline result, status, time and files."""
 
 from __future__ import annotations
 

@@ -1,5 +1,4 @@
-"""Where the workbench notebooks are and which of them a report runs.
-"""
+"""Where the workbench notebooks are and which of them a report runs."""
 
 from __future__ import annotations
 
