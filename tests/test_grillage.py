@@ -436,3 +436,10 @@ def test_a_failed_update_exports_nothing_stale():
     assert p.error and "nothing to export" in p._export_html()
     with pytest.raises(ValueError, match="the last update failed"):
         p.data_csv()
+
+
+def test_a_wheel_path_needs_a_deck_with_wheel_positions(paper):
+    from dlfkit.bridges.grillage.wheel_path import WheelPath
+    with pytest.raises(TypeError, match="deck must be a dlfkit.bridges.Grillage.*SimplySupported"):
+        WheelPath(SimplySupported.paper_example(), ((0.0,),))
+    assert isinstance(paper.wheel_path([[paper.lane_centre(0)]]), WheelPath)

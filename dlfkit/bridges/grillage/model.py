@@ -16,6 +16,7 @@ from ..simple import PAPER_FLEXURAL_RIGIDITY, PAPER_SPAN
 from .assembly import MAX_DOFS, _FE, solve  # noqa: F401 - MAX_DOFS re-exported
 from .elements import _hermite, _linear
 from .influence import _Responses
+from .wheel_path import WheelPath
 
 __all__ = ["Grillage", "Diaphragm", "DEFAULT_N_ELEMENTS", "DEFAULT_GRILLAGE_MODES",
            "LANE_WIDTH", "MAX_DOFS", "SMALL_SHARE"]
@@ -401,7 +402,6 @@ class Grillage(_Responses, BeamBridge):
             For each contact (axle), the lateral positions of its wheels [m across], each
             carrying an equal share of the axle's force; every wheel on the roadway.
         """
-        from .wheel_path import WheelPath
         return WheelPath(self, tuple(tuple(float(v) for v in w) for w in wheels))
 
     def check_wheels(self, wheels, name="lateral_position") -> None:

@@ -8,7 +8,6 @@ import numpy as np
 
 from ...responses import Deflection, Reaction, Response
 from ..base import BeamBridge
-from .model import Grillage
 
 __all__ = ["WheelPath"]
 
@@ -30,12 +29,14 @@ class WheelPath(BeamBridge):
         Lateral wheel positions of each contact [m across], on the roadway.
     """
 
-    deck: Grillage
+    deck: BeamBridge               # a Grillage (its module builds wheel paths: no import back)
     wheels: tuple
 
     def __post_init__(self):
-        if not isinstance(self.deck, Grillage):
-            raise TypeError("deck must be a dlfkit.bridges.Grillage")
+        if not (isinstance(self.deck, BeamBridge) and callable(getattr(self.deck, "check_wheels",
+                                                                         None))):
+            raise TypeError("deck must be a dlfkit.bridges.Grillage (a deck with wheel "
+                            f"positions across it), got {type(self.deck).__name__}")
         flat = [v for w in self.wheels for v in w]
         if not flat or any(len(w) == 0 for w in self.wheels):
             raise ValueError("wheels must give one or more wheel positions per contact")
