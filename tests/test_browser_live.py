@@ -381,3 +381,29 @@ def test_first_run_on_a_fresh_install_says_it_compiles(browser, tmp_path):
         assert "DLF = " in _crossing_summary(page)
         bs.screenshot(page, "live20-first-run-done")
         _no_widget_errors(page, watch)
+
+
+def test_first_run_read_while_the_notebook_runs_reaches_the_page(browser, tmp_path):
+    """An empty compile cache, and a later cell that reads the panel's results while the
+    notebook still runs (as notebook 04's cells do): the first draw then happens before Voilà's
+    page listens to the widgets, and must still reach it (the figures with their data)."""
+    import copy
+    import json
+    bs.require_module("voila", "pip install -e '.[test]'")
+    notebook = copy.deepcopy(FIRST_RUN_NOTEBOOK)
+    notebook["cells"].append({"cell_type": "code", "execution_count": None,
+                              "id": "read-results", "metadata": {}, "outputs": [],
+                              "source": "print(round(crossing.summary['dlf'], 3))\n"})
+    nb = tmp_path / "read_while_running.ipynb"
+    nb.write_text(json.dumps(notebook))
+    cache = tmp_path / "numba-cache"
+    cache.mkdir()
+    server = bs.VoilaServer(nb, tmp_path / "voila.log", env={"NUMBA_CACHE_DIR": str(cache)})
+    with server:
+        page, watch = browser.page()
+        page.goto(server.url, wait_until="load", timeout=180_000)
+        _slider(page, "speed").first.wait_for(state="visible", timeout=180_000)
+        info = bs.wait_for_bokeh(page, timeout=60, with_data=True)
+        assert info["plots"] and all(p["rows"] > 0 for p in info["plots"]), info["plots"]
+        assert "DLF = " in _crossing_summary(page)
+        _no_widget_errors(page, watch)

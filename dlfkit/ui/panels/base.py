@@ -151,6 +151,7 @@ class Panel:
         self._timer = None
         self._pending_first = False
         self._warm = None
+        self._bokeh = None                 # the jupyter_bokeh widget, once shown
         self._error: str | None = None
         self._summary: dict = {}
         self.figures: dict = {}
@@ -194,6 +195,12 @@ class Panel:
             self._warm.join()
         self._pending_first = False
         self.update()
+        if self._bokeh is not None:
+            # The first draw came after the figures were shown, perhaps while the notebook
+            # still ran (a later cell read the results): Voilà's page connects its widgets
+            # only once the notebook has run, and misses the bokeh patches sent before. The
+            # whole document in the widget's own state reaches any page, whenever it connects.
+            self._bokeh.update_from_model(self.layout)
 
     @property
     def summary(self) -> dict:
@@ -696,7 +703,8 @@ class Panel:
                           layout=W.Layout(width=f"{CONTROLS_WIDTH}px",
                                           flex=f"0 0 {CONTROLS_WIDTH}px"))
             left.add_class("dlf-controls")
-            right = W.VBox([BokehModel(self.layout, layout=W.Layout(width="100%"))],
+            self._bokeh = BokehModel(self.layout, layout=W.Layout(width="100%"))
+            right = W.VBox([self._bokeh],
                            layout=W.Layout(flex=f"1 1 {P.MIN_WIDTH + 40}px",
                                            min_width=f"{P.MIN_WIDTH}px"))
             right.add_class("dlf-figures")
