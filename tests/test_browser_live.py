@@ -357,17 +357,21 @@ FIRST_RUN_NOTEBOOK = {
     "nbformat": 4, "nbformat_minor": 5}
 
 
+def _fresh_install_server(tmp_path, notebook: dict) -> "bs.VoilaServer":
+    """Voilà (``dlfkit voila``'s way) on ``notebook`` with an empty compile cache."""
+    import json
+    bs.require_module("voila", "pip install -e '.[test]'")
+    nb = tmp_path / "fresh_install.ipynb"
+    nb.write_text(json.dumps(notebook))
+    cache = tmp_path / "numba-cache"
+    cache.mkdir()
+    return bs.VoilaServer(nb, tmp_path / "voila.log", env={"NUMBA_CACHE_DIR": str(cache)})
+
+
 def test_first_run_on_a_fresh_install_says_it_compiles(browser, tmp_path):
     """An empty compile cache (a fresh install): the panel is on the page with "compiling the
     engine once" before the first crossing, then draws it and says "up to date"."""
-    import json
-    bs.require_module("voila", "pip install -e '.[test]'")
-    nb = tmp_path / "first_run.ipynb"
-    nb.write_text(json.dumps(FIRST_RUN_NOTEBOOK))
-    cache = tmp_path / "numba-cache"
-    cache.mkdir()
-    server = bs.VoilaServer(nb, tmp_path / "voila.log", env={"NUMBA_CACHE_DIR": str(cache)})
-    with server:
+    with _fresh_install_server(tmp_path, FIRST_RUN_NOTEBOOK) as server:
         page, watch = browser.page()
         page.set_viewport_size({"width": 1366, "height": 768})
         page.goto(server.url, wait_until="load", timeout=120_000)
@@ -388,18 +392,11 @@ def test_first_run_read_while_the_notebook_runs_reaches_the_page(browser, tmp_pa
     notebook still runs (as notebook 04's cells do): the first draw then happens before Voilà's
     page listens to the widgets, and must still reach it (the figures with their data)."""
     import copy
-    import json
-    bs.require_module("voila", "pip install -e '.[test]'")
     notebook = copy.deepcopy(FIRST_RUN_NOTEBOOK)
     notebook["cells"].append({"cell_type": "code", "execution_count": None,
                               "id": "read-results", "metadata": {}, "outputs": [],
                               "source": "print(round(crossing.summary['dlf'], 3))\n"})
-    nb = tmp_path / "read_while_running.ipynb"
-    nb.write_text(json.dumps(notebook))
-    cache = tmp_path / "numba-cache"
-    cache.mkdir()
-    server = bs.VoilaServer(nb, tmp_path / "voila.log", env={"NUMBA_CACHE_DIR": str(cache)})
-    with server:
+    with _fresh_install_server(tmp_path, notebook) as server:
         page, watch = browser.page()
         page.goto(server.url, wait_until="load", timeout=180_000)
         _slider(page, "speed").first.wait_for(state="visible", timeout=180_000)

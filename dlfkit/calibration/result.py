@@ -13,9 +13,35 @@ import pandas as pd
 
 from .parameters import Parameter, _plain
 
-__all__ = ['CalibrationResult']
+__all__ = ['CalibrationResult', 'calibration_verdict']
 
 _FORMAT = "dlfkit-calibration-1"
+
+
+def calibration_verdict(reached: bool, evaluations: int | None = None,
+                        tolerance: float | None = None) -> str:
+    """A calibration's outcome in words (for a figure's title or a caption).
+
+    Parameters
+    ----------
+    reached : bool
+        Whether the target was reached.
+    evaluations : int, optional
+        Evaluations the search used.
+    tolerance : float, optional
+        The target's tolerance, the same on every statistic [-].
+
+    Returns
+    -------
+    str
+        E.g. ``"target (±0.03) not reached within 6 evaluations"`` or
+        ``"target reached within 361 evaluations"`` (short enough for a figure's title).
+    """
+    within = f" within {evaluations:,} evaluations" if evaluations is not None else ""
+    tol = f" (±{tolerance:g})" if tolerance is not None else ""
+    if reached:
+        return f"target reached{tol}{within}"
+    return f"target{tol} not reached{within}"
 
 
 @dataclass(eq=False)
@@ -93,7 +119,6 @@ class CalibrationResult:
     def verdict(self) -> str:
         """The outcome in words: ``"target (±0.03) not reached within 6 evaluations"`` (the
         tolerance on every statistic and the number of evaluations of this search)."""
-        from ..ui.captions import calibration_verdict
         res = self.residuals
         tol = float(np.nanmax(res["tolerance"])) if len(res) and "tolerance" in res else None
         return calibration_verdict(bool(self.reached), int(len(self.evaluations)), tol)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import html
 
+from ..calibration.result import calibration_verdict  # noqa: F401 - a caption too
+
 __all__ = ["NOTICE", "notice", "notice_html", "is_caption", "tandem_lift_off",
            "calibration_verdict"]
 
@@ -110,29 +112,3 @@ def tandem_lift_off(study, pitch_hz=None, truck: str = "") -> str:
             change = f"{mean['walking_beam'] - mean['lumped']:+.3f}".replace("-", "−")
             text += f" With walking beams the mean DLF moves by {change} against lumped tandems."
     return text
-
-
-def calibration_verdict(reached: bool, evaluations: int | None = None,
-                        tolerance: float | None = None) -> str:
-    """A calibration's outcome in words (for a figure's title or a caption).
-
-    Parameters
-    ----------
-    reached : bool
-        Whether the target was reached.
-    evaluations : int, optional
-        Evaluations the search used.
-    tolerance : float, optional
-        The target's tolerance, the same on every statistic [-].
-
-    Returns
-    -------
-    str
-        E.g. ``"target (±0.03) not reached within 6 evaluations"`` or
-        ``"target reached within 361 evaluations"`` (short enough for a figure's title).
-    """
-    within = f" within {evaluations:,} evaluations" if evaluations is not None else ""
-    tol = f" (±{tolerance:g})" if tolerance is not None else ""
-    if reached:
-        return f"target reached{tol}{within}"
-    return f"target{tol} not reached{within}"
