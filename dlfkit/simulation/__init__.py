@@ -42,6 +42,7 @@ import warnings
 import numpy as np
 
 from .. import _validate as V
+from .._blas import one_blas_thread
 from .._kernel import LANES
 from .._kernel_lanes import run_groups
 from .._kernel_single import run_single
@@ -239,6 +240,7 @@ def warm_up(batch: bool = False, background: bool = False):
 _REFINE.flags.writeable = False
 
 
+@one_blas_thread
 def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = None, *,
              responses=None, approach_length=DEFAULT_APPROACH_LENGTH, dt=DEFAULT_DT,
              free_vibration=0.0, lift_off: bool = True, history: bool = True,

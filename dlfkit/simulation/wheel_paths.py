@@ -49,16 +49,24 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
     table depends on the speed, as ``speed * slope``: it is that product of the remembered
     unscaled slopes, the same bits as the deck's own ``dphi *= speed``."""
     step = speed * (0.5 * dt)
+    # past the step where every axle has left the deck the tables are zero (a deck field is
+    # zero off the deck): they are computed and remembered up to there, so crossings that
+    # ring down for times of their own share them, and padded with zeros after
+    n_on = _steps_on_deck(bridge.length, geoms, x_front0, step, n_steps)
     key = (bridge, tuple(responses), geoms.shape, geoms.tobytes(), float(x_front0),
-           float(step), int(n_steps), method)
+           float(step), n_on, method)
     try:
-        hit = _STEP_TABLES.get(key)
+        with _TABLES_LOCK:
+            hit = _STEP_TABLES.pop(key, None)
+            if hit is not None:                 # the most recently used last
+                _STEP_TABLES[key] = hit
     except TypeError:
         hit, key = None, None
     if hit is None:
         # speed 1 and time step 2 step: the same positions (exact), slopes unscaled
         hit = _compute_bridge_tables(bridge, responses, geoms, x_front0, 1.0, 2.0 * step,
-                                     n_steps, method)
+                                     n_on, method)
+        hit = hit + (_live_rows(hit[1]),)
         if key is not None and sum(a.nbytes for a in hit) <= _TABLES_MAX_BYTES:
             for a in hit:
                 a.flags.writeable = False
@@ -66,10 +74,51 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
                 while len(_STEP_TABLES) >= _STEP_TABLES_MAX:
                     _STEP_TABLES.pop(next(iter(_STEP_TABLES)))
                 _STEP_TABLES[key] = hit
-    phi, dphi = hit[0], hit[1]
-    vphi = dphi * speed if speed != 1.0 else dphi
+    if n_on < n_steps:
+        hit = _padded(hit, n_steps)
+    phi, dphi, live = hit[0], hit[1], hit[-1]
+    if speed == 1.0:
+        vphi = dphi
+    else:
+        # only the rows with a nonzero slope are scaled (the others stay zero): the same bits
+        # as dphi * speed, a fraction of the work when most half-steps are on the approach
+        vphi = np.zeros_like(dphi)
+        flat, rows = vphi.reshape(-1, *dphi.shape[2:]), dphi.reshape(-1, *dphi.shape[2:])
+        flat[live] = rows[live] * speed
     vphi.flags.writeable = False
-    return (phi, vphi) + tuple(hit[2:])
+    return (phi, vphi) + tuple(hit[2:-1])
+
+
+def _steps_on_deck(length, geoms, x_front0, step, n_steps) -> int:
+    """The whole steps of a crossing up to one past the last with an axle on the deck (at
+    most ``n_steps``): the front axle at ``x_front0 + 2 k step``."""
+    reach = float(np.max(geoms)) if geoms.size else 0.0
+    past = int(np.ceil((float(length) + reach - float(x_front0)) / (2.0 * step))) + 1
+    return int(min(int(n_steps), max(past, 1)))
+
+
+def _padded(tables, n_steps):
+    """Tables of fewer steps padded with zeros to ``n_steps`` (half-step tables ``2 n + 1``
+    long, whole-step tables ``n + 1``); the modal coefficients and live rows as they are."""
+    phi, dphi, infl_k, infl, coef, corr, deck, live = tables
+
+    def pad(a, n):
+        out = np.zeros((a.shape[0], n) + a.shape[2:], dtype=a.dtype)
+        out[:, :a.shape[1]] = a
+        out.flags.writeable = False
+        return out
+    half, full = 2 * n_steps + 1, n_steps + 1
+    # live rows index (geometry, half-step) rows: re-index them for the longer half-step axis
+    G, h0 = dphi.shape[:2]
+    live = (live // h0) * half + live % h0
+    return (pad(phi, half), pad(dphi, half), pad(infl_k, full), pad(infl, full), coef, corr,
+            pad(deck, half), live)
+
+
+def _live_rows(dphi):
+    """Indices of the ``(geometry, half-step)`` rows of ``dphi`` that hold a nonzero value."""
+    flat = dphi.reshape(dphi.shape[0] * dphi.shape[1], -1)
+    return np.flatnonzero(np.any(flat != 0.0, axis=1))
 
 
 def _bridge_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):

@@ -166,9 +166,17 @@ class _Responses:
                 out += [fe.dof(e, g, 0), fe.dof(e, g, 1), fe.dof(e + 1, g, 0), fe.dof(e + 1, g, 1)]
         return sorted(set(out))
 
-    def _local_at(self, response, p):
+    def _local_many(self, responses, p):
+        """:meth:`_local_at` of several responses at the same located points: the work one
+        section shares (the points in its element, their clamped-clamped values) is done once
+        for the responses at it, every girder of a section: the same numbers."""
+        memo = {}
+        return [self._local_at(r, p, memo) for r in responses]
+
+    def _local_at(self, response, p, memo=None):
         """The clamped-clamped part of a load inside the response's element(s), per newton,
-        at located points ``p`` (flat)."""
+        at located points ``p`` (flat); ``memo`` (a dict) shares a section's work between the
+        responses of one call (:meth:`_local_many`)."""
         out = np.zeros(p.x.shape)
         if isinstance(response, Reaction):
             return out
@@ -182,40 +190,57 @@ class _Responses:
                 side = "left" if response.x >= self.length else response.side
             e, xi = self._element_at(response.x, side)
             parts = ((e, xi, 1.0),)
-        xs = fe.x
         for e, xi, wgt in parts:
-            he = fe.h[e]
-            a = p.x - xs[e]
-            sel = np.flatnonzero((a >= 0) & (a <= he))
-            if sel.size == 0:
+            key = (type(response), side, e, xi)
+            part = None if memo is None else memo.get(key)
+            if part is None:
+                part = self._local_part(response, side, e, xi, p)
+                if memo is not None:
+                    memo[key] = part
+            if part[0].size == 0:
                 continue
-            aa = np.clip(a[sel], 0.0, he)
-            s = xi * he
-            if isinstance(response, Deflection):
-                val = _clamped(aa, s, he, 0)
-            elif isinstance(response, Moment):
-                val = _clamped(aa, s, he, 2)
-            else:
-                val = _clamped(aa, s, he, 3)                         # V(x+) under the load
-                if side == "left":                                   # V(x-): it is right of x
-                    val = np.where(aa == s, val + 1.0, val)
-            i0, i1, Hy = p.i0[sel], p.i1[sel], p.Hy[sel]
+            sel, val, i0, i1, Hy = part
             for g in self._girders_of(response):
                 # the load's share on girder line g (the w weight of its line across)
-                share = Hy[:, 0] if fe.ng == 1 else (np.where(i0 == g, Hy[:, 0], 0.0)
-                                                     + np.where(i1 == g, Hy[:, 2], 0.0))
+                share = None if memo is None else memo.get((key, g))
+                if share is None:
+                    share = Hy[:, 0] if fe.ng == 1 else (np.where(i0 == g, Hy[:, 0], 0.0)
+                                                         + np.where(i1 == g, Hy[:, 2], 0.0))
+                    if memo is not None:
+                        memo[(key, g)] = share
                 scale = 1.0 / EI[g] if isinstance(response, Deflection) else 1.0
                 out[sel] += wgt * scale * share * val
         if isinstance(response, Deflection) and response.girder is None:
             out /= fe.ng
         return out
 
+    def _local_part(self, response, side, e, xi, p):
+        """The points of ``p`` inside element ``e`` and their clamped-clamped values for a
+        ``response`` of its kind at local coordinate ``xi`` (with their lines and weights)."""
+        fe = self._fe
+        he = fe.h[e]
+        a = p.x - fe.x[e]
+        sel = np.flatnonzero((a >= 0) & (a <= he))
+        if sel.size == 0:
+            return (sel,)
+        aa = np.clip(a[sel], 0.0, he)
+        s = xi * he
+        if isinstance(response, Deflection):
+            val = _clamped(aa, s, he, 0)
+        elif isinstance(response, Moment):
+            val = _clamped(aa, s, he, 2)
+        else:
+            val = _clamped(aa, s, he, 3)                         # V(x+) under the load
+            if side == "left":                                   # V(x-): it is right of x
+                val = np.where(aa == s, val + 1.0, val)
+        return sel, val, p.i0[sel], p.i1[sel], p.Hy[sel]
+
     def _influence_at(self, responses, p):
         """Influence values of several responses at located points: ``p.shape + (R,)``."""
         fields = np.concatenate([self._adjoint(r) for r in responses], axis=-1)
         val = self._field_at(fields, p, 0).reshape(-1, len(responses))
-        for k, r in enumerate(responses):
-            val[:, k] += np.where(p.on, self._local_at(r, p), 0.0)
+        for k, loc in enumerate(self._local_many(responses, p)):
+            val[:, k] += np.where(p.on, loc, 0.0)
         return val.reshape(p.shape + (len(responses),))
 
     def _influence_many(self, responses, x, y):

@@ -12,6 +12,32 @@ from ..base import BeamBridge
 __all__ = ["WheelPath", "LineBasis"]
 
 
+def _on_deck_rows(evaluate, x, length):
+    """``evaluate(x)`` at the rows of ``x`` (its last axis the contacts) where some contact is
+    on the deck ``0 <= x <= length``, zeros at the others: what ``evaluate`` gives there.
+
+    A deck field is zero off the deck (:meth:`Grillage._locate_x`'s mask) and each point is
+    evaluated on its own, so the values are those of ``evaluate(x)``, bit for bit; the engine's
+    tables spend half their points on the approach, where no wheel is on the deck. ``evaluate``
+    returns an array or a tuple of arrays shaped ``x.shape + ...``.
+    """
+    x = np.asarray(x, float)
+    flat = x.reshape(-1, x.shape[-1]) if x.ndim else x.reshape(1, 1)
+    on = np.any((flat >= 0.0) & (flat <= length), axis=1)
+    if on.all() or x.ndim < 2:
+        return evaluate(x)
+    rows = np.flatnonzero(on)
+    part = evaluate(flat[rows] if rows.size else flat[:1])
+    many = isinstance(part, tuple)
+
+    def scatter(a):
+        out = np.zeros((flat.shape[0],) + a.shape[1:], dtype=a.dtype)
+        if rows.size:
+            out[rows] = a
+        return out.reshape(x.shape[:-1] + a.shape[1:])
+    return tuple(scatter(a) for a in part) if many else scatter(part)
+
+
 @dataclass(frozen=True)
 class WheelPath(BeamBridge):
     """A :class:`Grillage` seen along the wheel paths of a vehicle's contacts (the engine's view).
@@ -151,16 +177,20 @@ class WheelPath(BeamBridge):
         """
         responses = tuple(responses)
         self._check_contacts(positions)
+        return _on_deck_rows(lambda x: self._influence_many(responses, x), positions,
+                             self.length)
+
+    def _influence_many(self, responses, positions):
         deck = self.deck
         fields = np.concatenate([deck._adjoint(r) for r in responses], axis=-1)
         val = deck._along_contacts(fields, positions, self.wheels)
         # the clamped-clamped term of loads inside a response's element, per wheel
         for p, wt in self._wheel_points(positions):
             on = p.on
-            for k, r in enumerate(responses):
+            for k, (r, loc) in enumerate(zip(responses, deck._local_many(responses, p))):
                 if isinstance(r, Reaction):
                     continue
-                loc = np.where(on, deck._local_at(r, p), 0.0).reshape(p.shape)
+                loc = np.where(on, loc, 0.0).reshape(p.shape)
                 val[..., k] += loc * wt
         return val
 
@@ -169,7 +199,10 @@ class WheelPath(BeamBridge):
 
     def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
         pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        phi, dphi = self.deck._along_contacts(self.deck._fe.modes, pos, self.wheels, slope=True)
+        modes = self.deck._fe.modes
+        phi, dphi = _on_deck_rows(
+            lambda x: self.deck._along_contacts(modes, x, self.wheels, slope=True), pos,
+            self.length)
         if slope_scale != 1.0:
             dphi *= slope_scale
         return phi, dphi
@@ -327,7 +360,9 @@ class LineBasis(BeamBridge):
 
     def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
         pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        phi, dphi = self._along(self.deck._fe.modes, pos, slope=True)
+        modes = self.deck._fe.modes
+        phi, dphi = _on_deck_rows(lambda x: self._along(modes, x, slope=True), pos,
+                                  self.length)
         if slope_scale != 1.0:
             dphi *= slope_scale
         return phi, dphi
@@ -342,10 +377,14 @@ class LineBasis(BeamBridge):
         positions : array_like
             Positions along the bridge [m].
         """
-        from .model import _Points
         responses = tuple(responses)
+        return _on_deck_rows(lambda x: self._influence_many(responses, x), positions,
+                             self.length)
+
+    def _influence_many(self, responses, x):
+        from .model import _Points
         deck = self.deck
-        x = np.asarray(positions, float)
+        x = np.asarray(x, float)
         fields = np.concatenate([deck._adjoint(r) for r in responses], axis=-1)
         val = self._along(fields, x)
         # the clamped-clamped term of a load inside a response's element: on the w column of
@@ -359,9 +398,9 @@ class LineBasis(BeamBridge):
                 continue
             lines = np.full(xf.size, line, np.int64)
             p = _Points(x.shape, xf, e, xi, h, on, lines, lines, one)
-            for k, r in enumerate(responses):
+            for k, (r, loc) in enumerate(zip(responses, deck._local_many(responses, p))):
                 if isinstance(r, Reaction):
                     continue
-                loc = np.where(on, deck._local_at(r, p), 0.0).reshape(x.shape)
+                loc = np.where(on, loc, 0.0).reshape(x.shape)
                 val[..., j, k] += loc
         return val
