@@ -580,16 +580,17 @@ class Grillage(_Responses, BeamBridge):
                     T[k] += wt * Hy[j, cy] * fld[:, line, 2]
         return A, B, T
 
-    def _along_contacts(self, fld, x, wheels, slope=False):
+    def _along_contacts(self, fld, x, wheels, slope=False, combined=None):
         """A nodal field along the contacts' wheel paths: ``x`` has the contacts on its last
-        axis; returns ``x.shape + (C,)`` values (and x-slopes)."""
+        axis; returns ``x.shape + (C,)`` values (and x-slopes). ``combined``: the field's
+        :meth:`_combine` at these wheels, if the caller remembers it."""
         from ._fields import eval_lines
         x = np.asarray(x, float)
         shape = x.shape
         xf = np.ascontiguousarray(x.ravel())
         e, xi, h, on = self._locate_x(xf)
         contact = np.ascontiguousarray(np.broadcast_to(np.arange(shape[-1]), shape).ravel())
-        A, B, T = self._combine(fld, wheels)
+        A, B, T = self._combine(fld, wheels) if combined is None else combined
         C = fld.shape[-1]
         val = np.empty((xf.size, C))
         slo = np.empty((xf.size, C)) if slope else np.empty((1, C))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,6 +11,11 @@ from ...responses import Deflection, Reaction, Response
 from ..base import BeamBridge
 
 __all__ = ["WheelPath", "LineBasis"]
+
+#: Deck fields combined at a wheel path's wheels (:meth:`WheelPath._combined`), oldest first.
+_COMBINED: dict = {}
+_COMBINED_MAX = 16
+_COMBINED_LOCK = threading.Lock()
 
 
 def _on_deck_rows(evaluate, x, length):
@@ -182,8 +188,8 @@ class WheelPath(BeamBridge):
 
     def _influence_many(self, responses, positions):
         deck = self.deck
-        fields = np.concatenate([deck._adjoint(r) for r in responses], axis=-1)
-        val = deck._along_contacts(fields, positions, self.wheels)
+        fields, combined = self._combined(responses)
+        val = deck._along_contacts(fields, positions, self.wheels, combined=combined)
         # the clamped-clamped term of loads inside a response's element, per wheel
         for p, wt in self._wheel_points(positions):
             on = p.on
@@ -194,15 +200,39 @@ class WheelPath(BeamBridge):
                 val[..., k] += loc * wt
         return val
 
+    def _combined(self, responses):
+        """The deck field of ``responses`` (their adjoints side by side; None: the modes)
+        and its combination at these wheels (:meth:`Grillage._combine`), remembered for the
+        last few wheel paths: the events of a lifetime run come back to the same lanes."""
+        key = (self, responses)
+        try:
+            with _COMBINED_LOCK:
+                hit = _COMBINED.pop(key, None)
+        except TypeError:                       # not a value: nothing to key on
+            key, hit = None, None
+        if hit is None:
+            deck = self.deck
+            fld = deck._fe.modes if responses is None else np.concatenate(
+                [deck._adjoint(r) for r in responses], axis=-1)
+            hit = (fld, deck._combine(fld, self.wheels))
+            for a in hit[1] if responses is None else (fld,) + tuple(hit[1]):
+                a.flags.writeable = False       # shared: read only (not the deck's modes)
+        if key is not None:
+            with _COMBINED_LOCK:
+                while len(_COMBINED) >= _COMBINED_MAX:
+                    _COMBINED.pop(next(iter(_COMBINED)))
+                _COMBINED[key] = hit            # the most recently used last
+        return hit
+
     #: its slopes are scaled by the speed last, one product (simulation._step_tables relies on it)
     _slopes_scaled_last = True
 
     def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
         pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        modes = self.deck._fe.modes
+        modes, combined = self._combined(None)
         phi, dphi = _on_deck_rows(
-            lambda x: self.deck._along_contacts(modes, x, self.wheels, slope=True), pos,
-            self.length)
+            lambda x: self.deck._along_contacts(modes, x, self.wheels, slope=True,
+                                                combined=combined), pos, self.length)
         if slope_scale != 1.0:
             dphi *= slope_scale
         return phi, dphi
