@@ -28,8 +28,10 @@ The scenario helpers :class:`CrossingSettings` (every input of one crossing, SI)
 compute with; :func:`dlfkit.bridges.fryba_midspan_deflection` is the closed-form moving-force reference of
 docs/model.md §11.1 that the bridge panel compares the engine with.
 
-Layout: :mod:`.controls` (the shared control specs and help), :mod:`.base` (:class:`Panel`),
-and one module per panel: :mod:`.crossing`, :mod:`.road`, :mod:`.truck`, :mod:`.bridge`.
+Layout: :mod:`.controls` (the shared control specs and help), :mod:`.base` (:class:`Panel`:
+settings, compute and draw, busy state, layout), :mod:`.inputs` (its ipywidgets controls),
+:mod:`.export` (its CSV and code), and one module per panel: :mod:`.crossing`, :mod:`.road`,
+:mod:`.truck`, :mod:`.bridge`, :mod:`.lifetime`.
 """
 
 from .base import (COMPILE_SECONDS, DEBOUNCE, Panel, _decimate, _engine_ready,  # noqa: F401

@@ -1,8 +1,10 @@
-"""The base of the workbench panels: settings, controls, compute/draw, status, export.
+"""The base of the workbench panels: settings, compute/draw, the busy state and status, layout.
 
 :class:`Panel` is what every panel factory returns (see :mod:`dlfkit.ui.panels` for the
 interface); :class:`_TruckWeight` is the gross-weight slider over Table 2's range of the chosen
-truck that the crossing and truck panels share.
+truck that the crossing and truck panels share. A panel's controls are made by
+:class:`~.inputs.PanelInputs` (:mod:`.inputs`) and its CSV and code by
+:class:`~.export.PanelExport` (:mod:`.export`), both base classes of :class:`Panel`.
 """
 
 from __future__ import annotations
@@ -11,26 +13,22 @@ import dataclasses
 import html
 import math
 
-import numpy as np
-
 from ...data import load_table
 from ...scenario import CrossingSettings
-from ...units import KIP, to_display, to_si, unit_label, unit_system
+from ...units import KIP, to_display, unit_label, unit_system
 from .. import plotting as P
-from .controls import _CHOICES, _INTS, _PLAIN_UNITS, _SI_IN_TEXT, _SLIDERS, HELP
+from .controls import _SI_IN_TEXT
+from .export import PanelExport
+from .inputs import (CONTROLS_WIDTH, ENTRY_WIDTH, LABEL_WIDTH,  # noqa: F401 - old home
+                     PanelInputs, _round_to_step)
 
 __all__ = ["Panel", "prepare_engine", "DEBOUNCE", "COMPILE_SECONDS", "BUSY_CSS"]
 
-#: The live widget's column of controls [px], its labels and the number boxes beside sliders;
-#: the figures take the rest of the row beside it (below it when the row is narrower).
-CONTROLS_WIDTH = 510
 
 #: The panel's busy state on the page: its figures dimmed (no transition, so the state shows
 #: at once) and a progress cursor over them, wherever the student has scrolled.
 BUSY_CSS = (".dlf-panel.dlf-busy .dlf-figures { opacity: 0.45; cursor: progress; }"
             " .dlf-panel .dlf-figures { transition: none; }")
-LABEL_WIDTH = 200
-ENTRY_WIDTH = 90
 
 #: Quiet time [s] a live panel waits after a control change before it recomputes: a run of
 #: quick changes (keys held on a slider) gives one recompute, of the last value.
@@ -86,14 +84,6 @@ def prepare_engine(batch: bool = False):
     return _WARM_UP
 
 
-def _round_to_step(value: float, step: float) -> float:
-    """``value`` on the control's grid of ``step``, written with the step's decimals."""
-    if not step or not math.isfinite(value):
-        return value
-    decimals = max(0, -math.floor(math.log10(step) + 1e-9)) + (0 if step >= 1 else 1)
-    return round(round(value / step) * step, decimals)
-
-
 def _decimate(n: int, most: int = 4000) -> slice:
     return slice(None, None, max(1, math.ceil(n / most)))
 
@@ -104,7 +94,7 @@ def _engine_ready() -> bool:
     return engine_is_compiled()
 
 
-class Panel:
+class Panel(PanelInputs, PanelExport):
     """Base of the workbench panels (see the module docstring for the interface).
 
     Parameters
@@ -448,245 +438,7 @@ class Panel:
 
     _widget_layout = False
 
-    # ------------------------------------------------------------------ widgets (lazy)
-    @property
-    def controls(self) -> dict:
-        """The ipywidgets controls, keyed by setting name (plus ``"units"``)."""
-        if self._controls is None:
-            self._controls = self._make_controls()
-        return self._controls
-
-    def _make_controls(self) -> dict:
-        import ipywidgets as W
-        c = {"units": W.ToggleButtons(options=[("US: ft, kips, mph", "US"),
-                                               ("SI: m, kN, km/h", "SI")],
-                                      value=self._units, description="units",
-                                      tooltip=self._tooltip("units"))}
-        c["units"].observe(lambda ch: self.set_units(ch["new"]), names="value")
-        # widths that hold the longest label ("spring rate trailer [lb/in]") and option
-        # ("deflection, mid span 1") whole, in a column of CONTROLS_WIDTH beside the plots
-        style = {"description_width": f"{LABEL_WIDTH}px"}
-        lay = W.Layout(width=f"{CONTROLS_WIDTH - ENTRY_WIDTH - 10}px")
-        wide = W.Layout(width=f"{CONTROLS_WIDTH - 10}px")
-        for keys in self._TABS.values():
-            for key in keys:
-                if key in _SLIDERS:
-                    # no editable readout (it would clamp a typed value silently): the number
-                    # is typed in the box beside the slider and checked against the range
-                    w = W.FloatSlider(continuous_update=False, style=style, layout=lay,
-                                      readout=False)
-                    box = W.FloatText(layout=W.Layout(width=f"{ENTRY_WIDTH}px"))
-                    box.add_class("dlf-entry")
-                    box.observe(lambda ch, key=key: self._on_entry(key, ch["new"]),
-                                names="value")
-                    self._entries[key] = box
-                elif key in _CHOICES:
-                    label, options, kind = _CHOICES[key]
-                    opts = [o for o in options if self._choice_allowed(key, o[1])]
-                    if kind == "dropdown":
-                        w = W.Dropdown(options=opts, value=self._state[key], description=label,
-                                       style=style, layout=wide)
-                    else:
-                        w = W.ToggleButtons(options=opts, value=self._state[key],
-                                            description=label, layout=wide,
-                                            style={**style, "button_width": "auto"})
-                elif key in _INTS:
-                    label, lo, hi = _INTS[key]
-                    if key == "seed":
-                        w = W.BoundedIntText(min=lo, max=hi, value=self._state[key],
-                                             description=label, style=style,
-                                             layout=W.Layout(width=f"{LABEL_WIDTH + 120}px"))
-                    else:
-                        w = W.IntSlider(min=lo, max=hi, value=self._state[key],
-                                        description=label, continuous_update=False,
-                                        style=style, layout=lay)
-                else:  # pragma: no cover - a panel lists a key nobody defined
-                    raise KeyError(key)
-                w.observe(lambda ch, key=key: self._on_control(key, ch["new"]), names="value")
-                c[key] = w
-        self._controls = c
-        self._sync_controls()
-        return c
-
-    @property
-    def entries(self) -> dict:
-        """The number boxes beside the float sliders (display units), keyed by setting."""
-        self.controls
-        return self._entries
-
-    def _tooltip(self, key) -> str:
-        what, tag = HELP.get(key, ("", "[A]"))
-        unit = ""
-        if key in _SLIDERS:
-            u = self._u(_SLIDERS[key][1])
-            unit = f" Unit: {u}." if u not in _PLAIN_UNITS else " Unit: - (a ratio)."
-            lo, hi, _ = self._slider_range(key)
-            unit += f" Range {lo:g} to {hi:g}."
-        return f"{what}.{unit} Source: {tag} ({'paper' if tag == '[P]' else 'assumption'})"
-
-    def _label(self, key) -> str:
-        if key in _SLIDERS:
-            label, q, _ = _SLIDERS[key]
-            u = self._u(q)
-            return f"{label} [{u}]" if u not in _PLAIN_UNITS else label
-        if key in _CHOICES:
-            return _CHOICES[key][0]
-        return _INTS[key][0]
-
-    def applies(self, key) -> bool:
-        """Whether a control acts on the current settings (else its widget is disabled).
-
-        Road controls apply to their road model only (a, n, amplitudes, the γ reading and the
-        band to ``a·γ^-n``, the class to ISO 8608, the seed to any rough road); leaf-spring
-        constants to leaf springs, the damper to linear ones; the trailer spring to a
-        tractor-semitrailer.
-
-        Parameters
-        ----------
-        key : str
-            A control key.
-        """
-        m = self._state
-        road = m.get("roughness")
-        if key in ("a", "n", "convention", "psd_frequency", "gamma_a", "gamma_b"):
-            return road == "psd"
-        if key == "iso_class":
-            return road == "iso"
-        if key == "seed":
-            return road != "smooth"
-        if key in ("friction_ratio", "decay_length"):
-            return m.get("suspension") == "leaf"
-        if key == "suspension_damping_ratio":
-            return m.get("suspension") == "linear"
-        if key == "spring_rate_trailer":
-            return not str(m.get("truck", "T5")).startswith("S")
-        if key == "n_spans":
-            return m.get("bridge_type") == "continuous"
-        if key in ("n_girders", "girder_spacing", "girder", "lateral_position",
-                   "grillage_modes"):
-            return m.get("bridge_type") == "grillage"
-        if key == "n_modes":
-            return m.get("bridge_type", "simple") != "grillage"
-        if key in ("second_gross_weight", "gap"):
-            return m.get("second_truck", "none") != "none"
-        if key == "second_beside":
-            return m.get("second_truck", "none") != "none" and m.get("bridge_type") == "grillage"
-        return True
-
-    def _sync_applies(self) -> None:
-        if self._controls is None:
-            return
-        for key, w in self._controls.items():
-            if key == "units":
-                continue
-            off = not self.applies(key)
-            w.disabled = off
-            if key in self._entries:
-                self._entries[key].disabled = off
-
-    def _on_entry(self, key, value) -> None:
-        """A number typed in a slider's box: applied if in range, else reported (not clamped)."""
-        if self._syncing:
-            return
-        w = self._controls[key]
-        lo, hi = w.min, w.max
-        tol = 1e-9 * max(1.0, abs(lo), abs(hi))
-        if value is None:
-            # an emptied box is no value: the old out-of-range message no longer applies, and
-            # the box shows the value in force again (issue #26)
-            self.message = None
-            self._syncing = True
-            try:
-                self._entries[key].value = w.value
-            finally:
-                self._syncing = False
-            self._show_status()
-            return
-        if not (lo - tol <= value <= hi + tol):
-            unit = self._u(_SLIDERS[key][1])
-            unit = "" if unit in _PLAIN_UNITS else f" {unit}"
-            self.message = (f"{self._label(key)}: {value:g}{unit} is outside the range "
-                            f"{lo:g}{unit} to {hi:g}{unit}; not applied, still {w.value:g}{unit}")
-            self._syncing = True
-            try:
-                self._entries[key].value = w.value
-            finally:
-                self._syncing = False
-            self._show_status()
-            return
-        self.message = None
-        if w.value == value:
-            self._show_status()
-            return
-        w.value = value            # fires _on_control
-
-    def _choice_allowed(self, key, value) -> bool:
-        return True
-
-    def _slider_range(self, key):
-        return _SLIDERS[key][2][self._units]
-
-    def _sync_controls(self) -> None:
-        """Show the SI settings in the controls (current units) without triggering updates."""
-        if self._controls is None:
-            return
-        self._syncing = True
-        try:
-            c = self._controls
-            c["units"].value = self._units
-            for key, w in c.items():
-                if key in _SLIDERS:
-                    label, q, _ = _SLIDERS[key]
-                    lo, hi, step = self._slider_range(key)
-                    value = _round_to_step(min(max(self._d(self._state[key], q), lo), hi),
-                                           step)
-                    if lo > w.max:        # keep min <= max at every step
-                        w.max, w.min = hi, lo
-                    else:
-                        w.min, w.max = lo, hi
-                    w.step, w.value = step, value
-                    w.description = self._label(key)
-                    box = self._entries.get(key)
-                    if box is not None:
-                        box.value = value
-                        box.tooltip = self._tooltip(key)
-                elif key in _CHOICES:
-                    opts = [o for o in _CHOICES[key][1] if self._choice_allowed(key, o[1])]
-                    if self._state[key] not in [v for _, v in opts]:
-                        self._state[key] = self._FALLBACK.get(key, opts[0][1])
-                    if list(w.options) != opts:
-                        w.options = opts
-                    if w.value != self._state[key]:
-                        w.value = self._state[key]
-                elif key in _INTS:
-                    if w.value != self._state[key]:
-                        w.value = self._state[key]
-                if key != "units":
-                    w.tooltip = self._tooltip(key)
-        finally:
-            self._syncing = False
-        self._sync_applies()
-
-    def _on_control(self, key, value) -> None:
-        if self._syncing:
-            return
-        if key in _SLIDERS:
-            box = self._entries.get(key)
-            if box is not None and box.value != value:
-                self._syncing = True
-                try:
-                    box.value = value
-                finally:
-                    self._syncing = False
-            value = to_si(value, _SLIDERS[key][1], self._units)
-        self.message = None
-        self._state[key] = value
-        self._on_change(key)
-        self.request_update()
-
-    def _on_change(self, key) -> None:
-        """Hook: adjust dependent settings before recomputing (e.g. weight range per truck)."""
-
+    # ------------------------------------------------------------------ the live widget
     @property
     def widget(self):
         """The ``ipywidgets.VBox``: units toggle, tabs of controls, the bokeh figures."""
@@ -736,104 +488,6 @@ class Panel:
             self._show_status()
             self._show_export()
         return self._widget
-
-    # ------------------------------------------------------------------ export
-    def data_csv(self) -> str:
-        """The plotted series as CSV (display units): figure, series, x, y, x_unit, y_unit.
-
-        Multi-line sources give one series per curve (its label), the others one series per
-        column against ``x``; the numbers are those the figures plot, written exactly.
-        """
-        import csv
-        import io
-        self._ensure_ready()
-        if self._error:
-            # the figures still hold the last crossing that computed: never export it as this one
-            raise ValueError(f"the last update failed ({self._error}); nothing current to "
-                             "export: change the settings back into range first")
-        buf = io.StringIO()
-        out = csv.writer(buf, lineterminator="\n")
-        out.writerow(["figure", "series", "x", "y", "x_unit", "y_unit"])
-        for name, fig in self.figures.items():
-            spec = fig.tags[0] if fig.tags and isinstance(fig.tags[0], dict) else {}
-            xu, yu = spec.get("x_unit", ""), spec.get("y_unit", "")
-            done = set()
-            for r in fig.renderers:
-                src = getattr(r, "data_source", None)
-                if src is None or src.name is None or src.id in done:
-                    continue
-                done.add(src.id)
-                d = src.data
-                if "xs" in d and "ys" in d:
-                    for lab, xs, ys in zip(d.get("label", []), d["xs"], d["ys"]):
-                        for x, y in zip(np.asarray(xs, float), np.asarray(ys, float)):
-                            out.writerow([name, lab, repr(float(x)), repr(float(y)), xu, yu])
-                elif "x" in d:
-                    for col, vals in d.items():
-                        arr = np.asarray(vals)
-                        if col == "x" or arr.dtype.kind not in "fiu":
-                            continue
-                        series = col if src.name in (name, None) else f"{src.name}: {col}"
-                        for x, y in zip(np.asarray(d["x"], float), arr.astype(float)):
-                            out.writerow([name, series, repr(float(x)), repr(float(y)), xu, yu])
-        return buf.getvalue()
-
-    def to_code(self) -> str:
-        """A Python snippet reproducing the panel's crossing with ``dlfkit.simulate``.
-
-        See :meth:`dlfkit.scenario.CrossingSettings.to_code`; exec'd, it gives the crossing
-        panel's DLF.
-        """
-        return self.settings.to_code()
-
-    def _stem(self) -> str:
-        return type(self).__name__.strip("_").lower().replace("panel", "") or "panel"
-
-    def download_html(self) -> str:
-        """HTML of a link to :meth:`data_csv` as a file (a data URL), clicked once on arrival."""
-        import base64
-        csv_b64 = base64.b64encode(self.data_csv().encode()).decode()
-        return (f"<a class='dlf-download' download='dlfkit-{self._stem()}.csv' "
-                f"href='data:text/csv;base64,{csv_b64}'>&#11015; dlfkit-{self._stem()}.csv</a>"
-                "<img alt='' style='display:none' src='data:,' "
-                "onerror=\"this.previousElementSibling.click(); this.remove();\">")
-
-    def offer_download(self) -> None:
-        """Make the CSV of the plotted series and hand it to the browser as a download."""
-        if self._download is not None:
-            self._download.value = ""
-            self._download.value = self.download_html()
-
-    def _export_html(self) -> str:
-        import base64
-        if self._error:
-            return ("<div class='dlf-export-bar' style='color:#b00'>nothing to export: the last "
-                    f"update failed ({html.escape(self._error)})</div>")
-        stem = self._stem()
-        code = self.to_code()
-        code_b64 = base64.b64encode(code.encode()).decode()
-        copy_js = ("(function(b){const e=b.closest('.dlf-export');"
-                   "const t=e.querySelector('pre.dlf-code').textContent;"
-                   "e.querySelector('details').open=true;"
-                   "if(navigator.clipboard){navigator.clipboard.writeText(t).then("
-                   "()=>{b.textContent='copied';},()=>{b.textContent='select the code below';});}"
-                   "})(this)")
-        return (
-            "<div class='dlf-export-bar' style='display:flex;gap:1em;align-items:center;"
-            "flex-wrap:wrap'>"
-            f"<a class='dlf-download-code' download='dlfkit-{stem}.py' "
-            f"href='data:text/x-python;base64,{code_b64}'>&#11015; code (.py)</a>"
-            "<button class='dlf-copy' type='button' title='copy a Python snippet that "
-            f"reproduces this crossing with dlfkit.simulate' onclick=\"{copy_js}\">"
-            "copy as code</button></div>"
-            "<details><summary>code that reproduces this crossing</summary>"
-            f"<pre class='dlf-code' style='font-size:85%;white-space:pre-wrap'>"
-            f"{html.escape(code)}</pre></details>")
-
-    def _show_export(self) -> None:
-        if self._export is not None:
-            self._export.value = self._export_html()
-            self._download.value = ""            # a CSV made before this update is stale
 
     def show(self, static: bool = False) -> None:
         """Display in a notebook: the live widget, or (``static=True``) plain bokeh figures.
