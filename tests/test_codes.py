@@ -3,6 +3,7 @@
 Every numeric assertion states its tolerance. Reference values: docs/model.md §10.1, §4.2, §10.
 """
 
+import inspect
 import math
 
 import numpy as np
@@ -96,7 +97,7 @@ def test_ohbdc_breakpoint_constant_is_the_recalled_curve():
     assert OHBDC_1983_BREAKPOINTS == ((1.0, 0.20), (2.5, 0.40), (4.5, 0.40), (6.0, 0.25))
     # the [R] flag is documented on the constant's module docs and the function
     assert "[R]" in codes.__doc__ and "[R]" in ohbdc_1983_dla.__doc__
-    src = open(codes.__file__).read()
+    src = open(inspect.getsourcefile(ohbdc_1983_dla)).read()     # the module defining the curve
     assert "[R] EVERY value" in src
 
 
