@@ -1,7 +1,8 @@
 """A girder bridge in plan: :class:`Grillage`, girders and deck as a finite-element grillage.
 
 The subpackage's modules: :mod:`.model` (:class:`Grillage`, :class:`Diaphragm`: the mesh, the
-modes, the influence surfaces, the responses), :mod:`.wheel_path` (:class:`WheelPath`: the deck
+modes, the influence surfaces, the responses), :mod:`.deck_points` (where a point sits on the
+mesh, nodal fields there and along wheel paths), :mod:`.wheel_path` (:class:`WheelPath`: the deck
 along a vehicle's wheel paths, as the engine sees it), :mod:`.elements` (shape functions,
 element matrices, the clamped-clamped term) and :mod:`._fields` (the compiled evaluation of
 nodal fields along wheel paths).

@@ -342,7 +342,7 @@ class LineBasis(BeamBridge):
         positions : array_like
             Positions along the bridge [m].
         """
-        from .model import _Points
+        from .deck_points import _Points
         responses = tuple(responses)
         deck = self.deck
         x = np.asarray(positions, float)
