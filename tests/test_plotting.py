@@ -399,3 +399,77 @@ def test_deck_mode_maps_share_one_frame_at_least_200_px_high():
     assert len({p.frame_width for p in plots}) == 1
     with pytest.raises(ValueError, match=r"height = 80 px"):
         deck_modes_figure(x, y, np.zeros((1, 5, 11)), [3.9], height=80)
+
+
+# ------------------------------------------------- issue #26 item 16: log axes an engineer reads
+def _log_axis(axis, grid, lo, hi):
+    """The visible major ticks, their labels and the minor ticks of a log axis in [lo, hi]."""
+    ticker = axis.ticker
+    assert isinstance(ticker, FixedTicker), type(ticker).__name__   # not bokeh's LogTicker
+    assert grid.ticker is ticker                                   # grid lines on the ticks
+    major = [t for t in ticker.ticks if lo <= t <= hi]
+    minor = [t for t in ticker.minor_ticks if lo <= t <= hi]
+    return major, [axis.major_label_overrides[t] for t in major], minor
+
+
+def test_psd_figure_log_axes_are_labelled_1_2_5_per_decade_in_plain_numbers():
+    """Notebook 02's PSD window (0.005 to 3 c/m, 4.5 decades of PSD): the frequency axis reads
+    0.005, 0.01, 0.02, 0.05, ... 2 (bokeh's LogTicker gave three labels 10^-2, 10^-1, 10^0, or
+    linear ticks 0.05, 0.1, 0.15, ... bunched at one end under two decades); the PSD axis one
+    label a decade, plain numbers; minor ticks at 1-9 x 10^k."""
+    g = np.geomspace(1e-4, 50.0, 400)
+    S = 0.016 * g ** -1.92
+    S[g > 3.0] = 1e-30                    # a generated profile's estimate ends at its band
+    band = np.geomspace(0.05, 3.0, 200)
+    fig = P.psd_figure(g, S, band, 0.016 * band ** -1.92)
+    x0, x1 = fig.x_range.start, fig.x_range.end
+    assert (x0, x1) == pytest.approx((0.005, 3.0), rel=1e-12)
+    major, labels, minor = _log_axis(fig.xaxis[0], fig.xgrid[0], x0, x1)
+    assert labels == ["0.005", "0.01", "0.02", "0.05", "0.1", "0.2", "0.5", "1", "2"]
+    np.testing.assert_allclose(major, [float(s) for s in labels], rtol=1e-15)
+    assert 0.03 in minor and 0.3 in minor and 0.1 not in minor
+    y0, y1 = fig.y_range.start, fig.y_range.end
+    major, labels, minor = _log_axis(fig.yaxis[0], fig.ygrid[0], y0, y1)
+    assert np.log10(y1 / y0) > 3.5                         # decades only: no crowding
+    assert (y0, y1) == pytest.approx((9.705e-4, 835.1), rel=1e-3)       # 5.9 decades
+    assert labels == ["0.001", "0.01", "0.1", "1", "10", "100"]
+    assert all(np.log10(t) == pytest.approx(round(np.log10(t)), abs=1e-12) for t in major)
+    assert len(minor) >= 8 * (len(major) - 1)
+    # a wider band, 0.0005 to 3 c/m in the window (3.8 decades): one plain label a decade
+    wide = np.geomspace(0.005, 3.0, 200)
+    fig = P.psd_figure(g, S, wide, 0.016 * wide ** -1.92)
+    x0, x1 = fig.x_range.start, fig.x_range.end
+    assert (x0, x1) == pytest.approx((0.0005, 3.0), rel=1e-12)
+    major, labels, minor = _log_axis(fig.xaxis[0], fig.xgrid[0], x0, x1)
+    assert labels == ["0.001", "0.01", "0.1", "1"] and 0.02 in minor and 0.05 in minor
+
+
+def test_log_ticks_under_a_decade_and_over_ten_decades():
+    # 0.05 to 0.5 (a road panel's band): 1-2-5 where bokeh put linear ticks
+    major, minor, labels = P.log_ticks(0.05, 0.5)
+    shown = [labels[t] for t in major if 0.05 <= t <= 0.5]
+    assert shown == ["0.05", "0.1", "0.2", "0.5"]
+    # too narrow for 1-2-5: every mantissa is a major tick
+    major, minor, labels = P.log_ticks(0.06, 0.095)
+    assert [labels[t] for t in major if 0.06 <= t <= 0.095] == ["0.06", "0.07", "0.08", "0.09"]
+    # 24 decades of a raw estimate: every third decade, powers of ten beyond 1e-4 to 1e5
+    major, minor, labels = P.log_ticks(1e-20, 1e4)
+    shown = [labels[t] for t in major if 1e-20 <= t <= 1e4]
+    assert 5 <= len(shown) <= 9 and "10⁻¹⁸" in shown and "1" in shown
+    assert P.log_tick_label(2e-6) == "2×10⁻⁶" and P.log_tick_label(3e5) == "3×10⁵"
+    assert P.log_tick_label(0.0005) == "0.0005" and P.log_tick_label(20000.0) == "20000"
+    for bad in [(0.0, 1.0), (2.0, 1.0), (1.0, float("inf")), (-1.0, 1.0)]:
+        with pytest.raises(ValueError, match=r"lo, hi must be finite and 0 < lo < hi"):
+            P.log_ticks(*bad)
+    with pytest.raises(ValueError, match=r"value must be finite and > 0, got -1"):
+        P.log_tick_label(-1.0)
+
+
+def test_road_panel_psd_ticks_follow_its_band():
+    """The live road panel sets its PSD window on every update: the ticks follow it."""
+    from dlfkit.ui.panels import road_panel
+    p = road_panel()
+    fig = p.figures["psd"]
+    x0, x1 = fig.x_range.start, fig.x_range.end
+    major, labels, _ = _log_axis(fig.xaxis[0], fig.xgrid[0], x0, x1)
+    assert len(labels) >= 4 and all("^" not in s and "e-" not in s for s in labels)

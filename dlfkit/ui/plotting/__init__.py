@@ -34,7 +34,8 @@ notebook, number formats). Every name is also here, as before the split.
 
 from .common import (FIG_HEIGHT, FIG_WIDTH, LEGEND_PLACE, MAX_WIDTH, MIN_WIDTH,  # noqa: F401
                      PALETTE, _TOOLS, _array, _hover, _label, _new_figure, _place, _spec,
-                     finish_figure, legend_inside, set_units, source_of)
+                     finish_figure, legend_inside, log_tick_label, log_ticks, set_log_ticks,
+                     set_units, source_of)
 from .curves import (_add_curve, _curve_legend, _curves, deflection_figure,  # noqa: F401
                      hysteresis_figure, line_figure, mode_shape_data, mode_shape_figure,
                      multi_line_data, multi_line_figure, set_multi_line)
@@ -56,5 +57,5 @@ __all__ = [
     "LEGEND_PLACE", "finish_figure", "add_normal_points", "legend_inside", "psd_view_range",
     "probability_range",
     "format_number", "tidy_tables", "set_multi_line", "set_psd_range", "set_probability_range",
-    "multi_line_data",
+    "multi_line_data", "log_ticks", "log_tick_label", "set_log_ticks",
 ]

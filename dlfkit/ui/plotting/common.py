@@ -8,13 +8,16 @@ relabels the axes and the hover tooltips; :func:`source_of` finds its named data
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from bokeh.models import ColumnDataSource, HoverTool, Legend
+from bokeh.models import ColumnDataSource, FixedTicker, HoverTool, Legend, LogScale, Range1d
 from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 
 __all__ = ["FIG_WIDTH", "FIG_HEIGHT", "PALETTE", "MIN_WIDTH", "MAX_WIDTH", "LEGEND_PLACE",
-           "finish_figure", "legend_inside", "source_of", "set_units"]
+           "finish_figure", "legend_inside", "source_of", "set_units", "log_ticks",
+           "log_tick_label", "set_log_ticks"]
 
 #: Nominal figure width [px]: the width a figure starts at; it then stretches to its container
 #: between :data:`MIN_WIDTH` and :data:`MAX_WIDTH` (bokeh ``sizing_mode="stretch_width"``).
@@ -185,3 +188,103 @@ def set_units(fig, *, x_unit: str | None = None, y_unit: str | None = None,
     if spec["kind"] != "probability":
         fig.yaxis.axis_label = _label(spec["y_label"], spec["y_unit"])
     _hover(fig, spec)
+
+
+# ------------------------------------------------------------------------------- log axes
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: Widest log axis [decades] still ticked at 1, 2 and 5 times each power of ten; wider ones are
+#: ticked at powers of ten (issue #26: three and a half decades give at most 12 labels).
+LOG_125_DECADES = 3.5
+#: Most labelled powers of ten on a wide log axis: beyond, every second, third ... decade.
+LOG_MAX_DECADE_LABELS = 8
+
+
+def log_tick_label(value) -> str:
+    """A log axis's tick label as an engineer reads it: a plain number from 1e-4 to 1e5
+    (``0.005``, ``2``, ``20000``), a power of ten beyond (``10⁻⁶``, ``2×10⁻⁶``).
+
+    Parameters
+    ----------
+    value : float
+        The tick [any unit], finite and > 0.
+    """
+    v = float(value)
+    if not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"value must be finite and > 0, got {value!r}")
+    if 1e-4 <= v < 1e5:
+        return f"{v:.6g}"
+    mantissa, exponent = f"{v:.0e}".split("e")
+    power = "10" + str(int(exponent)).translate(_SUPERSCRIPT)
+    return power if mantissa == "1" else f"{mantissa}×{power}"
+
+
+def log_ticks(lo, hi) -> tuple[list, list, dict]:
+    """Major and minor ticks of a log axis from ``lo`` to ``hi``, and the major ticks' labels.
+
+    Up to :data:`LOG_125_DECADES` decades the major ticks are 1, 2 and 5 times each power of
+    ten (every mantissa 1-9 on an axis too short to hold three of those), beyond that the
+    powers of ten (at most :data:`LOG_MAX_DECADE_LABELS` of them); minor ticks at the other
+    mantissas, or the other decades. The ticks go on a decade beyond each end, so an axis
+    zoomed out a little still has them. Labels by :func:`log_tick_label`.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The axis range [any unit], finite and ``0 < lo < hi``.
+
+    Returns
+    -------
+    major, minor : list of float
+        Tick positions [unit of lo], ascending.
+    labels : dict
+        Major tick -> its label.
+    """
+    lo, hi = float(lo), float(hi)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
+        raise ValueError(f"lo, hi must be finite and 0 < lo < hi, got {lo!r}, {hi!r}")
+    k0, k1 = math.floor(math.log10(lo)) - 1, math.ceil(math.log10(hi)) + 1
+    decades = math.log10(hi / lo)
+
+    def at(mantissas, every=1):
+        # written out and parsed, so that 5e-2 is the float 0.05 the label names
+        return [float(f"{m}e{k}") for k in range(k0, k1 + 1) if k % every == 0
+                for m in mantissas]
+
+    if decades <= LOG_125_DECADES:
+        major = at((1, 2, 5))
+        if sum(lo <= t <= hi for t in major) < 3:
+            major = at(range(1, 10))
+        minor = [t for t in at(range(1, 10)) if t not in set(major)]
+    else:
+        every = max(1, math.ceil(decades / LOG_MAX_DECADE_LABELS))
+        major = at((1,), every)
+        minor = at(range(2, 10)) if every == 1 else [t for t in at((1,)) if t not in set(major)]
+    return major, minor, {t: log_tick_label(t) for t in major}
+
+
+def set_log_ticks(fig) -> None:
+    """Tick each log axis of ``fig`` with :func:`log_ticks` of its range (and its grid lines).
+
+    Bokeh's own log ticks read badly on a plot's few decades: under two decades they are
+    linear (0.05, 0.1, 0.15, ... bunched at one end), beyond it one ``10^k`` a decade. An
+    axis whose range is not a fixed :class:`~bokeh.models.Range1d` keeps bokeh's ticks.
+
+    Parameters
+    ----------
+    fig : bokeh.plotting.figure
+        The figure; its log axes are modified.
+    """
+    for scale, rng, axes, grids in ((fig.x_scale, fig.x_range, fig.xaxis, fig.xgrid),
+                                    (fig.y_scale, fig.y_range, fig.yaxis, fig.ygrid)):
+        if not isinstance(scale, LogScale) or not isinstance(rng, Range1d):
+            continue
+        lo, hi = sorted((float(rng.start), float(rng.end)))
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
+            continue
+        major, minor, labels = log_ticks(lo, hi)
+        ticker = FixedTicker(ticks=major, minor_ticks=minor)
+        for axis in axes:
+            axis.ticker = ticker
+            axis.major_label_overrides = labels
+        for grid in grids:
+            grid.ticker = ticker

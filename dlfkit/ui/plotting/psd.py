@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 from bokeh.models import ColumnDataSource, HoverTool, Range1d
 
-from .common import FIG_HEIGHT, FIG_WIDTH, PALETTE, _array, _label, _new_figure, _spec, finish_figure
+from .common import (FIG_HEIGHT, FIG_WIDTH, PALETTE, _array, _label, _new_figure, _spec,
+                     finish_figure, set_log_ticks)
 
 __all__ = ["psd_view_range", "set_psd_range", "psd_figure"]
 
@@ -61,7 +62,8 @@ def psd_view_range(band, psd=None) -> tuple[float, float, float, float]:
 
 
 def set_psd_range(fig, target_gamma, target_psd, gamma=None, psd=None) -> None:
-    """Clip a :func:`psd_figure` to its target band +- up to a decade (:func:`psd_view_range`).
+    """Clip a :func:`psd_figure` to its target band +- up to a decade (:func:`psd_view_range`)
+    and tick its log axes for that window (:func:`~dlfkit.ui.plotting.common.set_log_ticks`).
 
     Parameters
     ----------
@@ -84,6 +86,7 @@ def set_psd_range(fig, target_gamma, target_psd, gamma=None, psd=None) -> None:
     fig.x_range = Range1d(x_lo, x_hi)
     if np.isfinite(y_lo):
         fig.y_range = Range1d(y_lo, y_hi)
+    set_log_ticks(fig)              # 1-2-5 or decade labels in plain numbers (issue #26)
 
 
 def _positive_pairs(x, y):
