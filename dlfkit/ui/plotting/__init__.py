@@ -4,7 +4,7 @@ Every builder is a pure function: it takes arrays (already in the units to displ
 ``bokeh.plotting.figure`` that stretches to its container between :data:`MIN_WIDTH` and
 :data:`MAX_WIDTH` at a fixed height, with its legend outside the plot frame
 (:func:`finish_figure`, right or below; a click on an entry hides its curve), and puts its data
-in named :class:`ColumnDataSource` objects that :func:`source_of` finds again. Panels (:mod:`dlfkit.widgets`) update a figure in place by
+in named :class:`ColumnDataSource` objects that :func:`source_of` finds again. Panels (:mod:`dlfkit.ui.panels`) update a figure in place by
 assigning ``source.data``; :func:`set_units` relabels its axes and hover tooltips after a change
 of unit system. Nothing here computes physics.
 
@@ -21,6 +21,8 @@ Builders
 * :func:`band_figure` - a mean with a +- one standard deviation band against a parameter.
 * :func:`category_figure` - a mean with +- one standard deviation whiskers per category.
 * :func:`add_points` - scatter markers added to a figure (e.g. simulated DLFs on Fig 1).
+* :func:`set_log_ticks` - log axes ticked 1-2-5 a decade (decades on wide ones), labelled in
+  plain numbers (:func:`log_ticks`); the PSD figures use it.
 
 :func:`notebook_output` loads BokehJS into a notebook from inline resources (no CDN), so
 executed notebooks and their HTML show the plots offline.
