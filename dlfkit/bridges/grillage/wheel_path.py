@@ -412,7 +412,7 @@ class LineBasis(BeamBridge):
                              self.length)
 
     def _influence_many(self, responses, x):
-        from .model import _Points
+        from .deck_points import _Points
         deck = self.deck
         x = np.asarray(x, float)
         fields = np.concatenate([deck._adjoint(r) for r in responses], axis=-1)
