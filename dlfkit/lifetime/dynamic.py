@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..simulation import DEFAULT_APPROACH_LENGTH, simulate
+from ..simulation.preparation import _prepared
 from ..vehicles.models import DEFAULT_TRACK_WIDTH, Convoy
 
 __all__ = ["event_convoy", "simulate_event", "MAX_CONVOY_VEHICLES", "RowVehicles", "RowForces"]
@@ -64,7 +65,8 @@ def event_convoy(rows, t_peak: float, length: float, vehicle_of, lateral_of=None
     v = rows["speed"].to_numpy(float)
     front = v * (t_peak - t0)                     # front axle past the entry at the peak [m]
     vehicles = [vehicle_of(i) for i in range(len(rows))]
-    lengths = np.array([veh.length for veh in vehicles])
+    # a vehicle's length from its compiled system, which the simulation then reuses
+    lengths = np.array([float(_prepared(veh).system.axle_offsets.max()) for veh in vehicles])
     on = (front >= 0) & (front - lengths <= length)
     if not on.any():
         on[np.argmin(np.abs(front - 0.5 * length))] = True

@@ -82,7 +82,7 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
     else:
         # only the rows with a nonzero slope are scaled (the others stay zero): the same bits
         # as dphi * speed, a fraction of the work when most half-steps are on the approach
-        vphi = np.zeros_like(dphi)
+        vphi = np.zeros(dphi.shape)          # calloc: the rows left zero cost no writes
         flat, rows = vphi.reshape(-1, *dphi.shape[2:]), dphi.reshape(-1, *dphi.shape[2:])
         flat[live] = rows[live] * speed
     vphi.flags.writeable = False
