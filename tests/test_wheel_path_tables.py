@@ -96,17 +96,39 @@ def test_crossings_ringing_down_for_other_times_share_the_tables(grillage):
     assert np.array_equal(reused.response_dynamic_all[0], fresh.response_dynamic_all[0])
 
 
-def test_padded_tables_equal_the_tables_computed_in_full(grillage):
+@pytest.mark.parametrize("extra", [2500, 0, -1, -2])
+def test_padded_or_cut_tables_equal_the_tables_computed_in_full(grillage, extra):
+    """Tables remembered up to the last axle's exit serve crossings that end later (padded)
+    or a step or two sooner (cut), with the bits of tables computed for them."""
     wp = grillage.wheel_path(((-1.0, 0.83), (-1.0, 0.83)))
     resp = tuple(_responses(grillage)[:3])
-    geoms = np.array([[0.0, 4.2]])
-    speed, dt, n = 22.0, 0.025 / 22.0, 6000
+    geoms = np.array([[0.0, 4.2], [0.0, 7.9]])
+    speed, dt = 22.0, 0.025 / 22.0
+    past = T._steps_on_deck(wp.length, geoms, -50.0, 0.5 * speed * dt)
+    n = past + extra
     T._STEP_TABLES.clear()
+    T._step_tables(wp, resp, geoms, -50.0, speed, dt, past + 7, "acceleration")
     got = T._step_tables(wp, resp, geoms, -50.0, speed, dt, n, "acceleration")
+    assert len(T._STEP_TABLES) == 1                       # one set served both
     want = T._compute_bridge_tables(wp, resp, geoms, -50.0, speed, dt, n, "acceleration")
-    assert T._steps_on_deck(wp.length, geoms, -50.0, 0.5 * speed * dt, n) < n
     for a, b in zip(got, want):
         assert a.shape == b.shape and np.array_equal(a, b)
+
+
+def test_every_speed_gets_the_same_half_step():
+    """The lifetime runs' crossings move the front axle the same bits each half-step at any
+    speed (the time step, or else the speed, nudged by ulps), so their tables are shared."""
+    from dlfkit.lifetime.run import LifetimeOptions
+    opt = LifetimeOptions()
+    speeds = np.random.default_rng(3).uniform(14.0, 33.0, 4000)
+    exact = 0
+    for v in speeds:
+        u, dt = opt.crossing(v)
+        exact += u * (0.5 * dt) == 0.5 * opt.dynamic_step
+        assert abs(u - v) <= 8 * np.spacing(v) and abs(dt * u - opt.dynamic_step) < 1e-15
+    assert exact >= 0.995 * speeds.size                   # the rest: tables of their own
+    assert opt.time_step(23.1) == opt.crossing(23.1)[1] == 0.025 / 23.1
+    assert LifetimeOptions(dt=0.001).crossing(20.0) == (20.0, 0.001)
 
 
 def _blas_threads():

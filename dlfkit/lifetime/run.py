@@ -93,24 +93,47 @@ class LifetimeOptions:
         speed : float
             The convoy's speed [m/s].
         """
+        return self.crossing(speed)[1]
+
+    def crossing(self, speed: float) -> tuple:
+        """The speed and time step a dynamic simulation runs at ``speed`` [m/s, s].
+
+        With the default position step, the front axle's half-step ``speed * dt / 2`` is made
+        the same bits at every speed, so that a truck's bridge tables are remembered across
+        speeds (``simulation._step_tables``): ``dt`` within a few ulp of
+        ``dynamic_step / speed`` and, when no such ``dt`` gives it, the speed moved by an ulp
+        or two (a few 1e-16 relative: nothing physical). A function of the speed alone, so a
+        run gives the same bits whatever the blocks and executor.
+
+        Parameters
+        ----------
+        speed : float
+            The convoy's speed [m/s].
+        """
         if self.dt is not None:
-            return self.dt
+            return float(speed), self.dt
         dt = self.dynamic_step / speed
         if dt >= MAX_DT:
-            return MAX_DT
-        # the front axle's half-step speed * dt / 2 the same bits at every speed, so that a
-        # truck's bridge tables are remembered across speeds (simulation._step_tables)
+            return float(speed), MAX_DT
         half = 0.5 * self.dynamic_step
-        for cand in (dt, np.nextafter(dt, 0.0), np.nextafter(dt, 1.0),
-                     np.nextafter(np.nextafter(dt, 0.0), 0.0),
-                     np.nextafter(np.nextafter(dt, 1.0), 1.0)):
-            if speed * (0.5 * float(cand)) == half:
-                return float(cand)
-        return dt
+        for v in _ulps_near(float(speed), 8):
+            for cand in _ulps_near(self.dynamic_step / v):
+                if v * (0.5 * cand) == half:
+                    return v, cand
+        return float(speed), dt
 
     def to_dict(self) -> dict:
         """The options as a dict (for a run's fingerprint and its summary)."""
         return dict(self.__dict__)
+
+
+def _ulps_near(x: float, n: int = 3):
+    """``x`` and its floating-point neighbours up to ``n`` ulp either side, nearest first."""
+    out, up, down = [x], x, x
+    for _ in range(n):
+        up, down = float(np.nextafter(up, np.inf)), float(np.nextafter(down, -np.inf))
+        out += [down, up]
+    return out
 
 
 def _lateral_of(bridge):
@@ -326,9 +349,10 @@ def _dynamic_row(ev, e, t_peak, task, vehicle_of, lat, history):
     rows = ev.rows(e)
     conv = event_convoy(rows, t_peak, task["influence"].length,
                         lambda i: vehicle_of(rows.iloc[i]), lat)
+    conv["speed"], dt = task["options"].crossing(conv["speed"])
     res = simulate_event(conv, task["bridge"], task["influence"].responses, task["roads"],
                          history=history, approach_length=task["options"].approach_length,
-                         dt=task["options"].time_step(conv["speed"]),
+                         dt=dt,
                          free_vibration=task["options"].free_vibration if history else 0.0)
     sign = task["influence"].sign
     total = np.where(sign > 0, res.response_max[0], res.response_min[0])

@@ -52,7 +52,9 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
     # past the step where every axle has left the deck the tables are zero (a deck field is
     # zero off the deck): they are computed and remembered up to there, so crossings that
     # ring down for times of their own share them, and padded with zeros after
-    n_on = _steps_on_deck(bridge.length, geoms, x_front0, step, n_steps)
+    n_on = _steps_on_deck(bridge.length, geoms, x_front0, step)
+    if n_on > n_steps + 2:              # a crossing cut short: its own tables
+        n_on = int(n_steps)
     key = (bridge, tuple(responses), geoms.shape, geoms.tobytes(), float(x_front0),
            float(step), n_on, method)
     try:
@@ -74,8 +76,8 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
                 while len(_STEP_TABLES) >= _STEP_TABLES_MAX:
                     _STEP_TABLES.pop(next(iter(_STEP_TABLES)))
                 _STEP_TABLES[key] = hit
-    if n_on < n_steps:
-        hit = _padded(hit, n_steps)
+    if n_on != n_steps:
+        hit = _padded(hit, n_steps) if n_on < n_steps else _cut(hit, n_steps)
     phi, dphi, live = hit[0], hit[1], hit[-1]
     if speed == 1.0:
         vphi = dphi
@@ -89,12 +91,25 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
     return (phi, vphi) + tuple(hit[2:-1])
 
 
-def _steps_on_deck(length, geoms, x_front0, step, n_steps) -> int:
-    """The whole steps of a crossing up to one past the last with an axle on the deck (at
-    most ``n_steps``): the front axle at ``x_front0 + 2 k step``."""
+def _steps_on_deck(length, geoms, x_front0, step) -> int:
+    """The whole steps of a crossing up to one past the last with an axle on the deck: the
+    front axle at ``x_front0 + 2 k step``. The tables of every crossing of these axles,
+    however long it runs, are these padded with zeros or cut."""
     reach = float(np.max(geoms)) if geoms.size else 0.0
     past = int(np.ceil((float(length) + reach - float(x_front0)) / (2.0 * step))) + 1
-    return int(min(int(n_steps), max(past, 1)))
+    return max(past, 1)
+
+
+def _cut(tables, n_steps):
+    """Tables of more steps cut to ``n_steps``: the rows the crossing's time grid visits."""
+    phi, dphi, infl_k, infl, coef, corr, deck, live = tables
+    half, full = 2 * n_steps + 1, n_steps + 1
+    G, h0 = dphi.shape[:2]
+    live = live[live % h0 < half]
+    live = (live // h0) * half + live % h0
+    cut = lambda a, n: np.ascontiguousarray(a[:, :n])       # noqa: E731 - one-liner
+    return (cut(phi, half), cut(dphi, half), cut(infl_k, full), cut(infl, full), coef, corr,
+            cut(deck, half), live)
 
 
 def _padded(tables, n_steps):
