@@ -49,10 +49,17 @@ def _block_days(days, workers) -> int:
 
 
 def _warm():
+    """Load the engine's and the lifetime kernels in a worker (a one-day run of light
+    traffic), so the clock times the work, not each worker's first loading of them."""
     import dlfkit
+    from dlfkit import lifetime
     from dlfkit.bridges import Grillage
+    from dlfkit.responses import Moment
     g = Grillage.paper_example()
     dlfkit.simulate(dlfkit.paper_truck("T5", 200e3), g, 24.6, lateral_position=g.lane_centre(0))
+    stream = lifetime.TrafficStream(lanes=2, trucks_per_day=50, seed=99)
+    lifetime.lifetime_load_effects(stream, g, g.girder_responses(Moment(0.5 * g.length)),
+                                   days=1, seed=99, progress=False)
     return True
 
 
