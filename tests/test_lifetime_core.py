@@ -197,6 +197,88 @@ def test_moving_forces_superpose(grillage):
         assert g[f"total_{r}"].iloc[0] == pytest.approx(both.response_max[0, r], rel=1e-12)
 
 
+def test_a_lone_truck_crossing_from_the_right_is_simulate_from_the_right(grillage):
+    """Direction -1: a lone truck's event is simulate(direction=-1) on its lane's road, bit
+    for bit, and that is the mirror image of a run from the left on the mirrored road at the
+    mirrored section (a symmetric deck). The deck is symmetric to 1e-13 (its FE modes), and
+    the leaf springs' stick-slip switches carry that to ~3e-9 in the truck's response: 1e-7."""
+    from dlfkit.simulation.preparation import _mirrored_profile
+    row = paper_row("T5", 72 * KIP, 3600.0, lane=1, speed=23.1) | {"direction": -1}
+    tr = table([row], 1)
+    resp = grillage.girder_responses(Moment(0.3 * grillage.length))
+    res = lifetime_load_effects(tr, grillage, resp, seed=5, progress=False, sample=0)
+    roads = LaneRoads("paper", 2, grillage.length, seed=5)
+    truck = paper_truck("T5", row["gross_weight"], WB)
+    kw = dict(responses=resp, history=False, lateral_position=grillage.lane_centre(1),
+              dt=0.025 / 23.1)
+    back = dlfkit.simulate(truck, grillage, 23.1, roads.lanes[1], direction=-1, **kw)
+    for r in range(len(resp)):
+        assert res.governing[f"total_{r}"].iloc[0] == back.response_max[0, r]
+    kw["responses"] = grillage.girder_responses(Moment(0.7 * grillage.length))
+    mirror = dlfkit.simulate(truck, grillage, 23.1, _mirrored_profile(roads.lanes[1],
+                                                                      grillage.length), **kw)
+    np.testing.assert_allclose(back.response_max, mirror.response_max, rtol=1e-7)
+    np.testing.assert_allclose(back.response_static_extreme, mirror.response_static_extreme,
+                               rtol=1e-12)
+    # the simulation's static extreme is the event's static effect (its 1 cm grid and lines
+    # interpolated between 1 cm stations: 1.3e-4 here; the truck the other way round, 14 %)
+    np.testing.assert_allclose(res.governing[[f"sim_static_{r}" for r in range(len(resp))]]
+                               .to_numpy()[0], res.governing[[f"static_{r}" for r in
+                                                              range(len(resp))]].to_numpy()[0],
+                               rtol=5e-4)
+
+
+@pytest.mark.parametrize("bridge_kind", ["beam", "grillage"])
+def test_trucks_meeting_superpose_as_moving_forces(bridge_kind, beam, grillage):
+    """Two trucks meeting (lane 0 one way, lane 1 the other) as moving forces: one convoy
+    whose history is the sum of each truck's alone, each in its own direction (the bridge is
+    linear), and whose static extreme is the event's static effect."""
+    bridge = beam if bridge_kind == "beam" else grillage
+    a = paper_row("T5", 70 * KIP, 50.0, lane=0, speed=25.0)
+    b = paper_row("T4", 50 * KIP, 50.2, lane=1, speed=25.0) | {"direction": -1}
+    tr = table([a, b], 1)
+    resp = (Moment(15.24),) if bridge_kind == "beam" else \
+        (Moment(15.24, girder=1), Moment(12.0, girder=3))
+    res = lifetime_load_effects(tr, bridge, resp, seed=1, progress=False, vehicles=RowForces(),
+                                road=None, sample=0)
+    g = res.governing
+    assert g["n_vehicles"].iloc[0] == 2 and g["simulated"].iloc[0] == 2
+    forces = RowForces()
+    f_a, f_b = forces(pd.Series(a)), forces(pd.Series(b))
+    lead = 0.2 * 25.0                       # a entered 5 m of travel before b
+    lat = {} if bridge_kind == "beam" else \
+        {"lateral_position": (grillage.lane_centre(0), grillage.lane_centre(1))}
+    both = dlfkit.simulate(dlfkit.vehicles.Convoy((f_a, f_b), (lead,), lanes=(0, 1)), bridge,
+                           25.0, responses=resp, dt=0.001, direction=(1, -1), **lat)
+    one = (lambda i: {}) if bridge_kind == "beam" else \
+        (lambda i: {"lateral_position": grillage.lane_centre(i)})
+    alone_a = dlfkit.simulate(f_a, bridge, 25.0, responses=resp, dt=0.001, **one(0))
+    alone_b = dlfkit.simulate(f_b, bridge, 25.0, responses=resp, dt=0.001, direction=-1,
+                              approach_length=50.0 + lead, **one(1))
+    n = min(alone_a.t.size, alone_b.t.size, both.t.size)
+    for r in range(len(resp)):
+        summed = alone_a.response_dynamic_all[0, :n, r] + alone_b.response_dynamic_all[0, :n, r]
+        peak = np.abs(both.response_dynamic_all[0, :, r]).max()
+        np.testing.assert_allclose(both.response_dynamic_all[0, :n, r], summed,
+                                   atol=1e-9 * peak)
+        assert g[f"total_{r}"].iloc[0] == pytest.approx(both.response_max[0, r], rel=1e-12)
+        assert g[f"sim_static_{r}"].iloc[0] == pytest.approx(g[f"static_{r}"].iloc[0],
+                                                             rel=2e-4)
+
+
+def test_simulate_refuses_a_bad_direction(beam, grillage):
+    truck = dlfkit.paper_truck("S2", 100e3)
+    for bad in (0, 2, (1, -1), "left"):
+        with pytest.raises(ValueError, match="direction must be"):
+            dlfkit.simulate(truck, beam, 24.0, direction=bad)
+    c = dlfkit.vehicles.Convoy((truck, truck), (20.0,), lanes=(0, 0))
+    with pytest.raises(ValueError, match="lane 0 holds vehicles of both directions"):
+        dlfkit.simulate(c, beam, 24.0, direction=(1, -1))
+    with pytest.raises(ValueError, match="not one per crossing"):
+        dlfkit.simulate([truck, truck], grillage, 24.0, direction=-1,
+                        lateral_position=np.array([[0.0], [1.0]]))
+
+
 def test_blocks_and_executors_give_the_same_run_bit_for_bit(beam, tmp_path):
     tr = random_traffic(4, 60, lanes=2, seed=11)
     resp = (Moment(15.24), Deflection(15.24))
@@ -258,11 +340,16 @@ def test_bad_input_is_refused_by_name(beam):
         lifetime_load_effects([1, 2], beam, resp)
     with pytest.raises(ValueError, match="dynamic"):
         lifetime_load_effects(tr, beam, resp, dynamic="all")
+    both = tr.copy()
+    both.loc[both.index[::2], "direction"] = -1
+    with pytest.raises(ValueError, match="lane 0 holds vehicles of both directions"):
+        lifetime_load_effects(both, beam, resp)
+    lifetime_load_effects(both, beam, resp, dynamic=None, progress=False)   # static is fine
     back = tr.copy()
     back["direction"] = -1
-    with pytest.raises(ValueError, match="direction -1"):
-        lifetime_load_effects(back, beam, resp)
-    lifetime_load_effects(back, beam, resp, dynamic=None, progress=False)   # static is fine
+    with pytest.raises(ValueError, match="3-D trucks"):
+        lifetime_load_effects(back, Grillage.paper_example(), resp,
+                              vehicles=RowVehicles(model="3d"))
     with pytest.raises(ValueError, match="top"):
         lifetime_load_effects(tr, beam, resp, top=0)
     with pytest.raises(ValueError, match="fine_step"):

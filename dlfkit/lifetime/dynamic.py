@@ -1,7 +1,7 @@
 """The dynamics of one loading event: its vehicles as a convoy over the bridge's road.
 
-dlfkit's engine moves every vehicle of a crossing at one speed in one direction, so an event of
-the traffic stream is simulated as follows (docs/model.md §13.3) [A]:
+dlfkit's engine moves every vehicle of a crossing at one speed, each in its lane's direction, so
+an event of the traffic stream is simulated as follows (docs/model.md §13.3) [A]:
 
 * the vehicles are those on the bridge at the time of the event's static maximum (for a lone
   truck: the truck), at the relative positions they have then;
@@ -14,7 +14,9 @@ the traffic stream is simulated as follows (docs/model.md §13.3) [A]:
 A lone truck's event is therefore exactly ``dlfkit.simulate`` of that truck (tested bit for bit).
 The total effect of the event is the simulated response's extreme of the response's governing
 sign; its static effect is the one of :mod:`.events` (every event's, on the same footing).
-Traffic in direction -1 is not simulated dynamically: the engine runs one direction.
+Traffic in direction -1 crosses from the right end (``simulate(direction=-1)``: its own
+travelled coordinate, the lane's road read from the right end), in the same convoy as the
+traffic it meets; 3-D trucks cross from the left end only.
 """
 
 from __future__ import annotations
@@ -55,15 +57,14 @@ def event_convoy(rows, t_peak: float, length: float, vehicle_of, lateral_of=None
     dict
         ``vehicle`` (a vehicle, or a Convoy), ``speed`` [m/s], ``lanes`` (the event's lanes in
         profile order), ``lateral`` (None, a float or a tuple), ``subset`` (True when some of
-        the event's vehicles were left out: off the bridge at the peak, or beyond the cap).
+        the event's vehicles were left out: off the bridge at the peak, or beyond the cap),
+        ``direction`` (+1/-1, one per vehicle of a Convoy).
     """
-    if np.any(rows["direction"].to_numpy() < 0):
-        raise NotImplementedError(
-            "the dynamics of traffic in direction -1 are not simulated (dlfkit's engine runs one "
-            "direction): give every lane direction +1, or dynamic=None for static effects")
     t0 = rows["time"].to_numpy(float)
+    direction = np.where(rows["direction"].to_numpy() < 0, -1, 1)
     v = rows["speed"].to_numpy(float)
-    front = v * (t_peak - t0)                     # front axle past the entry at the peak [m]
+    # front axle past its entry at the peak [m]: its travelled coordinate, either direction
+    front = v * (t_peak - t0)
     vehicles = [vehicle_of(i) for i in range(len(rows))]
     # a vehicle's length from its compiled system, which the simulation then reuses
     lengths = np.array([float(_prepared(veh).system.axle_offsets.max()) for veh in vehicles])
@@ -84,7 +85,7 @@ def event_convoy(rows, t_peak: float, length: float, vehicle_of, lateral_of=None
         i = keep[0]
         y = None if lateral_of is None else lateral_of(int(lanes_all[i]), float(lat[i]))
         return {"vehicle": vehicles[i], "speed": float(v[i]), "lanes": [int(lanes_all[i])],
-                "lateral": y, "subset": subset}
+                "lateral": y, "subset": subset, "direction": int(direction[i])}
     used = sorted(set(lanes_all[keep].tolist()))
     lane_index = {lane: k for k, lane in enumerate(used)}
     pos = front[keep].copy()
@@ -97,7 +98,8 @@ def event_convoy(rows, t_peak: float, length: float, vehicle_of, lateral_of=None
                     lanes=tuple(lane_index[int(lanes_all[i])] for i in keep))
     y = None if lateral_of is None else tuple(lateral_of(int(lanes_all[i]), float(lat[i]))
                                              for i in keep)
-    return {"vehicle": convoy, "speed": speed, "lanes": used, "lateral": y, "subset": subset}
+    return {"vehicle": convoy, "speed": speed, "lanes": used, "lateral": y, "subset": subset,
+            "direction": tuple(int(direction[i]) for i in keep)}
 
 
 def simulate_event(convoy: dict, bridge, responses, roads, *, history: bool = False,
@@ -128,9 +130,13 @@ def simulate_event(convoy: dict, bridge, responses, roads, *, history: bool = Fa
     profile = None if not profiles or profiles[0] is None else (
         profiles[0] if len(profiles) == 1 else profiles)
     kw = {} if dt is None else {"dt": dt}
+    d = convoy.get("direction", 1)
+    if np.all(np.asarray(d) > 0):
+        d = None                            # the plain run (a lone truck: simulate's bits)
     return simulate(convoy["vehicle"], bridge, convoy["speed"], profile, responses=responses,
                     history=history, approach_length=approach_length,
-                    lateral_position=convoy["lateral"], free_vibration=free_vibration, **kw)
+                    lateral_position=convoy["lateral"], free_vibration=free_vibration,
+                    direction=d, **kw)
 
 
 class RowVehicles:

@@ -479,6 +479,12 @@ def lifetime_load_effects(traffic, bridge, responses, dynamic="governing", seed=
             raise ValueError("days: a traffic table covers its own days (attrs['days'])")
         n_lanes = int(traffic["lane"].max()) + 1 if len(traffic) else 1
         backwards = bool((traffic["direction"] < 0).any())
+        if dynamic is not None and backwards:
+            both = traffic.groupby("lane")["direction"].nunique()
+            if (both > 1).any():
+                raise ValueError(f"traffic: lane {int(both.index[both > 1][0])} holds vehicles "
+                                 "of both directions; the dynamics run each lane one way "
+                                 "(give each direction its own lane), or dynamic=None")
     else:
         if not hasattr(traffic, "block") or not hasattr(traffic, "lane_settings"):
             raise TypeError("traffic must be a traffic table (pandas.DataFrame) or a "
@@ -488,12 +494,12 @@ def lifetime_load_effects(traffic, bridge, responses, dynamic="governing", seed=
         n_days = V.integer("days", days, 1, None)
         n_lanes = traffic.n_lanes
         backwards = any(ln.direction < 0 for ln in traffic.lane_settings)
-    if dynamic is not None and backwards:
-        raise ValueError("traffic: lanes in direction -1 cannot be simulated dynamically "
-                         "(dlfkit's engine runs one direction); give every lane direction +1 "
-                         "or dynamic=None")
     resp = bridge.check_responses(responses)
     vehicle_of = vehicles if vehicles is not None else _default_vehicle_of()
+    if dynamic is not None and backwards and getattr(vehicle_of, "model", "planar") == "3d":
+        raise ValueError("traffic: lanes in direction -1 with 3-D trucks (vehicles=RowVehicles("
+                         "model='3d')): 3-D trucks on wheel tracks cross from the left end "
+                         "only; give planar trucks, every lane direction +1, or dynamic=None")
     offsets, wander_spec = _wander(bridge, wander, traffic)
     influence = LaneInfluence(bridge, resp, n_lanes, offsets=offsets)
     three_d = getattr(vehicle_of, "model", "planar") == "3d"

@@ -244,7 +244,8 @@ _REFINE.flags.writeable = False
 def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = None, *,
              responses=None, approach_length=DEFAULT_APPROACH_LENGTH, dt=DEFAULT_DT,
              free_vibration=0.0, lift_off: bool = True, history: bool = True,
-             modal_method: str = "acceleration", lateral_position=None) -> SimulationResult:
+             modal_method: str = "acceleration", lateral_position=None,
+             direction=None) -> SimulationResult:
     """Simulate vehicles crossing a bridge over a road profile; return the DLFs and histories.
 
     Parameters
@@ -298,6 +299,15 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         about the cost of a fixed position), each crossing within a few ulp of a run at its
         own position (and its wheels checked as that run's: on the roadway, 4 ft between
         vehicles abreast); ``result.lateral_position`` is then one tuple per crossing.
+    direction : {1, -1} or sequence of them, optional
+        The way each vehicle crosses: +1 (default) from the left end to the right, -1 from
+        the right end to the left; for a :class:`~dlfkit.vehicles.Convoy`, one per vehicle
+        (all at ``speed``, opposing traffic included). A vehicle going -1 runs the same motion
+        in its own travelled coordinate ``s`` (its front axle ``approach_length`` before the
+        right end at the start), at ``x = L - s`` on the deck, on its lane's profile read from
+        the right end: give each lane's profile in the deck's ``x`` as always (one lane, one
+        direction). ``result.front_axle_position`` is in the travelled coordinate. Not with
+        lateral positions per crossing, nor with 3-D trucks on wheel tracks.
 
     Returns
     -------
@@ -332,6 +342,9 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         profile.check_vehicle(systems[0])
     plan = bridge
     bridge, lateral, lat_w = _wheel_path(bridge, lateral_position, systems, where)
+    directions = _directions(direction, systems[0])
+    if directions is not None:
+        bridge, profile = _directed(bridge, plan, profile, directions, systems[0], lat_w)
     _check_time_step(dt, bridge, prepared, where)
     st = _stack(prepared)
     if any(s.n_dof for s in systems) and not (ROAD_SPEED_RANGE[0] <= speed <= ROAD_SPEED_RANGE[1]):
@@ -544,6 +557,51 @@ def simulate(vehicle, bridge: BeamBridge, speed, profile: RoadProfile | None = N
         n_modes=bridge.n_modes, span=L, modal_method=modal_method,
         contact_vehicle=np.array(systems[0].contact_vehicle), lateral_position=lateral,
         n_girders=getattr(plan, "n_girders", None))
+
+
+def _directions(direction, system):
+    """Each vehicle's direction (+1/-1) as an int array, or None when all go +1."""
+    if direction is None:
+        return None
+    nv = system.n_vehicles
+    try:
+        d = np.asarray(direction, dtype=float).ravel()
+    except (TypeError, ValueError):
+        d = np.zeros(0)                     # named below
+    if d.size == 1 and nv > 1:
+        d = np.repeat(d, nv)
+    if d.size != nv or not np.all(np.isin(d, (1.0, -1.0))):
+        raise ValueError(f"direction must be +1 or -1, or one of them per vehicle of the convoy "
+                         f"({nv}), got {direction!r}")
+    d = d.astype(np.int64)
+    return None if np.all(d == 1) else d
+
+
+def _directed(bridge, plan, profile, directions, system, lat_w):
+    """The deck under contacts of either direction (:class:`DirectedPath`) and each lane's
+    profile as its vehicles meet it (read from the right end for direction -1)."""
+    from ..bridges.directions import DirectedPath
+    from .preparation import _mirrored_profile
+    if lat_w is not None:
+        raise ValueError("direction: vehicles crossing from the right end need one lateral "
+                         "position for the batch, not one per crossing")
+    if callable(getattr(profile, "check_vehicle", None)):
+        raise ValueError("direction: 3-D trucks on wheel tracks cross from the left end only "
+                         "(direction=1); give planar trucks for traffic in direction -1")
+    lanes = np.asarray(system.vehicle_lane, np.int64)
+    by_lane = {}
+    for v, lane in enumerate(lanes.tolist()):
+        if by_lane.setdefault(lane, directions[v]) != directions[v]:
+            raise ValueError(f"direction: lane {lane} holds vehicles of both directions; a "
+                             "lane's vehicles cross one way (give each direction its own lane)")
+    if profile is not None:
+        n_lanes = int(lanes.max()) + 1
+        per = list(profile) if isinstance(profile, (list, tuple)) else [profile] * n_lanes
+        if len(per) == n_lanes:             # else _lane_profiles names the mismatch
+            profile = [_mirrored_profile(p, plan.length) if by_lane.get(i, 1) < 0 else p
+                       for i, p in enumerate(per)]
+    contact = np.asarray(system.contact_vehicle, np.int64)
+    return DirectedPath(bridge, tuple(directions[contact].tolist())), profile
 
 
 def _hidden_sections(bridge, resp) -> tuple:

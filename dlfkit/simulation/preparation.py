@@ -216,6 +216,16 @@ def _uniform_profile(profile, lo, hi, name="profile"):
     return elev, np.full(n, float(x[0])), np.full(n, float(x[1] - x[0]))
 
 
+def _mirrored_profile(profile, length):
+    """``profile`` (in the deck's ``x``) as a vehicle crossing from the right end meets it: in
+    its travelled coordinate ``s = length - x``, ascending."""
+    if profile is None:
+        return None
+    if not isinstance(profile, RoadProfile):
+        raise TypeError(f"profile must be a RoadProfile, got {type(profile).__name__}")
+    return RoadProfile(float(length) - profile.x[::-1], profile.elevation[..., ::-1])
+
+
 def _lane_profiles(profile, n_lanes, lo, hi):
     """Every lane's profiles stacked in one array, and where each lane's rows start.
 

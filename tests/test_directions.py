@@ -1,0 +1,97 @@
+"""Vehicles crossing from the right end (``simulate(direction=-1)``), alone and meeting.
+
+Held to the mirror image (a vehicle from the right on a symmetric deck is one from the left
+on the mirrored road, at the mirrored section) and to superposition (moving forces meeting
+are the sum of each alone, the bridge being linear).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import dlfkit
+from dlfkit.bridges import ContinuousBeam, Grillage
+from dlfkit.bridges.directions import DirectedPath
+from dlfkit.responses import Deflection, Moment, Reaction, Shear
+from dlfkit.road import RoadProfile
+from dlfkit.simulation.preparation import _mirrored_profile
+from dlfkit.vehicles import Convoy, MovingForce, SprungMass
+
+
+@pytest.fixture(scope="module")
+def road():
+    return RoadProfile.from_psd(4e-6, 2.0, start=-150.0, end=200.0, seed=11)
+
+
+def _mirror(resp, L):
+    if isinstance(resp, Shear):
+        return None
+    return type(resp)(L - resp.x) if isinstance(resp, (Moment, Deflection)) else None
+
+
+@pytest.mark.parametrize("vehicle", [MovingForce((90e3, 60e3), (4.3,)),
+                                     SprungMass(mass=20e3, stiffness=2e6, damping=3e4)])
+def test_from_the_right_is_the_mirror_image_on_a_beam(vehicle, road):
+    """A linear vehicle (no leaf springs): the mirror image to 1e-12."""
+    b = dlfkit.Bridge.paper_example()
+    L = b.length
+    resp = (Moment(0.3 * L), Deflection(0.55 * L))
+    back = dlfkit.simulate(vehicle, b, 22.0, road, responses=resp, direction=-1)
+    fwd = dlfkit.simulate(vehicle, b, 22.0, _mirrored_profile(road, L),
+                          responses=tuple(_mirror(r, L) for r in resp))
+    np.testing.assert_allclose(back.response_dynamic_all, fwd.response_dynamic_all,
+                               rtol=0, atol=1e-12 * np.abs(fwd.response_dynamic_all).max())
+    np.testing.assert_allclose(back.dlf, fwd.dlf, rtol=1e-12)
+
+
+def test_a_shear_from_the_right_changes_sign_in_the_mirror(road):
+    b = dlfkit.Bridge.paper_example()
+    L = b.length
+    f = MovingForce((100e3,), ())
+    back = dlfkit.simulate(f, b, 20.0, None, responses=(Shear(0.26 * L),), direction=-1)
+    fwd = dlfkit.simulate(f, b, 20.0, None, responses=(Shear(0.74 * L, side="left"),))
+    np.testing.assert_allclose(back.response_static_all[0, :, 0],
+                               -fwd.response_static_all[0, :, 0], atol=1e-9)
+
+
+def test_an_unsymmetric_deck_is_not_its_mirror_but_its_reactions_swap():
+    """A two-span beam with unequal spans: a force from the right loads the far support
+    first; its reactions are those of a force from the left on the mirrored beam."""
+    kw = dict(flexural_rigidity=2.8e10, mass_per_length=9000.0, n_modes=8)
+    c = ContinuousBeam(spans=(12.0, 20.0), **kw)
+    m = ContinuousBeam(spans=(20.0, 12.0), **kw)
+    f = MovingForce((100e3,), ())
+    back = dlfkit.simulate(f, c, 20.0, None, responses=(Reaction(0), Reaction(2)),
+                           direction=-1)
+    fwd = dlfkit.simulate(f, m, 20.0, None, responses=(Reaction(2), Reaction(0)))
+    np.testing.assert_allclose(back.response_dynamic_all, fwd.response_dynamic_all,
+                               atol=1e-9 * np.abs(fwd.response_dynamic_all).max())
+
+
+def test_trucks_meeting_on_a_grillage_superpose():
+    g = Grillage.paper_example()
+    resp = g.girder_responses(Moment(0.45 * g.length))
+    a, b = MovingForce((60e3, 150e3), (4.0,)), MovingForce((50e3, 120e3, 120e3), (4.5, 1.3))
+    lead = 9.0
+    both = dlfkit.simulate(Convoy((a, b), (lead,), lanes=(0, 2)), g, 25.0, responses=resp,
+                           direction=(1, -1), lateral_position=(g.lane_centre(0),
+                                                                g.lane_centre(2)))
+    alone_a = dlfkit.simulate(a, g, 25.0, responses=resp, lateral_position=g.lane_centre(0))
+    alone_b = dlfkit.simulate(b, g, 25.0, responses=resp, lateral_position=g.lane_centre(2),
+                              direction=-1, approach_length=50.0 + lead)
+    n = alone_a.t.size
+    summed = alone_a.response_dynamic_all[0] + alone_b.response_dynamic_all[0, :n]
+    np.testing.assert_allclose(both.response_dynamic_all[0, :n], summed,
+                               atol=1e-12 * np.abs(summed).max())
+    assert both.t.size == alone_b.t.size
+
+
+def test_the_directed_deck_refuses_bad_directions():
+    with pytest.raises(ValueError, match="directions must be"):
+        DirectedPath(dlfkit.Bridge.paper_example(), (1, 0))
+    with pytest.raises(TypeError, match="deck must be"):
+        DirectedPath("bridge", (1,))
+    d = DirectedPath(dlfkit.Bridge.paper_example(), (1, -1))
+    with pytest.raises(ValueError, match="contacts \\(2\\)"):
+        d.mode_shapes(np.zeros((3, 3)))
