@@ -95,3 +95,29 @@ def test_the_directed_deck_refuses_bad_directions():
     d = DirectedPath(dlfkit.Bridge.paper_example(), (1, -1))
     with pytest.raises(ValueError, match="contacts \\(2\\)"):
         d.mode_shapes(np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.5])
+def test_a_force_from_the_right_matches_frybas_closed_form(alpha):
+    """Frýba's modal forcing of a force entering at the right end is
+    ``sin(j pi (L - v t) / L) = (-1)^(j+1) sin(j pi v t / L)``: each modal coordinate is the
+    one of a force from the left times ``(-1)^(j+1)``, and the deflection at ``x`` is
+    ``sum_j sin(j pi x / L) (-1)^(j+1) z_j(t)``: a closed form independent of the engine."""
+    from dlfkit.bridges.simple import fryba_modal_coordinates
+    b, P = dlfkit.Bridge.paper_example(), 100e3
+    L = b.span
+    v = alpha * 2 * b.natural_frequencies[0] * L
+    x = 0.3 * L
+    res = dlfkit.simulate(MovingForce((P,)), b, v, responses=(Deflection(x),), approach_length=0.0,
+                          free_vibration=2.0 / b.natural_frequencies[0], direction=-1,
+                          modal_method="displacement")
+    z = fryba_modal_coordinates(res.t, P, v, b)
+    j = b.modes
+    ref = np.tensordot(np.sin(j * np.pi * x / L) * (-1.0) ** (j + 1), z, axes=(0, 0))
+    got = res.response_dynamic_all[0, :, 0]
+    # the engine's integration against the closed form: as for a force from the left (5e-3)
+    assert np.max(np.abs(got - ref)) < 5e-3 * ref.max()
+    assert got.max() == pytest.approx(ref.max(), rel=5e-3)
+    # and not the force from the left's history at that section (the test can tell them apart)
+    fwd = np.tensordot(np.sin(j * np.pi * x / L), z, axes=(0, 0))
+    assert np.max(np.abs(got - fwd)) > 0.05 * ref.max()
