@@ -10,7 +10,7 @@ def test_help_lists_the_options(capsys):
     assert main(["lifetime", "--help"]) == 0
     out = capsys.readouterr().out
     for opt in ("--years", "--traffic", "--bridge", "--workers", "--out", "--resume",
-                "--section-modulus", "--dask"):
+                "--section-modulus", "--dask", "--two-way"):
         assert opt in out
 
 
@@ -43,3 +43,20 @@ def test_a_short_run_is_kept_and_resumed(tmp_path, capsys):
     assert main(argv + ["--resume"]) == 0            # complete: loaded, the same summary
     again = pd.read_csv(out / "summary.csv", index_col=0)
     pd.testing.assert_frame_equal(summary, again)
+
+
+def test_two_way_traffic_runs_with_dynamics(tmp_path, capsys):
+    """--two-way: lane 1 carries traffic from the right end, simulated with dynamics."""
+    from dlfkit.app.lifetime_cli import _traffic
+    import argparse
+    args = argparse.Namespace(traffic="paper", headway="free-flow", lanes=4, two_way=True,
+                              trucks_per_day=10.0, seed=1)
+    assert [ln.direction for ln in _traffic(args, ValueError).lane_settings] == [1, 1, -1, -1]
+    out = tmp_path / "two"
+    argv = ["lifetime", "--years", "0.04", "--trucks-per-day", "60", "--bridge", "beam",
+            "--top", "1", "--sample", "1", "--block-days", "10", "--two-way", "--out", str(out),
+            "--quiet", "--seed", "4"]
+    assert main(argv) == 0
+    daily = pd.read_csv(out / "daily.csv")
+    total = [c for c in daily.columns if c.startswith("total_")]
+    assert len(daily) == 10 and total and daily[total].notna().all().all()

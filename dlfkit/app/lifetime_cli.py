@@ -24,8 +24,12 @@ def _traffic(args, option_error):
         headway = args.headway
         if spec.lower().startswith("grave:") and not headway.startswith("btls-"):
             headway = "btls-freeflow"
+        # --two-way: the first lanes one way, the last half the other (a two-lane road: one
+        # lane each way; PyBTLS numbers the +1 lanes first)
+        back = args.lanes // 2 if args.two_way else 0
         return lifetime.TrafficStream(lanes=args.lanes, trucks_per_day=args.trucks_per_day,
-                                      mix=spec, headway=headway, seed=args.seed)
+                                      mix=spec, headway=headway, seed=args.seed,
+                                      direction=[1] * (args.lanes - back) + [-1] * back)
     path = Path(spec)
     if not path.is_file():
         raise option_error(f"--traffic: {spec!r} is neither 'paper', 'grave:<site>' nor a file")
@@ -129,6 +133,9 @@ def add_lifetime_parser(sub) -> None:
                    help="format of a --traffic file (default by suffix: .csv is csv)")
     p.add_argument("--lanes", type=_positive_int, default=2,
                    help="lanes of the generated traffic, direction +1 (default 2)")
+    p.add_argument("--two-way", action="store_true",
+                   help="the last half of the lanes carry traffic the other way (direction "
+                        "-1, from the right end): with --lanes 2, one lane each way")
     p.add_argument("--trucks-per-day", type=_float, default=2000.0,
                    help="trucks per day per lane (default 2000)")
     p.add_argument("--headway", default="free-flow",
