@@ -113,6 +113,22 @@ class DirectedPath(BeamBridge):
         """
         return self.deck.mode_slopes(self._on_deck(x)) * self._signs(x)
 
+    @property
+    def _slopes_scaled_last(self) -> bool:
+        """As the deck's: its tables are then remembered across speeds (the same bits)."""
+        return bool(getattr(self.deck, "_slopes_scaled_last", False))
+
+    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
+        at = getattr(self.deck, "_modes_at", None)
+        if at is None:                      # the deck's mode_shapes and mode_slopes
+            return super()._modes_on_grid(x0, step, n_points, offsets, slope_scale)
+        pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
+        phi, dphi = at(self._on_deck(pos))
+        dphi = dphi * self._signs(pos)[:, None]
+        if slope_scale != 1.0:
+            dphi *= slope_scale
+        return phi, dphi
+
     def influence(self, response, positions) -> np.ndarray:
         """Exact static ``response`` per newton on each contact.
 

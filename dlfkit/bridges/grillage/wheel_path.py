@@ -229,13 +229,18 @@ class WheelPath(BeamBridge):
 
     def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
         pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        modes, combined = self._combined(None)
-        phi, dphi = _on_deck_rows(
-            lambda x: self.deck._along_contacts(modes, x, self.wheels, slope=True,
-                                                combined=combined), pos, self.length)
+        phi, dphi = self._modes_at(pos)
         if slope_scale != 1.0:
             dphi *= slope_scale
         return phi, dphi
+
+    def _modes_at(self, x):
+        """Mode shapes and slopes under the contacts at positions ``x`` (contacts on the last
+        axis), each ``x.shape + (n_modes,)``: the tables' evaluation, at any positions."""
+        modes, combined = self._combined(None)
+        return _on_deck_rows(
+            lambda p: self.deck._along_contacts(modes, p, self.wheels, slope=True,
+                                                combined=combined), x, self.length)
 
 
 @dataclass(frozen=True)
