@@ -165,6 +165,19 @@ def test_a_one_truck_event_is_simulate_bit_for_bit(grillage):
         assert s[f"total_{r}"].iloc[0] == pytest.approx(sim.response_max[0, r], rel=1e-12)
 
 
+def _assert_superposed(both, alone_a, alone_b, governing):
+    """The convoy's history is the sum of its two trucks' alone (to 1e-9 of its peak), and
+    the run's governing total is the convoy's extreme."""
+    n = min(alone_a.t.size, alone_b.t.size, both.t.size)
+    for r in range(both.response_max.shape[1]):
+        summed = alone_a.response_dynamic_all[0, :n, r] + alone_b.response_dynamic_all[0, :n, r]
+        peak = np.abs(both.response_dynamic_all[0, :, r]).max()
+        np.testing.assert_allclose(both.response_dynamic_all[0, :n, r], summed,
+                                   atol=1e-9 * peak)
+        assert governing[f"total_{r}"].iloc[0] == pytest.approx(both.response_max[0, r],
+                                                               rel=1e-12)
+
+
 def test_moving_forces_superpose(grillage):
     """Two trucks side by side as moving forces: the event's history is the sum of the two
     trucks' histories alone (the bridge is linear), so its extreme is the sum's extreme."""
@@ -188,13 +201,7 @@ def test_moving_forces_superpose(grillage):
                               lateral_position=grillage.lane_centre(1),
                               approach_length=50.0 + lead,
                               free_vibration=0.0)
-    n = min(alone_a.t.size, alone_b.t.size, both.t.size)
-    for r in range(len(resp)):
-        summed = alone_a.response_dynamic_all[0, :n, r] + alone_b.response_dynamic_all[0, :n, r]
-        peak = np.abs(both.response_dynamic_all[0, :, r]).max()
-        np.testing.assert_allclose(both.response_dynamic_all[0, :n, r], summed,
-                                   atol=1e-9 * peak)
-        assert g[f"total_{r}"].iloc[0] == pytest.approx(both.response_max[0, r], rel=1e-12)
+    _assert_superposed(both, alone_a, alone_b, g)
 
 
 def test_a_lone_truck_crossing_from_the_right_is_simulate_from_the_right(grillage):
@@ -255,13 +262,8 @@ def test_trucks_meeting_superpose_as_moving_forces(bridge_kind, beam, grillage):
     alone_a = dlfkit.simulate(f_a, bridge, 25.0, responses=resp, dt=0.001, **one(0))
     alone_b = dlfkit.simulate(f_b, bridge, 25.0, responses=resp, dt=0.001, direction=-1,
                               approach_length=50.0 + lead, **one(1))
-    n = min(alone_a.t.size, alone_b.t.size, both.t.size)
+    _assert_superposed(both, alone_a, alone_b, g)
     for r in range(len(resp)):
-        summed = alone_a.response_dynamic_all[0, :n, r] + alone_b.response_dynamic_all[0, :n, r]
-        peak = np.abs(both.response_dynamic_all[0, :, r]).max()
-        np.testing.assert_allclose(both.response_dynamic_all[0, :n, r], summed,
-                                   atol=1e-9 * peak)
-        assert g[f"total_{r}"].iloc[0] == pytest.approx(both.response_max[0, r], rel=1e-12)
         assert g[f"sim_static_{r}"].iloc[0] == pytest.approx(g[f"static_{r}"].iloc[0],
                                                              rel=2e-4)
 

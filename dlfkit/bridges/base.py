@@ -24,7 +24,7 @@ import numpy as np
 from .. import _validate as V
 from ..responses import Deflection, Response, as_responses
 
-__all__ = ["BeamBridge", "rayleigh_damping", "damping_array"]
+__all__ = ["BeamBridge", "DeckView", "rayleigh_damping", "damping_array"]
 
 
 def rayleigh_damping(frequencies, mode_i: int = 0, mode_j: int = 1, xi_i: float = 0.02,
@@ -305,3 +305,57 @@ class BeamBridge(ABC):
             "damping_ratio": self.damping_ratios,
             "modal_mass_kg": self.modal_masses,
         })
+
+
+class DeckView(BeamBridge):
+    """A bridge seen through another, ``self.deck`` (the engine's views of a deck: a
+    grillage's wheel paths and girder-line basis, contacts of either direction): modes,
+    damping and responses are the deck's; a view gives its own shapes and influence values
+    at the positions the engine passes."""
+
+    length = property(lambda self: self.deck.length, doc="Deck length [m].")
+    supports = property(lambda self: self.deck.supports, doc="Support positions [m].")
+    n_modes = property(lambda self: self.deck.n_modes, doc="Modes kept.")
+    angular_frequencies = property(lambda self: self.deck.angular_frequencies,
+                                   doc="Circular natural frequencies [rad/s].")
+    damping_ratios = property(lambda self: self.deck.damping_ratios, doc="Damping ratios [-].")
+    modal_masses = property(lambda self: self.deck.modal_masses, doc="Modal masses [kg].")
+
+    def check_responses(self, responses) -> tuple:
+        """Validated responses on the deck.
+
+        Parameters
+        ----------
+        responses : Response, sequence of Response or None
+            What to compute.
+        """
+        return self.deck.check_responses(responses)
+
+    def default_response(self):
+        """The deck's default response."""
+        return self.deck.default_response()
+
+    def modal_coefficients(self, response) -> np.ndarray:
+        """The deck's modal coefficients of ``response``.
+
+        Parameters
+        ----------
+        response : Response
+            A response on the deck.
+        """
+        return self.deck.modal_coefficients(response)
+
+    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
+        # the engine's tables through the view's own evaluation at any positions
+        pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
+        phi, dphi = self._modes_at(pos)
+        if slope_scale != 1.0:
+            dphi *= slope_scale
+        return np.ascontiguousarray(phi), np.ascontiguousarray(dphi)
+
+    def _modes_at(self, x):
+        """Mode shapes and slopes at positions ``x`` (contacts on the last axis), each
+        ``x.shape + (..., n_modes)``: a view's tables at any positions. Default: its
+        :meth:`mode_shapes` and :meth:`mode_slopes`, modes moved last."""
+        return (np.moveaxis(self.mode_shapes(x), 0, -1),
+                np.moveaxis(self.mode_slopes(x), 0, -1))

@@ -16,13 +16,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import BeamBridge
+from .base import BeamBridge, DeckView
 
 __all__ = ["DirectedPath"]
 
 
 @dataclass(frozen=True)
-class DirectedPath(BeamBridge):
+class DirectedPath(DeckView):
     """A bridge seen by contacts that travel in a direction each (the engine's view).
 
     Every position array the engine passes has the contacts on its last axis, each contact
@@ -48,14 +48,6 @@ class DirectedPath(BeamBridge):
             raise ValueError(f"directions must be +1 or -1 per contact, got {self.directions!r}")
         object.__setattr__(self, "directions", d)
 
-    length = property(lambda self: self.deck.length, doc="Deck length [m].")
-    supports = property(lambda self: self.deck.supports, doc="Support positions [m].")
-    n_modes = property(lambda self: self.deck.n_modes, doc="Modes kept.")
-    angular_frequencies = property(lambda self: self.deck.angular_frequencies,
-                                   doc="Circular natural frequencies [rad/s].")
-    damping_ratios = property(lambda self: self.deck.damping_ratios, doc="Damping ratios [-].")
-    modal_masses = property(lambda self: self.deck.modal_masses, doc="Modal masses [kg].")
-
     def _signs(self, x) -> np.ndarray:
         K = len(self.directions)
         if np.shape(x)[-1:] != (K,):
@@ -68,30 +60,6 @@ class DirectedPath(BeamBridge):
         s = np.asarray(s, float)
         back = self._signs(s) < 0
         return np.where(back, self.length - s, s)
-
-    def check_responses(self, responses) -> tuple:
-        """The deck's validated responses.
-
-        Parameters
-        ----------
-        responses : Response, sequence of Response or None
-            What to compute.
-        """
-        return self.deck.check_responses(responses)
-
-    def default_response(self):
-        """The deck's default response."""
-        return self.deck.default_response()
-
-    def modal_coefficients(self, response) -> np.ndarray:
-        """The deck's modal coefficients of ``response``.
-
-        Parameters
-        ----------
-        response : Response
-            A response on the deck.
-        """
-        return self.deck.modal_coefficients(response)
 
     def mode_shapes(self, x) -> np.ndarray:
         """Mode shapes under each contact, ``(n_modes,) + x.shape``.
@@ -118,16 +86,14 @@ class DirectedPath(BeamBridge):
         """As the deck's: its tables are then remembered across speeds (the same bits)."""
         return bool(getattr(self.deck, "_slopes_scaled_last", False))
 
-    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
+    def _modes_at(self, x):
+        """Mode shapes and slopes along each contact's travel at travelled coordinates ``x``
+        (contacts on the last axis), each ``x.shape + (n_modes,)``."""
         at = getattr(self.deck, "_modes_at", None)
-        if at is None:                      # the deck's mode_shapes and mode_slopes
-            return super()._modes_on_grid(x0, step, n_points, offsets, slope_scale)
-        pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        phi, dphi = at(self._on_deck(pos))
-        dphi = dphi * self._signs(pos)[:, None]
-        if slope_scale != 1.0:
-            dphi *= slope_scale
-        return phi, dphi
+        if at is None:                      # a beam: its mode_shapes and mode_slopes
+            return super()._modes_at(x)
+        phi, dphi = at(self._on_deck(x))
+        return phi, dphi * self._signs(x)[:, None]
 
     def influence(self, response, positions) -> np.ndarray:
         """Exact static ``response`` per newton on each contact.

@@ -41,24 +41,7 @@ from .impact import (AASHTO_LRFD_IM, AASHTO_STANDARD_CAP, CLAUSES, CODES,  # noq
                      _positive_values, aashto_lrfd_im, aashto_standard_impact, code_table,
                      dynamic_factor, ohbdc_1983_dla)
 
-__all__ = [
-    "CODES",
-    "CLAUSES",
-    "SOURCE_TAGS",
-    "AASHTO_STANDARD_CAP",
-    "AASHTO_LRFD_IM",
-    "OHBDC_1983_BREAKPOINTS",
-    "aashto_standard_impact",
-    "aashto_lrfd_im",
-    "ohbdc_1983_dla",
-    "dynamic_factor",
-    "code_table",
-    "LRFD_DF_RANGE",
-    "LRFDRangeWarning",
-    "LRFDDistributionFactors",
-    "lrfd_distribution_factors",
-    "LRFDRigidSection",
-    "lrfd_rigid_section",
-    "LRFD_LANE_WIDTH",
-    "LRFD_MULTIPLE_PRESENCE",
-]
+from . import distribution as _distribution, impact as _impact
+
+# the names of the two modules, in the order they had before the split
+__all__ = list(_impact.__all__) + list(_distribution.__all__)

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...responses import Deflection, Reaction, Response
-from ..base import BeamBridge
+from ...responses import Reaction, Response
+from ..base import BeamBridge, DeckView
 
 __all__ = ["WheelPath", "LineBasis"]
 
@@ -45,7 +45,7 @@ def _on_deck_rows(evaluate, x, length):
 
 
 @dataclass(frozen=True)
-class WheelPath(BeamBridge):
+class WheelPath(DeckView):
     """A :class:`Grillage` seen along the wheel paths of a vehicle's contacts (the engine's view).
 
     Contact ``k`` (the last axis of every position array the engine passes) has its wheels at
@@ -74,43 +74,11 @@ class WheelPath(BeamBridge):
             raise ValueError("wheels must give one or more wheel positions per contact")
         self.deck.check_wheels(flat)
 
-    # what the engine needs, from the deck
-    length = property(lambda self: self.deck.length, doc="Deck length [m].")
-    supports = property(lambda self: self.deck.supports, doc="Support positions [m].")
-    n_modes = property(lambda self: self.deck.n_modes, doc="Modes kept.")
-    angular_frequencies = property(lambda self: self.deck.angular_frequencies,
-                                   doc="Circular natural frequencies [rad/s].")
-    damping_ratios = property(lambda self: self.deck.damping_ratios, doc="Damping ratios [-].")
-    modal_masses = property(lambda self: self.deck.modal_masses, doc="Modal masses [kg].")
-
+    # what the engine needs of the deck comes from DeckView
     @property
     def n_girders(self) -> int:
         """Number of girders of the deck."""
         return self.deck.n_girders
-
-    def check_responses(self, responses) -> tuple:
-        """Validated responses on the deck.
-
-        Parameters
-        ----------
-        responses : Response, sequence of Response or None
-            What to compute.
-        """
-        return self.deck.check_responses(responses)
-
-    def default_response(self) -> Deflection:
-        """The deck's default response."""
-        return self.deck.default_response()
-
-    def modal_coefficients(self, response: Response) -> np.ndarray:
-        """The deck's modal coefficients of ``response``.
-
-        Parameters
-        ----------
-        response : Response
-            A response on the deck.
-        """
-        return self.deck.modal_coefficients(response)
 
     def _wheel_points(self, x):
         """Each wheel row ``j``: its located points and each contact's weight (``1 / n`` of
@@ -227,13 +195,6 @@ class WheelPath(BeamBridge):
     #: its slopes are scaled by the speed last, one product (simulation._step_tables relies on it)
     _slopes_scaled_last = True
 
-    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
-        pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
-        phi, dphi = self._modes_at(pos)
-        if slope_scale != 1.0:
-            dphi *= slope_scale
-        return phi, dphi
-
     def _modes_at(self, x):
         """Mode shapes and slopes under the contacts at positions ``x`` (contacts on the last
         axis), each ``x.shape + (n_modes,)``: the tables' evaluation, at any positions."""
@@ -244,7 +205,7 @@ class WheelPath(BeamBridge):
 
 
 @dataclass(frozen=True)
-class LineBasis(BeamBridge):
+class LineBasis(DeckView):
     """A :class:`Grillage` seen along its girder lines, for wheels anywhere across (the engine's
     view of crossings at many lateral positions).
 
@@ -279,16 +240,7 @@ class LineBasis(BeamBridge):
                              f"got {self.columns!r}")
         object.__setattr__(self, "columns", cols)
 
-    length = WheelPath.length
-    supports = WheelPath.supports
-    n_modes = WheelPath.n_modes
-    angular_frequencies = WheelPath.angular_frequencies
-    damping_ratios = WheelPath.damping_ratios
-    modal_masses = WheelPath.modal_masses
     n_girders = WheelPath.n_girders
-    check_responses = WheelPath.check_responses
-    default_response = WheelPath.default_response
-    modal_coefficients = WheelPath.modal_coefficients
 
     @staticmethod
     def weights(deck, wheels, shares=None) -> np.ndarray:
@@ -393,14 +345,11 @@ class LineBasis(BeamBridge):
         val = val.reshape(shape)
         return (val, slo.reshape(shape)) if slope else val
 
-    def _modes_on_grid(self, x0, step, n_points, offsets, slope_scale=1.0):
-        pos = (x0 + step * np.arange(n_points))[None, :, None] - offsets[:, None, :]
+    def _modes_at(self, x):
+        """Mode shapes and slopes of each basis column at positions ``x``, each
+        ``x.shape + (J, n_modes)``."""
         modes = self.deck._fe.modes
-        phi, dphi = _on_deck_rows(lambda x: self._along(modes, x, slope=True), pos,
-                                  self.length)
-        if slope_scale != 1.0:
-            dphi *= slope_scale
-        return phi, dphi
+        return _on_deck_rows(lambda p: self._along(modes, p, slope=True), x, self.length)
 
     def influence_many(self, responses, positions) -> np.ndarray:
         """Exact static responses per newton of each basis column: ``positions.shape + (J, R)``.
