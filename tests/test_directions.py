@@ -121,3 +121,36 @@ def test_a_force_from_the_right_matches_frybas_closed_form(alpha):
     # and not the force from the left's history at that section (the test can tell them apart)
     fwd = np.tensordot(np.sin(j * np.pi * x / L), z, axes=(0, 0))
     assert np.max(np.abs(got - fwd)) > 0.05 * ref.max()
+
+
+def test_three_d_trucks_cross_from_the_left_only():
+    from dlfkit.vehicles.paper_trucks import TruckAssumptions, paper_truck
+    g = Grillage.paper_example()
+    truck = paper_truck("T5", 300e3, TruckAssumptions(model="3d"))
+    with pytest.raises(ValueError, match="3-D trucks on wheel tracks cross from the left"):
+        dlfkit.simulate(truck, g, 24.0, None, direction=-1, lateral_position=0.0)
+
+
+def test_each_lanes_road_is_read_from_its_own_end():
+    """Trucks meeting on a very stiff deck barely couple: each truck's motion in the convoy
+    is its motion alone, in its own direction on its own lane's road (the roads are not
+    swapped between lanes, and lane 1's is read from the right end)."""
+    p = dlfkit.Bridge.paper_example()
+    b = dlfkit.Bridge(p.span, 1e4 * p.flexural_rigidity, p.mass_per_length, n_modes=1)
+    L = b.length
+    roads = [RoadProfile.from_psd(8e-6, 2.0, start=-150.0, end=L + 150.0, seed=s)
+             for s in (21, 22)]
+    a = SprungMass(mass=15e3, stiffness=1.5e6, damping=2e4)
+    c = Convoy((a, a), (6.0,), lanes=(0, 1))
+    both = dlfkit.simulate(c, b, 20.0, roads, direction=(1, -1), dt=0.0005)
+    alone_a = dlfkit.simulate(a, b, 20.0, roads[0], dt=0.0005)
+    alone_b = dlfkit.simulate(a, b, 20.0, roads[1], dt=0.0005, direction=-1,
+                              approach_length=56.0)
+    n = alone_a.t.size
+    qa, qb = both.vehicle_displacement_all[0, :n, 0], both.vehicle_displacement_all[0, :, 1]
+    scale = np.abs(alone_b.vehicle_displacement_all).max()
+    np.testing.assert_allclose(qa, alone_a.vehicle_displacement_all[0, :, 0], atol=1e-4 * scale)
+    np.testing.assert_allclose(qb, alone_b.vehicle_displacement_all[0, :, 0], atol=1e-4 * scale)
+    # and lane 1 read from the left would be another motion altogether
+    wrong = dlfkit.simulate(a, b, 20.0, roads[1], dt=0.0005, approach_length=56.0)
+    assert np.abs(qb - wrong.vehicle_displacement_all[0, :, 0]).max() > 0.1 * scale

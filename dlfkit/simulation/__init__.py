@@ -585,22 +585,27 @@ def _directed(bridge, plan, profile, directions, system, lat_w):
     if lat_w is not None:
         raise ValueError("direction: vehicles crossing from the right end need one lateral "
                          "position for the batch, not one per crossing")
-    if callable(getattr(profile, "check_vehicle", None)):
+    contact = np.asarray(system.contact_vehicle, np.int64)
+    back = directions[contact] < 0
+    if callable(getattr(profile, "check_vehicle", None)) or \
+            np.any(np.asarray(system.contact_lateral)[back] != 0.0):
+        # a 3-D truck's sides would swap (its left is the deck's right going that way)
         raise ValueError("direction: 3-D trucks on wheel tracks cross from the left end only "
                          "(direction=1); give planar trucks for traffic in direction -1")
-    lanes = np.asarray(system.vehicle_lane, np.int64)
     by_lane = {}
-    for v, lane in enumerate(lanes.tolist()):
+    for v, lane in enumerate(np.asarray(system.vehicle_lane, np.int64).tolist()):
         if by_lane.setdefault(lane, directions[v]) != directions[v]:
             raise ValueError(f"direction: lane {lane} holds vehicles of both directions; a "
                              "lane's vehicles cross one way (give each direction its own lane)")
     if profile is not None:
+        # the profiles are the contacts' lanes' (a planar truck's contacts: its lane's)
+        lanes = np.asarray(system.contact_lane, np.int64)
+        by_lane = {int(c): int(directions[v]) for c, v in zip(lanes, contact)}
         n_lanes = int(lanes.max()) + 1
         per = list(profile) if isinstance(profile, (list, tuple)) else [profile] * n_lanes
         if len(per) == n_lanes:             # else _lane_profiles names the mismatch
             profile = [_mirrored_profile(p, plan.length) if by_lane.get(i, 1) < 0 else p
                        for i, p in enumerate(per)]
-    contact = np.asarray(system.contact_vehicle, np.int64)
     return DirectedPath(bridge, tuple(directions[contact].tolist())), profile
 
 
