@@ -187,15 +187,44 @@ def cache_dir() -> str | None:
 
 
 
+#: ``1.5 * 2**52``: a float64 ``k`` with ``|k| < 2**51`` and an integer value, added to it, lands
+#: in the low mantissa bits of the sum (``bits = 0x4338000000000000 + k``) exactly.
+_MAGIC_INT = 6755399441055744.0
+#: ``2**52``: the same for ``0 <= k < 2**52``, whose sum has the bits ``0x4330000000000000 + k``.
+_MAGIC_UINT = 4503599627370496.0
+
+
 @intrinsic
-def _pow2(typingctx, k):
-    """``2.0 ** k`` for an integer ``-1022 <= k <= 1023``, exact: ``k + 1023`` put in the exponent
-    bits of a float64 (a shift and a bit cast, which vectorise; a libm call would not)."""
+def _pow2(typingctx, kf):
+    """``2.0 ** k`` for a float64 ``kf`` of integer value ``-1022 <= k <= 1023``, exact.
+
+    ``k + 1023`` is put in the exponent bits of a float64. ``k`` is read from the mantissa of
+    ``kf + 1.5 * 2**52`` (a float add and a bit cast) instead of by a float-to-int64
+    conversion: AVX2 has no vector instruction for that conversion, so it cost four scalar ones
+    per vector of lanes in the leaf map's ``exp``. The shift by 52 drops the sum's exponent
+    bits. Every operation vectorises; the value is the one ``(int64(kf) + 1023) << 52`` gives.
+    """
     def codegen(context, builder, signature, args):
-        biased = builder.add(args[0], ir.Constant(ir.IntType(64), 1023))
+        shifted = builder.fadd(args[0], ir.Constant(ir.DoubleType(), _MAGIC_INT))
+        bits = builder.bitcast(shifted, ir.IntType(64))
+        biased = builder.add(bits, ir.Constant(ir.IntType(64), 1023))
         return builder.bitcast(builder.shl(biased, ir.Constant(ir.IntType(64), 52)),
                                ir.DoubleType())
-    return types.float64(types.int64), codegen
+    return types.float64(types.float64), codegen
+
+
+@intrinsic
+def _index_of(typingctx, f):
+    """``uint64(f)`` for a float64 ``f`` of integer value ``0 <= f < 2**52``, exact.
+
+    The mantissa of ``f + 2**52`` less its exponent bits (a float add, a bit cast and an integer
+    subtract), for the profile look-up of the lanes loop: a float-to-integer conversion does not
+    vectorise under AVX2, this does."""
+    def codegen(context, builder, signature, args):
+        shifted = builder.fadd(args[0], ir.Constant(ir.DoubleType(), _MAGIC_UINT))
+        bits = builder.bitcast(shifted, ir.IntType(64))
+        return builder.sub(bits, ir.Constant(ir.IntType(64), 0x4330000000000000))
+    return types.uint64(types.float64), codegen
 
 
 # exp(x) for x <= 0 in the loops: x = k ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor
@@ -226,7 +255,7 @@ def _exp_nonpositive(x):
     r8 = r4 * r4
     lo = (_C0 + _C1 * r) + (_C2 + _C3 * r) * r2 + ((_C4 + _C5 * r) + (_C6 + _C7 * r) * r2) * r4
     hi = (_C8 + _C9 * r) + (_C10 + _C11 * r) * r2 + (_C12 + _C13 * r) * r4
-    return (lo + hi * r8) * _pow2(np.int64(kf))
+    return (lo + hi * r8) * _pow2(kf)
 
 
 @njit(cache=_CACHE, nogil=True, inline="always")

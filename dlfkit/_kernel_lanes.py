@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._kernel import _CACHE, _NoAliasCompiler, _leaf_lanes, njit
+from ._kernel import _CACHE, _NoAliasCompiler, _index_of, _leaf_lanes, njit
 
 __all__ = ["run_groups"]
 
@@ -60,12 +60,20 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     onl = np.zeros((3, nc), np.int64)
     ivl = np.empty(L); stc = np.empty(L)
     n_half = 2 * n_steps
+    # each lane's profile grid under each contact (start, 1 / spacing) [m, 1/m]
+    plx = np.empty((nc, L)); pli = np.empty((nc, L))
     for g in range(g0, g1):
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
         phg, vphg, infg, offg, dkg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig], deck_t[ig]
         dsg = dst[g]
+        # the lanes' profile grids, read once a group instead of gathered at every half-step
+        for k in range(nc):
+            for a in range(L):
+                ip = np.uint64(pig[k, a])
+                plx[k, a] = px0[ip]
+                pli[k, a] = ipdx[ip]
         # the nonzero DOFs of each row of AK|AC, Cc, Gc^T, Lm and Gl^T in this group, in order:
         # the zero terms of the dense rows are skipped (the same sums, without the +0's)
         nz = nzi[g]
@@ -190,14 +198,14 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     xk = xf - offg[k]
                     for a in range(L):
                         ip = np.uint64(pig[k, a])
-                        f = (xk - px0[ip]) * ipdx[ip]
+                        f = (xk - plx[k, a]) * pli[k, a]
                         fl = min(max(np.floor(f), 0.0), hi_j)
-                        j0 = np.uint64(fl)
+                        j0 = _index_of(fl)              # uint64(fl), vectorisable
                         w = f - fl
                         e0 = elev[ip, j0]
                         e1 = elev[ip, j0 + np.uint64(1)]
                         re[slot, k, a] = e0 * (1.0 - w) + e1 * w
-                        rs[slot, k, a] = speed * (e1 - e0) * ipdx[ip]
+                        rs[slot, k, a] = speed * (e1 - e0) * pli[k, a]
             for l in range(nl):
                 for a in range(L):
                     acc[a] = 0.0
@@ -253,14 +261,29 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for a in range(L):
                             zs[m, a] = f00 * z[m, a] + f01 * zd[m, a] + h01 * kz[2, m, a]
                             zds[m, a] = f10 * z[m, a] + f11 * zd[m, a] + h11 * kz[2, m, a]
-                # ---- the derivatives at the stage; the terms of a row two per lane loop (the
-                # same subtractions in the same order: half the loads, stores and loop set-ups)
+                # ---- the derivatives at the stage; the terms of a row four per lane loop, then
+                # two, then one (the same subtractions in the same order: a quarter of the
+                # loads, stores and loop set-ups of the row)
                 for i in range(n):
                     cnt = nz[i, 0]
                     for a in range(L):
                         kv[s, i, a] = qds[i, a]
                         kq[s, i, a] = 0.0
-                    for t in range(0, cnt - 1, 2):
+                    for t in range(0, cnt - 3, 4):
+                        ix = np.uint64(nz[i, 1 + t])
+                        ix2 = np.uint64(nz[i, 2 + t])
+                        ix3 = np.uint64(nz[i, 3 + t])
+                        ix4 = np.uint64(nz[i, 4 + t])
+                        for a in range(L):
+                            kq[s, i, a] = ((((kq[s, i, a] - (AKg[i, ix, a] * qs[ix, a]
+                                                             + ACg[i, ix, a] * qds[ix, a]))
+                                             - (AKg[i, ix2, a] * qs[ix2, a]
+                                                + ACg[i, ix2, a] * qds[ix2, a]))
+                                            - (AKg[i, ix3, a] * qs[ix3, a]
+                                               + ACg[i, ix3, a] * qds[ix3, a]))
+                                           - (AKg[i, ix4, a] * qs[ix4, a]
+                                              + ACg[i, ix4, a] * qds[ix4, a]))
+                    for t in range(cnt - cnt % 4, cnt - 1, 2):
                         ix = np.uint64(nz[i, 1 + t])
                         ix2 = np.uint64(nz[i, 2 + t])
                         for a in range(L):

@@ -100,6 +100,52 @@ def test_the_loops_exp_is_within_two_ulp_of_libm():
     assert _exp_nonpositive(-1e4) == _exp_nonpositive(-708.0) > 2.2e-308  # clamped, normal
 
 
+def test_the_loops_power_of_two_and_index_are_exact():
+    """The bit tricks that replace float-to-integer conversions in the loops (which AVX2 cannot
+    vectorise) give exactly ``2.0 ** k`` and ``uint64(f)`` over their whole ranges."""
+    from numba import njit
+
+    from dlfkit._kernel import _index_of, _pow2
+
+    @njit
+    def pow2_all(k):
+        out = np.empty(k.size)
+        for i in range(k.size):
+            out[i] = _pow2(k[i])
+        return out
+
+    @njit
+    def index_all(f):
+        out = np.empty(f.size, np.uint64)
+        for i in range(f.size):
+            out[i] = _index_of(f[i])
+        return out
+
+    k = np.arange(-1022, 1024)
+    assert np.array_equal(pow2_all(k.astype(float)), np.ldexp(1.0, k))
+    j = np.concatenate([np.arange(0, 5000), 2 ** np.arange(12, 52), 2 ** np.arange(12, 53) - 1])
+    assert np.array_equal(index_all(j.astype(float)), j.astype(np.uint64))
+
+
+def test_the_loops_exp_is_its_polynomial_to_the_bit():
+    """``_exp_nonpositive`` is its range reduction and polynomial times ``2 ** k``, bit for bit,
+    as NumPy evaluates the same operations in the same order (the loops' results rest on it)."""
+    from dlfkit import _kernel as K
+    rng = np.random.default_rng(1)
+    x = np.concatenate([-rng.uniform(0, 800, 20000), -np.logspace(-300, 2, 2000), [0.0, -708.0]])
+    y = np.array([K._exp_nonpositive(v) for v in x])
+    xc = np.maximum(x, K._EXP_MIN)
+    kf = np.floor(xc * K._INV_LN2 + 0.5)
+    r = (xc - kf * K._LN2_HI) - kf * K._LN2_LO
+    r2 = r * r
+    r4 = r2 * r2
+    r8 = r4 * r4
+    c = K._C
+    lo = (c[0] + c[1] * r) + (c[2] + c[3] * r) * r2 + ((c[4] + c[5] * r) + (c[6] + c[7] * r) * r2) * r4
+    hi = (c[8] + c[9] * r) + (c[10] + c[11] * r) * r2 + (c[12] + c[13] * r) * r4
+    assert np.array_equal(y, (lo + hi * r8) * np.ldexp(1.0, kf.astype(np.int64)))
+
+
 def test_mixed_geometries_group_apart():
     bridge = dlfkit.Bridge.paper_example()
     a, b = dlfkit.paper_truck("T5", 200e3), dlfkit.paper_truck("T5", 260e3)
