@@ -259,23 +259,23 @@ def _exp_nonpositive(x):
 
 
 @njit(cache=_CACHE, nogil=True, inline="always")
-def _leaf_lanes(h, l, dd, fc, ibeta, arg, sg, out, L):
+def _leaf_lanes(h, l, dd, fc, ibeta, out, L):
     """Fancher's exponential map of every lane: friction force after a monotone stroke ``dd``.
 
     ``fc + (h0 - fc) exp(-dd / beta)`` for ``dd > 0``, ``-fc + (h0 + fc) exp(dd / beta)`` for
     ``dd < 0``, ``h0`` for ``dd = 0``, as one branch-free expression
     ``s fc + (h0 - s fc) exp(-|dd| / beta)`` with ``s = sign(dd)``. Exact for linear parallel
     envelopes and unconditionally stable, however fast the stroke: an explicit step of the
-    equivalent ODE would not be once ``|d delta| > ~2.8 beta`` per step.
+    equivalent ODE would not be once ``|d delta| > ~2.8 beta`` per step. One lane loop (the
+    sign and the exponential stay in registers, not in scratch rows).
     """
     for a in range(L):
         d = dd[a]
-        sg[a] = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
+        sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
         x = -abs(d) * ibeta[l, a]
-        arg[a] = _exp_nonpositive(x if d != 0.0 else 0.0)
-    for a in range(L):
-        sf = sg[a] * fc[l, a]
-        out[a] = sf + (h[l, a] - sf) * arg[a]
+        e = _exp_nonpositive(x if d != 0.0 else 0.0)
+        sf = sg * fc[l, a]
+        out[a] = sf + (h[l, a] - sf) * e
 
 
 @njit(cache=_CACHE, nogil=True, no_cfunc_wrapper=True)

@@ -52,7 +52,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     re = np.empty((3, nc, L)); rs = np.empty((3, nc, L))
     acc = np.empty(L); acc2 = np.empty(L); v = np.empty(L); vd = np.empty(L)
     tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
-    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L)
+    hl = np.empty(L)
     # each lane's deck under each contact at half-steps 2i, 2i+1, 2i+2: its weights of the
     # tables' lateral basis (one column of weight 1 without per-crossing lateral positions)
     phl = np.zeros((3, nc, nm, L)); vphl = np.zeros((3, nc, nm, L))
@@ -306,14 +306,31 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     if quiet:
                         pass
                     elif shared and need_dphi:
-                        for m in range(nm):
+                        # two modes per lane loop (the same additions in the same order)
+                        for m in range(0, nm - 1, 2):
+                            ph = phg[jj, k, 0, m]
+                            vph = vphg[jj, k, 0, m]
+                            ph2 = phg[jj, k, 0, m + 1]
+                            vph2 = vphg[jj, k, 0, m + 1]
+                            for a in range(L):
+                                v[a] = (v[a] + ph * zs[m, a]) + ph2 * zs[m + 1, a]
+                                vd[a] = ((vd[a] + (ph * zds[m, a] + vph * zs[m, a]))
+                                         + (ph2 * zds[m + 1, a] + vph2 * zs[m + 1, a]))
+                        if nm % 2:
+                            m = nm - 1
                             ph = phg[jj, k, 0, m]
                             vph = vphg[jj, k, 0, m]
                             for a in range(L):
                                 v[a] += ph * zs[m, a]
                                 vd[a] += ph * zds[m, a] + vph * zs[m, a]
                     elif shared:
-                        for m in range(nm):
+                        for m in range(0, nm - 1, 2):
+                            ph = phg[jj, k, 0, m]
+                            ph2 = phg[jj, k, 0, m + 1]
+                            for a in range(L):
+                                v[a] = (v[a] + ph * zs[m, a]) + ph2 * zs[m + 1, a]
+                        if nm % 2:
+                            m = nm - 1
                             ph = phg[jj, k, 0, m]
                             for a in range(L):
                                 v[a] += ph * zs[m, a]
@@ -371,7 +388,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         ix = np.uint64(nz[olm + l, 1 + t])
                         for a in range(L):
                             acc[a] += Lmg[l, ix, a] * qs[ix, a]
-                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
+                    _leaf_lanes(h, l, acc, fcg, ibg, hl, L)
                     for t in range(nz[ogl + l, 0]):
                         ix = np.uint64(nz[ogl + l, 1 + t])
                         for a in range(L):
@@ -455,6 +472,6 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     ix = np.uint64(nz[olm + l, 1 + t])
                     for a in range(L):
                         acc[a] += Lmg[l, ix, a] * q[ix, a]
-                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
+                _leaf_lanes(h, l, acc, fcg, ibg, hl, L)
                 for a in range(L):
                     h[l, a] = hl[a]
