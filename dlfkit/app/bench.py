@@ -47,6 +47,13 @@ def load_reference():
     return mod
 
 
+def _cores() -> int:
+    """CPUs this process may run on [-]."""
+    import os
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+        os.cpu_count() or 1)
+
+
 def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
@@ -301,10 +308,13 @@ def print_targets(result: dict, print_fn=print) -> None:
              "wander_ratio", "x"),
             ("  the same in CPU time", "wander_cpu_ratio", "wander_ratio", "x"),
             ("Table 5 warm (4 trucks x 50 weights x 20 profiles)", "table5_s", "table5_s", " s"),
+            ("  its CPU time over the cores (the wall time's floor, whatever the load)",
+             "table5_cpu_per_core_s", "table5_s", " s"),
             ("3-D / planar T5 on the grillage (min over repeats)", "grillage_3d_ratio_min",
              "grillage_3d_ratio", "x"),
             ("first call, fresh process, empty cache, import included", "cold_first_call_s",
              "first_call_s", " s"),
+            ("  the same in CPU time", "cold_first_call_cpu_s", "first_call_s", " s"),
             ("import dlfkit (fresh process)", "cold_import_s", "import_s", " s")]
     for label, key, target, unit in rows:
         if key in result:
@@ -313,16 +323,17 @@ def print_targets(result: dict, print_fn=print) -> None:
 
 _COLD_CODE = """
 import json, time
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 import dlfkit
 t1 = time.perf_counter()
 from dlfkit.vehicles import paper_truck
 bridge = dlfkit.Bridge.paper_example()
 dlfkit.simulate(paper_truck("S2", 150e3), bridge, 24.6)
-t2 = time.perf_counter()
+t2, c2 = time.perf_counter(), time.process_time()
 dlfkit.simulate([paper_truck("S2", 150e3 + i) for i in range(8)], bridge, 24.6, history=False)
 t3 = time.perf_counter()
-print(json.dumps({"import": t1 - t0, "first_crossing": t2 - t1, "first_batch": t3 - t2}))
+print(json.dumps({"import": t1 - t0, "first_crossing": t2 - t1, "first_batch": t3 - t2,
+                  "first_call_cpu": c2 - c0}))
 """
 
 
@@ -331,7 +342,9 @@ def cold_start_times() -> dict:
 
     ``import``: ``import dlfkit``; ``first_crossing``: one S2 crossing, importing what it
     uses (the engine, the vehicles, the bridge) and compiling the scalar loop; ``first_batch``:
-    then a batch of 8, compiling the lanes loop.
+    then a batch of 8, compiling the lanes loop (wall times); ``first_call_cpu``: the CPU time
+    of the process up to the end of the first crossing, the interpreter's start excluded (on a
+    shared machine less sensitive to the other loads than the wall time).
 
     Returns
     -------
@@ -396,7 +409,8 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
                  f"{c['first_batch']:.2f} s (each loop compiles once)")
         result.update(cold_import_s=c["import"], cold_first_crossing_s=c["first_crossing"],
                       cold_first_batch_s=c["first_batch"],
-                      cold_first_call_s=c["import"] + c["first_crossing"])
+                      cold_first_call_s=c["import"] + c["first_crossing"],
+                      cold_first_call_cpu_s=c["first_call_cpu"])
     from ..simulation import warm_up
     warm_up()                                                   # both loops compiled (or
     warm_up(batch=True)                                         # loaded) outside the timing
@@ -409,18 +423,20 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
     ENGINE_STATS.update(seconds=0.0, crossing_steps=0, flops=0.0)
     timings = {}
     spectra = {}
-    t_all = time.perf_counter()
+    t_all, cpu_all = time.perf_counter(), time.process_time()
     for truck in trucks:
         t0 = time.perf_counter()
         spectra[truck] = dlf_spectrum(truck, n_weights, n_profiles, bridge=bridge, seed=seed,
                                       progress=False)
         timings[truck] = time.perf_counter() - t0
     wall = time.perf_counter() - t_all
+    cpu = time.process_time() - cpu_all               # every thread of the process
     n = len(trucks) * n_weights * n_profiles
     phases = pd.DataFrame([s.timing for s in spectra.values()]).sum()
     print_fn(f"Table 5 Monte Carlo: {_count(trucks)} x {n_weights} weights x {n_profiles} profiles = "
              f"{n} crossings on {numba.get_num_threads()} threads")
-    print_fn(f"  wall time {wall:.2f} s   ({', '.join(f'{k} {v:.2f} s' for k, v in timings.items())})")
+    print_fn(f"  wall time {wall:.2f} s   ({', '.join(f'{k} {v:.2f} s' for k, v in timings.items())})"
+             f"; CPU time {cpu:.2f} s on {numba.get_num_threads()} engine threads")
     print_fn(f"  {n / wall:.0f} crossings/s   {wall / n * 1e3:.2f} ms per crossing   "
              f"peak memory {_peak_rss_mb():.0f} MB")
     if len(phases):
@@ -433,11 +449,14 @@ def run_bench(n_weights: int = 50, n_profiles: int = 20, seed: int = 1,
              f"{ENGINE_STATS['crossing_steps'] / loop_s / 1e6:.2f} M crossing-steps/s, "
              f"estimated {gflops:.2f} GFLOP/s ({gflops / numba.get_num_threads():.2f} per thread)")
     print_fn(table5(spectra).round(3).to_string(index=False))
-    result.update({"wall_s": wall, "crossings": n, "crossings_per_s": n / wall,
+    result.update({"wall_s": wall, "cpu_s": cpu, "crossings": n, "crossings_per_s": n / wall,
                    "ms_per_crossing": wall / n * 1e3, "peak_rss_mb": _peak_rss_mb(),
                    "loop_s": loop_s, "gflops": gflops})
     if tuple(trucks) == PAPER_TRUCKS and (n_weights, n_profiles) == (50, 20):
         result["table5_s"] = wall                      # the paper's Table 5 itself
+        # what the run cost in CPU time, shared over the cores it may use: the wall time an
+        # idle machine could reach at best, read about the same under other loads
+        result["table5_cpu_per_core_s"] = cpu / _cores()
     g = grillage_times(int(repeats), n_weights=n_weights, n_profiles=n_profiles, seed=seed,
                        trucks=trucks)
     ratio = np.median(g["grillage_ms"]) / np.median(g["beam_ms"])

@@ -7,6 +7,9 @@
 ``t5``: the compiled loop's time of ``dlf_spectrum("T5", 25, 20)``, best of 3, for comparing
 checkouts back to back (run from outside the checkout, as ``docs/scripts/speed_versions.py``).
 
+The CPU time (``time.process_time``, all threads, best run) is printed beside the wall time:
+on a machine others share it moves less with their load than the wall time does.
+
 Each run is the paper's Table 5 Monte Carlo (``dlf_spectrum`` of S2, S3, T4 and T5, 50 weights x
 20 profiles, seed 1) after a warm-up; the best run is reported. Stages: ``trucks`` (building the
 vehicles), ``profiles`` (road synthesis), ``crossings`` (the engine calls), split into the
@@ -45,12 +48,13 @@ def table5_run(seed=1):
     import dlfkit
     from dlfkit.simulation import ENGINE_STATS
     ENGINE_STATS.update(seconds=0.0, crossing_steps=0, flops=0.0)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     spectra = [dlfkit.dlf_spectrum(t, 50, 20, seed=seed, progress=False)
                for t in ("S2", "S3", "T4", "T5")]
     wall = time.perf_counter() - t0
+    cpu = time.process_time() - c0               # every thread of the process
     phases = pd.DataFrame([s.timing for s in spectra]).sum()
-    return wall, phases, dict(ENGINE_STATS), spectra
+    return wall, phases, dict(ENGINE_STATS), spectra, cpu
 
 
 def main(repeats=3):
@@ -59,17 +63,20 @@ def main(repeats=3):
     import dlfkit
     from dlfkit.montecarlo import table5
     dlfkit.dlf_spectrum("S2", 2, 5, progress=False)          # compile / load the loops
-    best = None
+    best, best_cpu = None, float("inf")
     for _ in range(repeats):
         run = table5_run()
+        best_cpu = min(best_cpu, run[4])
         if best is None or run[0] < best[0]:
             best = run
-    wall, phases, stats, spectra = best
+    wall, phases, stats, spectra, _ = best
     loop = stats["seconds"]
     cores, ghz, peak = peak_gflops()
     rate = stats["flops"] / loop / 1e9
     print(f"Table 5 (4 trucks x 50 x 20 = 4,000 crossings), best of {repeats} warm runs: "
-          f"wall {wall:.2f} s on {cores} cores ({numba.get_num_threads()} engine threads)")
+          f"wall {wall:.2f} s on {cores} cores ({numba.get_num_threads()} engine threads); "
+          f"CPU time (best of {repeats}) {best_cpu:.2f} s, {best_cpu / cores:.2f} s a core; "
+          f"load average {os.getloadavg()[0]:.1f}")
     rows = [("trucks (vehicle models)", phases.get("trucks", 0.0)),
             ("profiles (road synthesis)", phases.get("profiles", 0.0)),
             ("engine calls outside the loop (tables, static curves, set-up)",
@@ -87,16 +94,20 @@ def main(repeats=3):
 
 
 def t5_loop(repeats=3):
-    """The compiled loop's best time over ``repeats`` runs of a T5 spectrum of 500 crossings."""
+    """The compiled loop's best time over ``repeats`` runs of a T5 spectrum of 500 crossings,
+    and the best CPU time of the whole spectrum (every thread)."""
     import dlfkit
     from dlfkit.simulation import ENGINE_STATS
     dlfkit.dlf_spectrum("T5", 2, 5, progress=False)
-    best = float("inf")
+    best, best_cpu = float("inf"), float("inf")
     for _ in range(repeats):
         ENGINE_STATS.update(seconds=0.0, crossing_steps=0, flops=0.0)
+        c0 = time.process_time()
         dlfkit.dlf_spectrum("T5", 25, 20, seed=1, progress=False)
+        best_cpu = min(best_cpu, time.process_time() - c0)
         best = min(best, ENGINE_STATS["seconds"])
-    print(f"{dlfkit.__file__}: T5 loop {best:.3f} s (best of {repeats})")
+    print(f"{dlfkit.__file__}: T5 loop {best:.3f} s, spectrum CPU time {best_cpu:.3f} s "
+          f"(best of {repeats})")
 
 
 if __name__ == "__main__":
