@@ -3,6 +3,17 @@
 
     python docs/scripts/speed_roofline.py            # 3 warm runs of 4 trucks x 50 x 20
     PYTHONPATH=<checkout> python docs/scripts/speed_roofline.py t5   # the T5 loop, to compare
+    PYTHONPATH=<checkout> python docs/scripts/speed_roofline.py first  # what the first call compiles
+
+    python docs/scripts/speed_roofline.py 3d [MiB]   # 3-D / planar T5 on the grillage
+
+``3d``: the T5 crossing of ``dlfkit bench``'s girder-bridge line, planar in lane 0 and in 3-D on
+two coherent tracks, in CPU time and loop time per call (best of 10); ``MiB`` raises the size
+limit of remembered wheel-path tables for the run (``wheel_paths._TABLES_MAX_BYTES``, 16 MiB).
+
+``first``: a new process with an empty numba cache runs ``import dlfkit`` and one S2 crossing
+(``dlfkit bench --cold``'s first call) and reports its CPU time: the import, the engine's import,
+and each compiled function's compile time (numba's dispatchers, nested ones indented).
 
 ``t5``: the compiled loop's time of ``dlf_spectrum("T5", 25, 20)``, best of 3, for comparing
 checkouts back to back (run from outside the checkout, as ``docs/scripts/speed_versions.py``).
@@ -91,6 +102,97 @@ def main(repeats=3):
     print(f"  peak: {cores} cores x {ghz:.2f} GHz x 16 FLOP/cycle (AVX2 + 2 FMA pipes, "
           f"assumed) = {peak:.0f} GFLOP/s: the loop runs at {rate / peak:.1%} of it")
     print(table5(dict(zip(("S2", "S3", "T4", "T5"), spectra))).round(3).to_string(index=False))
+    print(f"frames SHA-1 {frames_hash(spectra)} (the same bits across checkouts: the same hash)")
+
+
+def frames_hash(spectra) -> str:
+    """SHA-1 of every numeric column of the spectra's frames, in order: two checkouts give
+    the same results to the bit when they give the same hash."""
+    import hashlib
+
+    import numpy as np
+    h = hashlib.sha1()
+    for sp in spectra:
+        h.update(np.ascontiguousarray(sp.frame.select_dtypes("number").to_numpy()).tobytes())
+    return h.hexdigest()
+
+
+_FIRST_CALL = """
+import time
+c0 = time.process_time()
+import dlfkit
+c1 = time.process_time()
+import numba.core.compiler as C
+import dlfkit.simulation
+c2 = time.process_time()
+orig, depth = C.compile_extra, [0]
+def timed(typingctx, targetctx, func, args, return_type, flags, locals, **kw):
+    depth[0] += 1
+    t = time.process_time()
+    try:
+        return orig(typingctx, targetctx, func, args, return_type, flags, locals, **kw)
+    finally:
+        depth[0] -= 1
+        if time.process_time() - t > 0.05:
+            name = getattr(func, "__qualname__", str(func)).split(".<locals>")[0]
+            print(f"  {'  ' * depth[0]}compile {name}: {time.process_time() - t:.2f} s")
+C.compile_extra = timed
+from dlfkit.vehicles import paper_truck
+dlfkit.simulate(paper_truck("S2", 150e3), dlfkit.Bridge.paper_example(), 24.6)
+c3 = time.process_time()
+print(f"import dlfkit {c1 - c0:.2f} s, the engine's import {c2 - c1:.2f} s, the first "
+      f"crossing {c3 - c2:.2f} s: {c3 - c0:.2f} s of CPU time in all (target 4 s)")
+"""
+
+
+def three_d(limit_mib=None, repeats=10):
+    """The 3-D T5 against the planar one on the paper's grillage, CPU time per call."""
+    from dlfkit import RoadProfile, simulate
+    from dlfkit.bridges import Grillage
+    from dlfkit.responses import Moment
+    from dlfkit.simulation import ENGINE_STATS, required_profile_range, wheel_paths
+    from dlfkit.tracks import ParallelTracks
+    from dlfkit.vehicles.paper_trucks import paper_truck
+    if limit_mib is not None:
+        wheel_paths._TABLES_MAX_BYTES = int(limit_mib) * 1024**2
+    deck, speed = Grillage.paper_example(), 24.6
+    resp = deck.girder_responses(Moment(0.5 * deck.length))
+    y = deck.lane_centre(0)
+    truck, truck3d = paper_truck("T5", 350e3), paper_truck("T5", 350e3, model="3d")
+    lo, hi = required_profile_range(truck.length, deck.length, speed, 50.0)
+    road = RoadProfile.from_psd(5e-6, 2.0, start=lo - 1, end=hi + 1, method="fft", seed=1)
+    tracks = ParallelTracks.from_psd(5e-6, 2.0, track_spacing=truck3d.track_width,
+                                     start=lo - 1, end=hi + 1, method="fft", seed=1).as_lanes()
+    cases = {"planar": lambda: simulate(truck, deck, speed, road, responses=resp,
+                                        lateral_position=y),
+             "3-D": lambda: simulate(truck3d, deck, speed, tracks, responses=resp,
+                                     lateral_position=y)}
+    best = {}
+    for f in cases.values():
+        f()
+    for _ in range(repeats):
+        for k, f in cases.items():               # interleaved: the load hits both
+            s0, c0 = ENGINE_STATS["seconds"], time.process_time()
+            f()
+            cpu, loop = time.process_time() - c0, ENGINE_STATS["seconds"] - s0
+            b = best.get(k, (float("inf"), float("inf")))
+            best[k] = (min(b[0], cpu), min(b[1], loop))
+    for k, (cpu, loop) in best.items():
+        print(f"{k}: CPU time {cpu * 1e3:.2f} ms a call, compiled loop {loop * 1e3:.2f} ms "
+              f"(best of {repeats})")
+    print(f"3-D / planar: {best['3-D'][0] / best['planar'][0]:.2f}x in CPU time (target 1.5x); "
+          f"table limit {wheel_paths._TABLES_MAX_BYTES / 1024**2:g} MiB; load average "
+          f"{os.getloadavg()[0]:.1f}")
+
+
+def first_call():
+    """The first call of a fresh process with an empty numba cache, in CPU time, by part."""
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory(prefix="dlfkit-first-") as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        subprocess.run([sys.executable, "-c", _FIRST_CALL], env=env, check=True)
+    print(f"(load average {os.getloadavg()[0]:.1f})")
 
 
 def t5_loop(repeats=3):
@@ -113,5 +215,9 @@ def t5_loop(repeats=3):
 if __name__ == "__main__":
     if sys.argv[1:] == ["t5"]:
         t5_loop()
+    elif sys.argv[1:] == ["first"]:
+        first_call()
+    elif sys.argv[1:2] == ["3d"]:
+        three_d(*sys.argv[2:3])
     else:
         main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)
