@@ -44,7 +44,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     hi_j = n_el - 2.0
     oc, og, olm, ogl = n, n + nc, n + 2 * nc, n + 2 * nc + nl
     d0 = np.empty((nl, L))
-    qs = np.empty((n, L)); qds = np.empty((n, L)); zs = np.empty((nm, L))
+    qs = np.empty((n, L)); zs = np.empty((nm, L))
     zds = np.empty((nm, L))
     kq = np.empty((4, n, L)); kv = np.empty((4, n, L)); kz = np.empty((4, nm, L))
     p = np.empty((nc, L)); ex = np.empty((nc, L))
@@ -219,13 +219,15 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 # ---- the stage state: vehicle by RK4, bridge through the modal propagators
                 # fixed stage arrays (stage 0: a copy of the step's state): rebinding an array
                 # name updates a reference count, an atomic operation on a counter the threads
-                # share, which costs more than the copy
+                # share, which costs more than the copy. The stage's vehicle velocities are
+                # written straight into kv[s], the displacements' derivatives they are (no
+                # copy of them a row)
                 if s == 0:
                     slot = 0
                     for i in range(n):
                         for a in range(L):
                             qs[i, a] = q[i, a]
-                            qds[i, a] = qd[i, a]
+                            kv[0, i, a] = qd[i, a]
                     for m in range(nm):
                         for a in range(L):
                             zs[m, a] = z[m, a]
@@ -236,7 +238,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for i in range(n):
                         for a in range(L):
                             qs[i, a] = q[i, a] + cs * kv[s - 1, i, a]
-                            qds[i, a] = qd[i, a] + cs * kq[s - 1, i, a]
+                            kv[s, i, a] = qd[i, a] + cs * kq[s - 1, i, a]
                 if quiet:
                     pass
                 elif s == 1:
@@ -267,7 +269,6 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 for i in range(n):
                     cnt = nz[i, 0]
                     for a in range(L):
-                        kv[s, i, a] = qds[i, a]
                         kq[s, i, a] = 0.0
                     for t in range(0, cnt - 3, 4):
                         ix = np.uint64(nz[i, 1 + t])
@@ -276,25 +277,25 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         ix4 = np.uint64(nz[i, 4 + t])
                         for a in range(L):
                             kq[s, i, a] = ((((kq[s, i, a] - (AKg[i, ix, a] * qs[ix, a]
-                                                             + ACg[i, ix, a] * qds[ix, a]))
+                                                             + ACg[i, ix, a] * kv[s, ix, a]))
                                              - (AKg[i, ix2, a] * qs[ix2, a]
-                                                + ACg[i, ix2, a] * qds[ix2, a]))
+                                                + ACg[i, ix2, a] * kv[s, ix2, a]))
                                             - (AKg[i, ix3, a] * qs[ix3, a]
-                                               + ACg[i, ix3, a] * qds[ix3, a]))
+                                               + ACg[i, ix3, a] * kv[s, ix3, a]))
                                            - (AKg[i, ix4, a] * qs[ix4, a]
-                                              + ACg[i, ix4, a] * qds[ix4, a]))
+                                              + ACg[i, ix4, a] * kv[s, ix4, a]))
                     for t in range(cnt - cnt % 4, cnt - 1, 2):
                         ix = np.uint64(nz[i, 1 + t])
                         ix2 = np.uint64(nz[i, 2 + t])
                         for a in range(L):
                             kq[s, i, a] = ((kq[s, i, a] - (AKg[i, ix, a] * qs[ix, a]
-                                                           + ACg[i, ix, a] * qds[ix, a]))
+                                                           + ACg[i, ix, a] * kv[s, ix, a]))
                                            - (AKg[i, ix2, a] * qs[ix2, a]
-                                              + ACg[i, ix2, a] * qds[ix2, a]))
+                                              + ACg[i, ix2, a] * kv[s, ix2, a]))
                     if cnt % 2:
                         ix = np.uint64(nz[i, cnt])
                         for a in range(L):
-                            kq[s, i, a] -= AKg[i, ix, a] * qs[ix, a] + ACg[i, ix, a] * qds[ix, a]
+                            kq[s, i, a] -= AKg[i, ix, a] * qs[ix, a] + ACg[i, ix, a] * kv[s, ix, a]
                 for m in range(nm):
                     for a in range(L):
                         kz[s, m, a] = 0.0
@@ -346,14 +347,22 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for m in range(nm):
                             for a in range(L):
                                 v[a] += phl[slot, k, m, a] * zs[m, a]
-                    for a in range(L):
-                        acc[a] = 0.0
-                        acc2[a] = 0.0
-                    for t in range(nz[oc + k, 0]):
+                    # the first term with the zeroing (0.0 + x, as before: the same bits)
+                    ncc = nz[oc + k, 0]
+                    if ncc == 0:
+                        for a in range(L):
+                            acc[a] = 0.0
+                            acc2[a] = 0.0
+                    else:
+                        ix = np.uint64(nz[oc + k, 1])
+                        for a in range(L):
+                            acc[a] = 0.0 + Ccg[k, ix, a] * qs[ix, a]
+                            acc2[a] = 0.0 + Ccg[k, ix, a] * kv[s, ix, a]
+                    for t in range(1, ncc):
                         ix = np.uint64(nz[oc + k, 1 + t])
                         for a in range(L):
                             acc[a] += Ccg[k, ix, a] * qs[ix, a]
-                            acc2[a] += Ccg[k, ix, a] * qds[ix, a]
+                            acc2[a] += Ccg[k, ix, a] * kv[s, ix, a]
                     for a in range(L):
                         u = re[slot, k, a] - v[a]
                         ud = rs[slot, k, a] - vd[a]
