@@ -252,6 +252,10 @@ def test_bench_reports_rates_flops_and_reference_ratio():
         assert re.search(label + r".*: [0-9.]+(x| s) \(target <= [0-9.]+(x| s): (met|NOT met)\)",
                          text), label
     assert "Table 5 warm" not in text          # only for the paper's 4 x 50 x 20
+    # the fresh process's CPU time too: on a shared machine it moves less than its wall time
+    assert re.search(r"first call, fresh process.*\n\s+the same in CPU time: [0-9.]+ s "
+                     r"\(target <= 4 s: (met|NOT met)\)", text)
+    assert "wall time" in text and re.search(r"CPU time [0-9.]+ s on \d+ engine threads", text)
 
 
 @pytest.mark.parametrize("kwargs, message", [
