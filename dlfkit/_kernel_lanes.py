@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._kernel import _CACHE, _NoAliasCompiler, _leaf_lanes, njit
+from ._kernel import _CACHE, _NoAliasCompiler, _index_of, _leaf_lanes, njit
 
 __all__ = ["run_groups"]
 
@@ -44,7 +44,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     hi_j = n_el - 2.0
     oc, og, olm, ogl = n, n + nc, n + 2 * nc, n + 2 * nc + nl
     d0 = np.empty((nl, L))
-    qs = np.empty((n, L)); qds = np.empty((n, L)); zs = np.empty((nm, L))
+    qs = np.empty((n, L)); zs = np.empty((nm, L))
     zds = np.empty((nm, L))
     kq = np.empty((4, n, L)); kv = np.empty((4, n, L)); kz = np.empty((4, nm, L))
     p = np.empty((nc, L)); ex = np.empty((nc, L))
@@ -52,7 +52,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     re = np.empty((3, nc, L)); rs = np.empty((3, nc, L))
     acc = np.empty(L); acc2 = np.empty(L); v = np.empty(L); vd = np.empty(L)
     tf = np.empty(L); fk = np.empty(L); pk = np.empty(L); ek = np.empty(L)
-    hl = np.empty(L); arg = np.empty(L); sg = np.empty(L)
+    hl = np.empty(L)
     # each lane's deck under each contact at half-steps 2i, 2i+1, 2i+2: its weights of the
     # tables' lateral basis (one column of weight 1 without per-crossing lateral positions)
     phl = np.zeros((3, nc, nm, L)); vphl = np.zeros((3, nc, nm, L))
@@ -60,12 +60,20 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
     onl = np.zeros((3, nc), np.int64)
     ivl = np.empty(L); stc = np.empty(L)
     n_half = 2 * n_steps
+    # each lane's profile grid under each contact (start, 1 / spacing) [m, 1/m]
+    plx = np.empty((nc, L)); pli = np.empty((nc, L))
     for g in range(g0, g1):
         ig = ggeo[g]
         AKg, ACg, Gcg, Glg, Ccg = AK[g], AC[g], Gc[g], Gl[g], Cc[g]
         ktg, ctg, Wg, Lmg, fcg, ibg, pig = kt[g], ct[g], W[g], Lm[g], fc[g], ibeta[g], pidx[g]
         phg, vphg, infg, offg, dkg = phi_t[ig], vphi_t[ig], infl_t[ig], offs[ig], deck_t[ig]
         dsg = dst[g]
+        # the lanes' profile grids, read once a group instead of gathered at every half-step
+        for k in range(nc):
+            for a in range(L):
+                ip = np.uint64(pig[k, a])
+                plx[k, a] = px0[ip]
+                pli[k, a] = ipdx[ip]
         # the nonzero DOFs of each row of AK|AC, Cc, Gc^T, Lm and Gl^T in this group, in order:
         # the zero terms of the dense rows are skipped (the same sums, without the +0's)
         nz = nzi[g]
@@ -190,14 +198,14 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     xk = xf - offg[k]
                     for a in range(L):
                         ip = np.uint64(pig[k, a])
-                        f = (xk - px0[ip]) * ipdx[ip]
+                        f = (xk - plx[k, a]) * pli[k, a]
                         fl = min(max(np.floor(f), 0.0), hi_j)
-                        j0 = np.uint64(fl)
+                        j0 = _index_of(fl)              # uint64(fl), vectorisable
                         w = f - fl
                         e0 = elev[ip, j0]
                         e1 = elev[ip, j0 + np.uint64(1)]
                         re[slot, k, a] = e0 * (1.0 - w) + e1 * w
-                        rs[slot, k, a] = speed * (e1 - e0) * ipdx[ip]
+                        rs[slot, k, a] = speed * (e1 - e0) * pli[k, a]
             for l in range(nl):
                 for a in range(L):
                     acc[a] = 0.0
@@ -211,13 +219,15 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                 # ---- the stage state: vehicle by RK4, bridge through the modal propagators
                 # fixed stage arrays (stage 0: a copy of the step's state): rebinding an array
                 # name updates a reference count, an atomic operation on a counter the threads
-                # share, which costs more than the copy
+                # share, which costs more than the copy. The stage's vehicle velocities are
+                # written straight into kv[s], the displacements' derivatives they are (no
+                # copy of them a row)
                 if s == 0:
                     slot = 0
                     for i in range(n):
                         for a in range(L):
                             qs[i, a] = q[i, a]
-                            qds[i, a] = qd[i, a]
+                            kv[0, i, a] = qd[i, a]
                     for m in range(nm):
                         for a in range(L):
                             zs[m, a] = z[m, a]
@@ -228,7 +238,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     for i in range(n):
                         for a in range(L):
                             qs[i, a] = q[i, a] + cs * kv[s - 1, i, a]
-                            qds[i, a] = qd[i, a] + cs * kq[s - 1, i, a]
+                            kv[s, i, a] = qd[i, a] + cs * kq[s - 1, i, a]
                 if quiet:
                     pass
                 elif s == 1:
@@ -253,25 +263,39 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for a in range(L):
                             zs[m, a] = f00 * z[m, a] + f01 * zd[m, a] + h01 * kz[2, m, a]
                             zds[m, a] = f10 * z[m, a] + f11 * zd[m, a] + h11 * kz[2, m, a]
-                # ---- the derivatives at the stage; the terms of a row two per lane loop (the
-                # same subtractions in the same order: half the loads, stores and loop set-ups)
+                # ---- the derivatives at the stage; the terms of a row four per lane loop, then
+                # two, then one (the same subtractions in the same order: a quarter of the
+                # loads, stores and loop set-ups of the row)
                 for i in range(n):
                     cnt = nz[i, 0]
                     for a in range(L):
-                        kv[s, i, a] = qds[i, a]
                         kq[s, i, a] = 0.0
-                    for t in range(0, cnt - 1, 2):
+                    for t in range(0, cnt - 3, 4):
+                        ix = np.uint64(nz[i, 1 + t])
+                        ix2 = np.uint64(nz[i, 2 + t])
+                        ix3 = np.uint64(nz[i, 3 + t])
+                        ix4 = np.uint64(nz[i, 4 + t])
+                        for a in range(L):
+                            kq[s, i, a] = ((((kq[s, i, a] - (AKg[i, ix, a] * qs[ix, a]
+                                                             + ACg[i, ix, a] * kv[s, ix, a]))
+                                             - (AKg[i, ix2, a] * qs[ix2, a]
+                                                + ACg[i, ix2, a] * kv[s, ix2, a]))
+                                            - (AKg[i, ix3, a] * qs[ix3, a]
+                                               + ACg[i, ix3, a] * kv[s, ix3, a]))
+                                           - (AKg[i, ix4, a] * qs[ix4, a]
+                                              + ACg[i, ix4, a] * kv[s, ix4, a]))
+                    for t in range(cnt - cnt % 4, cnt - 1, 2):
                         ix = np.uint64(nz[i, 1 + t])
                         ix2 = np.uint64(nz[i, 2 + t])
                         for a in range(L):
                             kq[s, i, a] = ((kq[s, i, a] - (AKg[i, ix, a] * qs[ix, a]
-                                                           + ACg[i, ix, a] * qds[ix, a]))
+                                                           + ACg[i, ix, a] * kv[s, ix, a]))
                                            - (AKg[i, ix2, a] * qs[ix2, a]
-                                              + ACg[i, ix2, a] * qds[ix2, a]))
+                                              + ACg[i, ix2, a] * kv[s, ix2, a]))
                     if cnt % 2:
                         ix = np.uint64(nz[i, cnt])
                         for a in range(L):
-                            kq[s, i, a] -= AKg[i, ix, a] * qs[ix, a] + ACg[i, ix, a] * qds[ix, a]
+                            kq[s, i, a] -= AKg[i, ix, a] * qs[ix, a] + ACg[i, ix, a] * kv[s, ix, a]
                 for m in range(nm):
                     for a in range(L):
                         kz[s, m, a] = 0.0
@@ -283,14 +307,31 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     if quiet:
                         pass
                     elif shared and need_dphi:
-                        for m in range(nm):
+                        # two modes per lane loop (the same additions in the same order)
+                        for m in range(0, nm - 1, 2):
+                            ph = phg[jj, k, 0, m]
+                            vph = vphg[jj, k, 0, m]
+                            ph2 = phg[jj, k, 0, m + 1]
+                            vph2 = vphg[jj, k, 0, m + 1]
+                            for a in range(L):
+                                v[a] = (v[a] + ph * zs[m, a]) + ph2 * zs[m + 1, a]
+                                vd[a] = ((vd[a] + (ph * zds[m, a] + vph * zs[m, a]))
+                                         + (ph2 * zds[m + 1, a] + vph2 * zs[m + 1, a]))
+                        if nm % 2:
+                            m = nm - 1
                             ph = phg[jj, k, 0, m]
                             vph = vphg[jj, k, 0, m]
                             for a in range(L):
                                 v[a] += ph * zs[m, a]
                                 vd[a] += ph * zds[m, a] + vph * zs[m, a]
                     elif shared:
-                        for m in range(nm):
+                        for m in range(0, nm - 1, 2):
+                            ph = phg[jj, k, 0, m]
+                            ph2 = phg[jj, k, 0, m + 1]
+                            for a in range(L):
+                                v[a] = (v[a] + ph * zs[m, a]) + ph2 * zs[m + 1, a]
+                        if nm % 2:
+                            m = nm - 1
                             ph = phg[jj, k, 0, m]
                             for a in range(L):
                                 v[a] += ph * zs[m, a]
@@ -306,14 +347,22 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         for m in range(nm):
                             for a in range(L):
                                 v[a] += phl[slot, k, m, a] * zs[m, a]
-                    for a in range(L):
-                        acc[a] = 0.0
-                        acc2[a] = 0.0
-                    for t in range(nz[oc + k, 0]):
+                    # the first term with the zeroing (0.0 + x, as before: the same bits)
+                    ncc = nz[oc + k, 0]
+                    if ncc == 0:
+                        for a in range(L):
+                            acc[a] = 0.0
+                            acc2[a] = 0.0
+                    else:
+                        ix = np.uint64(nz[oc + k, 1])
+                        for a in range(L):
+                            acc[a] = 0.0 + Ccg[k, ix, a] * qs[ix, a]
+                            acc2[a] = 0.0 + Ccg[k, ix, a] * kv[s, ix, a]
+                    for t in range(1, ncc):
                         ix = np.uint64(nz[oc + k, 1 + t])
                         for a in range(L):
                             acc[a] += Ccg[k, ix, a] * qs[ix, a]
-                            acc2[a] += Ccg[k, ix, a] * qds[ix, a]
+                            acc2[a] += Ccg[k, ix, a] * kv[s, ix, a]
                     for a in range(L):
                         u = re[slot, k, a] - v[a]
                         ud = rs[slot, k, a] - vd[a]
@@ -348,7 +397,7 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                         ix = np.uint64(nz[olm + l, 1 + t])
                         for a in range(L):
                             acc[a] += Lmg[l, ix, a] * qs[ix, a]
-                    _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
+                    _leaf_lanes(h, l, acc, fcg, ibg, hl, L)
                     for t in range(nz[ogl + l, 0]):
                         ix = np.uint64(nz[ogl + l, 1 + t])
                         for a in range(L):
@@ -432,6 +481,6 @@ def run_groups(g0, g1, src, dst, ggeo, offs,
                     ix = np.uint64(nz[olm + l, 1 + t])
                     for a in range(L):
                         acc[a] += Lmg[l, ix, a] * q[ix, a]
-                _leaf_lanes(h, l, acc, fcg, ibg, arg, sg, hl, L)
+                _leaf_lanes(h, l, acc, fcg, ibg, hl, L)
                 for a in range(L):
                     h[l, a] = hl[a]
