@@ -178,3 +178,28 @@ def test_simulate_runs_on_one_blas_thread(grillage, monkeypatch):
     dlfkit.simulate(dlfkit.paper_truck("S2", 100e3), grillage, 23.1, dt=0.0011,
                     lateral_position=0.0)
     assert seen and all(s == [1] for s in seen)
+
+
+def test_a_3d_trucks_tables_are_remembered_within_the_budget(grillage):
+    """A 3-D T5's six contacts' tables (over the 16 MiB of other tables) are remembered, so a
+    second crossing reuses them; the remembered sets stay within their total budget."""
+    from dlfkit.vehicles.paper_trucks import TruckAssumptions, paper_truck
+    truck = paper_truck("T5", 300e3, TruckAssumptions(model="3d"))
+    resp = grillage.girder_responses(Moment(15.24))
+    T._STEP_TABLES.clear()
+    v = 24.0
+    dlfkit.simulate(truck, grillage, v, dt=0.025 / v, responses=resp, lateral_position=0.0)
+    (entry,) = T._STEP_TABLES.values()
+    assert sum(a.nbytes for a in entry) > T._TABLES_MAX_BYTES
+    calls = []
+    real = T._compute_bridge_tables
+    T._compute_bridge_tables = lambda *a, **k: calls.append(1) or real(*a, **k)
+    try:
+        dlfkit.simulate(truck, grillage, v, dt=0.025 / v, responses=resp, lateral_position=0.0)
+    finally:
+        T._compute_bridge_tables = real
+    assert calls == []
+    for y in np.linspace(-2.0, 2.0, 12):              # many sets: the total stays bounded
+        dlfkit.simulate(truck, grillage, v, dt=0.025 / v, responses=resp, lateral_position=y)
+    held = sum(sum(a.nbytes for a in e) for e in T._STEP_TABLES.values())
+    assert held <= T._STEP_TABLES_TOTAL_BYTES and len(T._STEP_TABLES) < 13

@@ -41,6 +41,11 @@ _BASIS_TABLES_MAX_BYTES = 320 * 1024**2
 #: (:func:`_step_tables`): the lifetime runs' trucks of one layout at many speeds share them.
 _STEP_TABLES: dict = {}
 _STEP_TABLES_MAX = 12
+#: Largest step-table set remembered, and all of them together [bytes]: a 3-D T5's six
+#: contacts' tables (~20 MiB) must fit, or every 3-D crossing rebuilds them (issue 27:
+#: 2.8x the planar crossing instead of 1.4x, docs/speed.md).
+_STEP_TABLES_MAX_BYTES = 64 * 1024**2
+_STEP_TABLES_TOTAL_BYTES = 256 * 1024**2
 
 
 def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method):
@@ -69,12 +74,16 @@ def _step_tables(bridge, responses, geoms, x_front0, speed, dt, n_steps, method)
         hit = _compute_bridge_tables(bridge, responses, geoms, x_front0, 1.0, 2.0 * step,
                                      n_on, method)
         hit = hit + (_live_rows(hit[1]),)
-        if key is not None and sum(a.nbytes for a in hit) <= _TABLES_MAX_BYTES:
+        size = sum(a.nbytes for a in hit)
+        if key is not None and size <= _STEP_TABLES_MAX_BYTES:
             for a in hit:
                 a.flags.writeable = False
             with _TABLES_LOCK:
-                while len(_STEP_TABLES) >= _STEP_TABLES_MAX:
-                    _STEP_TABLES.pop(next(iter(_STEP_TABLES)))
+                held = sum(sum(a.nbytes for a in v) for v in _STEP_TABLES.values())
+                while _STEP_TABLES and (len(_STEP_TABLES) >= _STEP_TABLES_MAX
+                                        or held + size > _STEP_TABLES_TOTAL_BYTES):
+                    old = _STEP_TABLES.pop(next(iter(_STEP_TABLES)))
+                    held -= sum(a.nbytes for a in old)
                 _STEP_TABLES[key] = hit
     if n_on != n_steps:
         hit = _padded(hit, n_steps) if n_on < n_steps else _cut(hit, n_steps)

@@ -8,8 +8,9 @@
     python docs/scripts/speed_roofline.py 3d [MiB]   # 3-D / planar T5 on the grillage
 
 ``3d``: the T5 crossing of ``dlfkit bench``'s girder-bridge line, planar in lane 0 and in 3-D on
-two coherent tracks, in CPU time and loop time per call (best of 10); ``MiB`` raises the size
-limit of remembered wheel-path tables for the run (``wheel_paths._TABLES_MAX_BYTES``, 16 MiB).
+two coherent tracks, in CPU time and loop time per call (best of 10); ``MiB`` sets the size
+limit of a remembered set of wheel-path tables for the run (``wheel_paths._STEP_TABLES_MAX_BYTES``,
+64 MiB; it was 16 MiB, which the 3-D T5's tables exceed).
 
 ``first``: a new process with an empty numba cache runs ``import dlfkit`` and one S2 crossing
 (``dlfkit bench --cold``'s first call) and reports its CPU time: the import, the engine's import,
@@ -154,7 +155,7 @@ def three_d(limit_mib=None, repeats=10):
     from dlfkit.tracks import ParallelTracks
     from dlfkit.vehicles.paper_trucks import paper_truck
     if limit_mib is not None:
-        wheel_paths._TABLES_MAX_BYTES = int(limit_mib) * 1024**2
+        wheel_paths._STEP_TABLES_MAX_BYTES = int(limit_mib) * 1024**2
     deck, speed = Grillage.paper_example(), 24.6
     resp = deck.girder_responses(Moment(0.5 * deck.length))
     y = deck.lane_centre(0)
@@ -181,7 +182,7 @@ def three_d(limit_mib=None, repeats=10):
         print(f"{k}: CPU time {cpu * 1e3:.2f} ms a call, compiled loop {loop * 1e3:.2f} ms "
               f"(best of {repeats})")
     print(f"3-D / planar: {best['3-D'][0] / best['planar'][0]:.2f}x in CPU time (target 1.5x); "
-          f"table limit {wheel_paths._TABLES_MAX_BYTES / 1024**2:g} MiB; load average "
+          f"table limit {wheel_paths._STEP_TABLES_MAX_BYTES / 1024**2:g} MiB; load average "
           f"{os.getloadavg()[0]:.1f}")
 
 
