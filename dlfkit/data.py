@@ -10,7 +10,6 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-import pandas as pd
 
 __all__ = ["data_dir", "load_table", "TABLES"]
 
@@ -42,7 +41,8 @@ def data_dir() -> Path:
 
 
 @lru_cache(maxsize=None)
-def _read(name: str) -> pd.DataFrame:
+def _read(name: str) -> "pd.DataFrame":
+    import pandas as pd       # only when a table is read: a first crossing needs none (issue 27)
     return pd.read_csv(data_dir() / TABLES[name], comment="#")
 
 
