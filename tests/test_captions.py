@@ -16,7 +16,8 @@ def test_tandem_lift_off_explains_the_walking_beams_hop():
     study = pd.DataFrame({"value": ["lumped", "walking_beam", "independent"],
                           "lift_off_fraction": [0.0, 0.975, 0.05], "mean": [1.18, 1.13, 1.12]})
     text = C.tandem_lift_off(study, [8.85, 11.42], "T5")
-    assert "lumped tandems 0 %, walking beams 98 %, independent axles 5 %" in text
+    # the table (two decimals) shows 0.975 as 0.97: the caption says 97 % (issue #26 item 14)
+    assert "lumped tandems 0 %, walking beams 97 %, independent axles 5 %" in text
     assert "Walking beams lift a wheel in most crossings" in text
     assert "at 9–11 Hz" in text and "light" in text and "unloads the other" in text
     assert "moves by −0.050 against lumped" in text

@@ -13,9 +13,11 @@ from __future__ import annotations
 import html
 
 from ..calibration.result import calibration_verdict  # noqa: F401 - a caption too
+from .maths import RAW_MATH, math_html, math_text, raw_math  # noqa: F401 - captions' maths
+from .tables import LIFT_OFF_DECIMALS, percent
 
-__all__ = ["NOTICE", "notice", "notice_html", "is_caption", "tandem_lift_off",
-           "calibration_verdict"]
+__all__ = ["NOTICE", "notice", "notice_html", "result", "result_html", "math_html", "math_text", "is_caption",
+           "tandem_lift_off", "calibration_verdict", "RAW_MATH", "raw_math"]
 
 #: How a caption begins (Markdown): the same words in a Markdown cell and from :func:`notice`.
 NOTICE = "*What to notice:*"
@@ -27,9 +29,10 @@ def notice_html(text: str) -> str:
     Parameters
     ----------
     text : str
-        The sentence(s) after "What to notice:" (plain text; escaped).
+        The sentence(s) after "What to notice:" (plain text, escaped; maths between single
+        dollars typeset, :func:`math_html`).
     """
-    return (f'<p class="dlf-caption"><em>What to notice:</em> {html.escape(text)}</p>')
+    return f'<p class="dlf-caption"><em>What to notice:</em> {math_html(text)}</p>'
 
 
 def notice(text: str):
@@ -49,8 +52,44 @@ def notice(text: str):
 
     class _Caption(HTML):
         def __repr__(self):
-            return f"What to notice: {text}"
+            return f"What to notice: {math_text(text)}"
     return _Caption(notice_html(text))
+
+
+def result_html(text: str) -> str:
+    """The HTML of a result sentence: ``<p class="dlf-result">text</p>`` (maths typeset).
+
+    Parameters
+    ----------
+    text : str
+        The sentence(s) (plain text, escaped; maths between single dollars typeset).
+    """
+    return f'<p class="dlf-result">{math_html(text)}</p>'
+
+
+def result(text: str):
+    """A sentence of the run's result for the page, in the page's type (not a ``print``).
+
+    ``print`` puts its text on a page as a monospace block of program output; a teacher's
+    handout reads as prose, so the notebooks state a computed result with this instead
+    (issue #26: "program output in monospace").
+
+    Parameters
+    ----------
+    text : str
+        The sentence(s), computed from the run; maths between single dollars.
+
+    Returns
+    -------
+    IPython.display.HTML
+        Renders as :func:`result_html`; its text repr is the sentence.
+    """
+    from IPython.display import HTML
+
+    class _Result(HTML):
+        def __repr__(self):
+            return math_text(text)
+    return _Result(result_html(text))
 
 
 def is_caption(markdown: str) -> bool:
@@ -62,10 +101,6 @@ def is_caption(markdown: str) -> bool:
         The cell's source.
     """
     return markdown.lstrip().startswith(NOTICE)
-
-
-def _percent(fraction: float) -> str:
-    return f"{100.0 * float(fraction):.0f} %"
 
 
 def tandem_lift_off(study, pitch_hz=None, truck: str = "") -> str:
@@ -93,7 +128,10 @@ def tandem_lift_off(study, pitch_hz=None, truck: str = "") -> str:
     mean = {str(v): float(m) for v, m in zip(study["value"], study["mean"])}
     names = {"lumped": "lumped tandems", "walking_beam": "walking beams",
              "independent": "independent axles"}
-    parts = [f"{names.get(k, k.replace('_', ' '))} {_percent(f)}" for k, f in share.items()]
+    # the percentages from the digits the study's table shows (tables.sweep): 0.975 is 0.97
+    # there, so 97 % here, not the 98 % of f"{0.975:.0%}" (issue #26)
+    parts = [f"{names.get(k, k.replace('_', ' '))} {percent(f, LIFT_OFF_DECIMALS)}"
+             for k, f in share.items()]
     who = f"the {truck}" if truck else "the truck"
     text = f"Crossings in which a wheel of {who} leaves the deck: " + ", ".join(parts) + "."
     beam = share.get("walking_beam")

@@ -18,11 +18,12 @@ import math
 import re
 
 from ..units import FT, KIP
+from .maths import math_html
 
-__all__ = ["table", "quantities", "number", "words", "calibration", "repr_artefacts",
+__all__ = ["table", "quantities", "number", "percent", "decimals_given", "words", "calibration", "repr_artefacts",
            "REPR_PATTERNS", "paper_table", "truck_tables", "truck_properties", "axle_groups",
            "modes", "sweep", "assumptions", "PAPER_HEADERS", "MASS_US", "INERTIA_US",
-           "LIFT_OFF_HEADER"]
+           "LIFT_OFF_HEADER", "LIFT_OFF_DECIMALS"]
 
 #: Text that only a Python repr puts on a page: pandas Series and numpy reprs, bound methods,
 #: default object reprs, dicts of settings, 9+ significant decimals, e-notation exponents.
@@ -43,6 +44,9 @@ _REPR = {k: re.compile(v) for k, v in REPR_PATTERNS.items()}
 #: lift-off" held fractions with no unit beside "lift-off fraction" on another page): a share
 #: of crossings, 0 to 1.
 LIFT_OFF_HEADER = "share of crossings with a wheel lift-off"
+#: Digits of the lift-off share in every table (:func:`sweep`, notebook 04's); a sentence
+#: quoting the share as a percentage reads it from the same digits (:func:`percent`).
+LIFT_OFF_DECIMALS = 2
 
 #: Words for the column names the package's frames use.
 _WORDS = {"sd": "SD", "p95": "95th percentile", "n": "crossings", "dlf": "DLF",
@@ -107,6 +111,59 @@ def number(value, decimals: int = 3) -> str:
     return text.replace("-", "−")
 
 
+def percent(fraction, decimals: int = 3) -> str:
+    """A share in per cent for a sentence, read from the digits a table shows it with.
+
+    ``percent(0.975, 2)`` is ``"97 %"`` because a table with two decimals shows ``0.97``
+    (``number(0.975, 2)``; the float 0.975 lies just below the half), where ``f"{0.975:.0%}"``
+    says ``98 %``: prose and the column beside it disagreed (issue #26). The percentage is the
+    table's text with the point moved two places, so the two always agree.
+
+    Parameters
+    ----------
+    fraction : float
+        The share [-] (0.25 is 25 %).
+    decimals : int
+        Digits after the point of the share in the table (``decimals - 2`` remain in per cent;
+        at least 0).
+
+    Returns
+    -------
+    str
+        ``"97 %"``, ``"4.2 %"``; "–" for NaN or None.
+    """
+    text = number(fraction if fraction is None else float(fraction), decimals)
+    if text == "–":
+        return text
+    shown = float(text.replace("−", "-").replace(",", ""))
+    return number(round(100.0 * shown, max(0, decimals - 2)), max(0, decimals - 2)) + " %"
+
+
+def decimals_given(values, most: int = 4) -> int:
+    """The fewest decimals that show every value as it was given (``[0.1, 0.5, 1.0]`` -> 1).
+
+    For a column of inputs (a parameter's values) that a sentence or a title quotes as given:
+    ``α = 0.1`` beside a table printing ``0.1000`` disagreed in form (issue #26).
+
+    Parameters
+    ----------
+    values : iterable of float
+        The values.
+    most : int
+        The most decimals to use.
+
+    Returns
+    -------
+    int
+        Between 0 and ``most``.
+    """
+    for d in range(most + 1):
+        if all(abs(round(float(v), d) - float(v)) <= 1e-12 * max(1.0, abs(float(v)))
+               for v in values):
+            return d
+    return most
+
+
 def _decimals_of(decimals, column, default=3):
     if isinstance(decimals, dict):
         return decimals.get(column, decimals.get("*", default))
@@ -122,16 +179,17 @@ def table(frame, headers: dict | None = None, decimals=3, index: str | bool | No
     frame : pandas.DataFrame or pandas.Series
         The data (a Series is shown as :func:`quantities`).
     headers : dict, optional
-        Column -> header text (words and unit, e.g. ``{"speed": "speed [mph]"}``); other
+        Column -> header text (words and unit, e.g. ``{"speed": "speed [mph]"}``; maths
+        between single dollars is typeset, :func:`dlfkit.ui.maths.math_html`); other
         columns get :func:`words` of their name. The key ``"index"`` names the index column.
     decimals : int or dict
         Digits after the point: one for every float column, or column -> digits (``"*"`` for
-        the rest).
+        the rest, ``"index"`` for a kept index).
     index : str or bool, optional
         Keep the index as a first column under this header (True: its own name). Default:
         kept when it is named or not a plain 0, 1, 2, ... range.
     caption : str, optional
-        A caption above the table (what to notice).
+        A caption above the table (what to notice; maths between single dollars typeset).
 
     Returns
     -------
@@ -155,6 +213,8 @@ def table(frame, headers: dict | None = None, decimals=3, index: str | bool | No
         df = df.reset_index()
         df = df.rename(columns={df.columns[0]: "__index__"})
         headers["__index__"] = label
+        if isinstance(decimals, dict) and "index" in decimals:
+            decimals = {**decimals, "__index__": decimals["index"]}
     else:
         df = df.reset_index(drop=True)
     df = df[[c for c in df.columns
@@ -173,7 +233,7 @@ def table(frame, headers: dict | None = None, decimals=3, index: str | bool | No
         else:
             formats[c] = (lambda v: number(v, _decimals_of(decimals, None))
                           if isinstance(v, float) else "–" if v is None else str(v))
-    names = {c: headers.get(c, words(c)) for c in df.columns}
+    names = {c: _typeset(headers.get(c, words(c))) for c in df.columns}
     numeric = [c for c in df.columns if pd.api.types.is_numeric_dtype(df[c])
                and not pd.api.types.is_bool_dtype(df[c])]
     sty = (df.style.format(formats).hide(axis="index")
@@ -192,8 +252,13 @@ def table(frame, headers: dict | None = None, decimals=3, index: str | bool | No
     if text:                          # words read from the left (a page's CSS may say right)
         sty = sty.set_properties(subset=text, **{"text-align": "left"})
     if caption:
-        sty = sty.set_caption(caption)
+        sty = sty.set_caption(_typeset(caption))
     return sty
+
+
+def _typeset(text):
+    """A header or caption with inline TeX (``$...$``) as HTML with MathML (else unchanged)."""
+    return math_html(text) if isinstance(text, str) and text.count("$") >= 2 else text
 
 
 def _is_array(v) -> bool:
@@ -207,7 +272,7 @@ def quantities(values, decimals=3, caption: str | None = None, name: str = "quan
     Parameters
     ----------
     values : pandas.Series or dict
-        Label -> number (or text).
+        Label -> number (or text); maths between single dollars in a label is typeset.
     decimals : int or dict
         Digits after the point: one for all, or label -> digits (``"*"`` for the rest).
     caption : str, optional
@@ -223,7 +288,7 @@ def quantities(values, decimals=3, caption: str | None = None, name: str = "quan
     """
     import pandas as pd
     items = list(values.items())
-    rows = {name: [str(k) for k, _ in items],
+    rows = {name: [_typeset(str(k)) for k, _ in items],
             value: [number(v, _decimals_of(decimals, k)) for k, v in items]}
     if units:
         rows["unit"] = [units.get(k, "") for k, _ in items]
@@ -571,9 +636,10 @@ def sweep(frame, value: str, headers: dict | None = None, decimals=None,
     """
     df = frame.drop(columns=[c for c in ("dlf",) if c in frame.columns]).reset_index(drop=True)
     if isinstance(decimals, dict):
-        digits = {"value": 1, "lift_off_fraction": 2, "*": 3, **decimals}
+        digits = {"value": 1, "lift_off_fraction": LIFT_OFF_DECIMALS, "*": 3, **decimals}
     else:
-        digits = {"value": 1, "lift_off_fraction": 2, "*": 3 if decimals is None else decimals}
+        digits = {"value": 1, "lift_off_fraction": LIFT_OFF_DECIMALS,
+                  "*": 3 if decimals is None else decimals}
     return table(df, {**_SWEEP_HEADERS, "value": value, **(headers or {})}, decimals=digits,
                  index=False, caption=caption)
 

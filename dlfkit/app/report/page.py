@@ -48,6 +48,11 @@ body:not(.dlf-show-code) .jp-InputPrompt { display: none; }
 body:not(.dlf-show-code) .jp-CodeCell.dlf-no-output { display: none; }
 table.dlf-table { border-collapse: collapse; margin: .4rem 0 1rem; font-size: 92%; }
 span.dlf-figno { font-style: normal; font-weight: 600; }
+/* a handout reads as prose: a result sentence (dlfkit.ui.captions.result) in the page's type,
+   and any printed output left over in it too, wrapped, not a monospace dump (issue #26) */
+p.dlf-result { margin: .4rem 0 .8rem; }
+.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stdout"] pre {
+  font: inherit; white-space: pre-wrap; overflow-wrap: anywhere; margin: .4rem 0; }
 @media print {
   nav.dlf-nav, #dlf-toggle-code, details.dlf-parameters summary::marker { display: none; }
   body { background: #fff; }

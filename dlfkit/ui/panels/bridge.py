@@ -88,8 +88,8 @@ class _BridgePanel(Panel):
         # EI in the panel's units: the paper's lb in² in US (4.867e12 for its bridge)
         ei = (f"{s['ei'] / LB_IN2:.4g} lb in²" if self._units == "US" else
               f"{s['ei']:.4g} N m²")
-        return [f"f_n = {fs} Hz (f1 from Cantieni's Eq 22); EI = {ei}",
-                f"speed parameter α = v/(2 f1 L) = {s['alpha']:.3f}; α = 1 at "
+        return [f"<i>f</i><sub>n</sub> = {fs} Hz (<i>f</i><sub>1</sub> from Cantieni's Eq 22); EI = {ei}",
+                f"speed parameter α = <i>v</i>/(2<i>f</i><sub>1</sub><i>L</i>) = {s['alpha']:.3f}; α = 1 at "
                 f"{self._d(s['critical_speed'], 'speed'):.0f} {self._u('speed')}",
                 f"moving force: DAF {s['dlf']:.4f} (Frýba {s['dlf_fryba']:.4f}), largest "
                 f"difference {100 * s['max_relative_error']:.3f} % of the peak"]

@@ -22,7 +22,7 @@ _SLIDERS = {
                                                     "SI": (0.0, 10.0, 0.1)}),
     "a": ("roughness a", "roughness", {"US": (0.0, 0.06, 0.0002), "SI": (0.0, 0.06, 0.0002)}),
     "n": ("roughness n", "exponent", {"US": (1.3, 2.5, 0.01), "SI": (1.3, 2.5, 0.01)}),
-    "friction_ratio": ("leaf friction F_c/W", "ratio", {"US": (0.0, 0.3, 0.005),
+    "friction_ratio": ("leaf friction ratio", "ratio", {"US": (0.0, 0.3, 0.005),
                                                         "SI": (0.0, 0.3, 0.005)}),
     "decay_length": ("leaf decay β", "short", {"US": (0.02, 0.5, 0.005), "SI": (0.5, 12.5, 0.1)}),
     "suspension_damping_ratio": ("linear damper ζ", "ratio", {"US": (0.0, 0.5, 0.01),
@@ -54,7 +54,7 @@ _SLIDERS = {
 #: Choice controls: key -> (label, options as (text, value) pairs, style).
 _CHOICES = {
     "truck": ("truck", [(t, t) for t in PAPER_TRUCKS], "dropdown"),
-    "roughness": ("road", [("a·γ^-n (Table 4)", "psd"), ("ISO 8608", "iso"),
+    "roughness": ("road", [("a·γ⁻ⁿ (Table 4)", "psd"), ("ISO 8608", "iso"),
                            ("smooth", "smooth")], "toggle"),
     "iso_class": ("ISO class", [(c, c) for c in ISO8608_CLASSES], "dropdown"),
     "convention": ("amplitudes", [("√(4SΔγ) paper", "paper"), ("√(2SΔγ) one-sided", "one-sided")],
@@ -98,10 +98,10 @@ HELP = {
     "span": ("span of the simply supported bridge; f1 follows Cantieni's Eq 22", "[P]"),
     "damping_ratio": ("modal damping ratio of every bridge mode (paper: 2 %)", "[P]"),
     "n_modes": ("bridge modes kept in the modal superposition (Eq 19)", "[A]"),
-    "roughness": ("road model: a·γ^-n spectrum (Eq 17, Table 4), an ISO 8608 class, or a "
+    "roughness": ("road model: a·γ⁻ⁿ spectrum (Eq 17, Table 4), an ISO 8608 class, or a "
                   "smooth deck", "[P]"),
-    "a": ("PSD coefficient a of S = a γ^-n (Table 4 mean 0.0098)", "[P]"),
-    "n": ("PSD exponent n of S = a γ^-n (Table 4 mean 1.92)", "[P]"),
+    "a": ("PSD coefficient a of S = a·γ⁻ⁿ (Table 4 mean 0.0098)", "[P]"),
+    "n": ("PSD exponent n of S = a·γ⁻ⁿ (Table 4 mean 1.92)", "[P]"),
     "iso_class": ("ISO 8608 road class, A (very good) ... H (very poor)", "[A]"),
     "convention": ("amplitudes √(4 S Δγ) as Eq 15, or √(2 S Δγ) for a one-sided PSD", "[P]"),
     "psd_frequency": ("unit of γ in Table 4's spectrum: rad/m (dlfkit's calibrated reading) or "
@@ -109,7 +109,7 @@ HELP = {
     "seed": ("seed of the random phases of the road profile (same seed, same road)", "[A]"),
     "suspension": ("Fancher multi-leaf springs with friction (the paper's) or linear springs "
                    "with viscous dampers", "[P]"),
-    "friction_ratio": ("leaf-spring friction half-band F_c over the static load on the spring",
+    "friction_ratio": ("leaf-spring friction half-band over the static load on the spring",
                        "[A]"),
     "decay_length": ("leaf-spring decay length β of the hysteresis (Fancher)", "[A]"),
     "suspension_damping_ratio": ("viscous damper of the linear suspension, fraction of "

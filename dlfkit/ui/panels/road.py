@@ -43,7 +43,7 @@ class _RoadPanel(Panel):
     def _compute(self):
         m = self._state
         if m["roughness"] == "smooth":
-            raise ValueError("a smooth road has no spectrum; choose a·γ^-n or ISO 8608")
+            raise ValueError("a smooth road has no spectrum; choose a·γ⁻ⁿ or ISO 8608")
         a, n, conv, band = self._spectrum()
         seed, count = int(m["seed"]), int(m["n_profiles"])
         length = float(m["length"])
@@ -92,7 +92,7 @@ class _RoadPanel(Panel):
                 f"rms elevation {self._d(s['rms'], 'elevation'):.3f} {self._u('elevation')} "
                 f"(theory {self._d(s['rms_theory'], 'elevation'):.3f}); median PSD "
                 f"estimate/target {s['psd_ratio_median']:.3f}",
-                f"IRI {s['iri']:.2f} m/km; one-sided G_d(0.1 c/m) = {s['gd_n0'] * 1e6:.0f} × "
+                f"IRI {s['iri']:.2f} m/km; one-sided <i>G</i><sub>d</sub>(0.1 c/m) = {s['gd_n0'] * 1e6:.0f} × "
                 f"10⁻⁶ m³ (ISO 8608 class {s['iso_class']}, whose unit it is)"]
 
 

@@ -35,7 +35,7 @@ class _TruckPanel(_TruckWeight):
     def _build_figures(self):
         self.figures["frequencies"] = P.line_figure(
             [], {"envelope": [], "lockup": []}, legend={"envelope": "leaf at envelope rate K",
-                                                       "lockup": "leaf locked, K + F_c/β"},
+                                                       "lockup": "leaf locked (lock-up rate)"},
             markers=True, title="Natural frequencies on a rigid road", x_label="mode",
             y_label="frequency", y_unit="Hz", width=420, name="frequencies")
         self.figures["hysteresis"] = P.hysteresis_figure([], [], [])
