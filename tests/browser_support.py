@@ -617,3 +617,59 @@ def legends(page) -> list[dict]:
     except Exception:          # a BokehJS without views.find_one: the model check alone
         return page.evaluate(LEGENDS_JS.replace(
             "v.views.find_one(r) || v.renderer_view(r)", "null"))
+
+
+#: JS: words drawn on two lines (issue #26: "dynami / c"). Text is split at white space and
+#: after the marks a line may break after (hyphen, dashes, slash); a piece whose characters
+#: sit on more than one line was broken mid-word. Code, maths (typeset glyphs) and hidden
+#: elements are left out. Returns ``[{word, where, text}]``.
+BROKEN_WORDS_JS = r"""
+() => {
+  const out = [];
+  const skip = el => !el || el.closest('code, script, style, .jp-InputArea, ' +
+      '.jp-Cell-inputWrapper, .katex, math, .bk-Canvas');
+  const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  let node;
+  while ((node = walker.nextNode())) {
+    const el = node.parentElement;
+    if (skip(el) || !node.textContent.trim()) continue;
+    if (getComputedStyle(el).visibility === 'hidden' || !el.getClientRects().length) continue;
+    const text = node.textContent, re = /[^\s\-\u2013\u2014\/]+/g;
+    let m;
+    while ((m = re.exec(text))) {
+      if (m[0].length < 2) continue;
+      const r = document.createRange();
+      r.setStart(node, m.index); r.setEnd(node, m.index + m[0].length);
+      const tops = new Set(Array.from(r.getClientRects()).filter(q => q.width > 0)
+                                .map(q => Math.round(q.top)));
+      if (tops.size > 1) out.push({word: m[0], where: el.tagName + '.' + el.className,
+          text: text.slice(Math.max(0, m.index - 30), m.index + m[0].length + 30)});
+    }
+  }
+  return out;
+}
+"""
+
+#: JS: the visible prose of a report page (code, maths, navigation and scripts left out), for
+#: checks on what a reader sees written (maths typeset: issue #26).
+PROSE_TEXT_JS = r"""
+() => {
+  const body = document.body.cloneNode(true);
+  body.querySelectorAll('script, style, nav, .jp-InputArea, .jp-Cell-inputWrapper, ' +
+      '.katex, math, .jp-CodeCell.celltag_parameters, table.dlf-params, code')
+      .forEach(e => e.remove());
+  return body.textContent;
+}
+"""
+
+#: JS: the printed outputs (text/plain) that are visible, with their font and the body's.
+PRINTED_JS = r"""
+() => Array.from(document.querySelectorAll(
+    '.jp-RenderedText[data-mime-type="text/plain"] pre'))
+  .filter(p => p.getClientRects().length)
+  .map(p => ({text: p.textContent.slice(0, 80), font: getComputedStyle(p).fontFamily,
+              prose: getComputedStyle(document.querySelector('.jp-RenderedMarkdown p')
+                                      || document.body).fontFamily,
+              size: getComputedStyle(p).fontSize,
+              para: getComputedStyle(p.closest('.jp-OutputArea') || document.body).fontSize}))
+"""

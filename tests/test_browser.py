@@ -552,3 +552,53 @@ def test_table5_chart_says_which_diamonds_lie_outside(browser, report_dir):
     caps = [c for c in page.locator(".dlf-caption").all_inner_texts() if "diamond" in c]
     assert len(caps) == 1 and re.search(r"(all \d+ diamonds are inside|\d+ of the \d+ "
                                         r"diamonds lie outside)", caps[0]), caps
+
+
+# ================================================================================ issue #26
+@pytest.mark.parametrize("width", [1366, 1024, "print"])
+def test_no_word_is_broken_mid_word(browser, report_dir, width):
+    """Issue #26 item 13: no word drawn across two lines ("dynami / c"): JupyterLab's output
+    CSS broke printed lines anywhere (word-break: break-all) and the index's fixed columns
+    broke the file names (04_dynamic_load_fac / tor); on every page and the index at 1366 and
+    1024 px and printed (A4's width)."""
+    page, watch = browser.page()
+    if width == "print":
+        page.emulate_media(media="print")
+        page.set_viewport_size({"width": 794, "height": 1123})
+    else:
+        page.set_viewport_size({"width": width, "height": 768})
+    broken = {}
+    for name in [*PAGES, "index"]:
+        page.goto((report_dir / f"{name}.html").as_uri(), wait_until="load")
+        if name != "index":
+            bs.wait_for_bokeh(page, timeout=60)
+        hits = page.evaluate(bs.BROKEN_WORDS_JS)
+        if hits:
+            broken[name] = hits[:5]
+    assert not broken, broken
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_maths_typeset_and_output_reads_as_prose(browser, report_dir, name):
+    """Issue #26 item 13: what a reader sees has no maths written as program text ("K +
+    F_c/β", "γ^-n", "(23PL^3/1536EI) - 1"; Markdown and computed captions alike), and printed
+    program output is set in the page's type, not a monospace dump (a handout reads as prose:
+    results are sentences, only the headline's sentence is printed)."""
+    from dlfkit.ui.maths import raw_math
+    page, watch = browser.page()
+    page.set_viewport_size({"width": 1366, "height": 768})
+    page.goto((report_dir / f"{name}.html").as_uri(), wait_until="load")
+    bs.wait_for_bokeh(page, timeout=60)
+    text = page.evaluate(bs.PROSE_TEXT_JS)
+    assert not raw_math(text), f"{name}: {raw_math(text)[:5]}"
+    printed = page.evaluate(bs.PRINTED_JS)
+    assert all(p["font"] == p["prose"] for p in printed), printed
+    assert all("mono" not in p["font"].lower() for p in printed), printed
+    # stdout comes from the headline cell only; other results are sentences (captions.result)
+    import nbformat
+    nb = nbformat.read(report_dir / f"{name}.ipynb", as_version=4)
+    streams = [c.metadata.get("tags", []) for c in nb.cells if c.cell_type == "code"
+               for o in c.get("outputs", []) if o.get("output_type") == "stream"
+               and o.get("name") == "stdout"]
+    assert all("headline" in tags for tags in streams), f"{name}: printed outside the headline"
+    assert len(printed) <= 1, printed

@@ -19,7 +19,11 @@ def _index_page(rows, meta) -> str:
         params = ", ".join(f"{esc(k)} = {esc(format_value(v))}" for k, v in r["parameters"].items()
                            if k != "report_mode") or "defaults"
         data = f"<a href='{esc(r['csv'])}'>csv</a>" if r.get("csv") else ""
-        trs.append(f"<tr><td><a href='{esc(r['html'])}'>{esc(r['name'])}</a></td>"
+        # a file name is one long word: with a break opportunity after each underscore it
+        # wraps as "04_dynamic_ / load_factor", not mid-word ("04_dynamic_load_fac / tor",
+        # "dynami / c" at other widths: issue #26)
+        name = esc(r["name"]).replace("_", "_<wbr>")
+        trs.append(f"<tr><td><a href='{esc(r['html'])}'>{name}</a></td>"
                    f"<td>{esc(r['title'])}</td>"
                    f"<td class='headline'><div class='dlf-hl'>{r.get('headline', '')}</div></td>"
                    f"<td>{status}</td>"
@@ -48,6 +52,12 @@ td.headline {{ font-size: 85%; overflow-x: auto; }}
 td.headline table {{ border-collapse: collapse; }}
 td.headline td, td.headline th {{ padding: .1rem .4rem; border-bottom: 1px solid #eee; }}
 td.headline pre {{ white-space: pre-wrap; margin: 0; font: inherit; }}
+/* narrower than the fixed columns need: the columns share the width by their content, so
+   the headline keeps room and no word is broken letter by letter (issue #26) */
+@media screen and (max-width: 1250px) {{
+  table.dlf-index {{ table-layout: auto; }} table.dlf-index th:nth-child(n) {{ width: auto; }}
+  table.dlf-index td {{ overflow-wrap: break-word; }}
+}}
 @media print {{
   body {{ max-width: none; margin: 0; padding: 0; }}
   table.dlf-index {{ table-layout: auto; }}

@@ -49,10 +49,16 @@ body:not(.dlf-show-code) .jp-CodeCell.dlf-no-output { display: none; }
 table.dlf-table { border-collapse: collapse; margin: .4rem 0 1rem; font-size: 92%; }
 span.dlf-figno { font-style: normal; font-weight: 600; }
 /* a handout reads as prose: a result sentence (dlfkit.ui.captions.result) in the page's type,
-   and any printed output left over in it too, wrapped, not a monospace dump (issue #26) */
+   and printed output (a headline's sentence; nbconvert marks a stream text/plain) in it too,
+   not a monospace dump (issue #26) */
 p.dlf-result { margin: .4rem 0 .8rem; }
-.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stdout"] pre {
-  font: inherit; white-space: pre-wrap; overflow-wrap: anywhere; margin: .4rem 0; }
+.jp-RenderedText[data-mime-type="text/plain"] pre {
+  font-family: var(--jp-content-font-family); font-size: var(--jp-content-font-size1);
+  line-height: var(--jp-content-line-height); white-space: pre-wrap; margin: .4rem 0 .8rem; }
+/* JupyterLab's output CSS breaks a line anywhere (word-break: break-all), so printed words
+   were cut at the right edge ("dynami / c", issue #26): lines break between words, and inside
+   one only when it is longer than the line */
+.jp-OutputArea-output pre { word-break: normal; overflow-wrap: break-word; }
 @media print {
   nav.dlf-nav, #dlf-toggle-code, details.dlf-parameters summary::marker { display: none; }
   body { background: #fff; }
