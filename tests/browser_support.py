@@ -169,7 +169,7 @@ class Browser:
             (m.type, m.text, (m.location or {}).get("url", ""))))
         page.on("pageerror", lambda e: watch.page_errors.append(str(e)))
         page.on("requestfailed", lambda r: watch.failed.append((r.url, r.failure)))
-        page.set_default_timeout(30_000)
+        page.set_default_timeout(30_000 * patience())   # Playwright's own waits, as ours
         return page, watch
 
     def close(self) -> None:
@@ -327,7 +327,7 @@ def wait_for_bokeh(page, n_plots: int | None = None, timeout: float = 60.0,
     Returns the last :func:`bokeh_plots` reading even when it times out, so the caller's
     assertion shows what was missing.
     """
-    deadline = time.monotonic() + timeout
+    deadline = time.monotonic() + timeout * patience()
     info = {"loaded": False, "plots": []}
     while time.monotonic() < deadline:
         info = bokeh_plots(page)
@@ -568,13 +568,50 @@ def outside(watch, allowed) -> list[str]:
     return sorted(set(watch.unexpected_blocked(tuple(allowed))))
 
 
-def wait_until(page, predicate, timeout: float = 30.0) -> bool:
-    """Poll ``predicate()`` (letting the page run) until true or ``timeout`` [s]."""
-    for _ in range(int(timeout / 0.1)):
+def patience() -> float:
+    """How much longer than on an idle machine a wait may take: the 1-minute load average per
+    core (at least 1, at most 6), times ``$DLFKIT_BROWSER_PATIENCE`` (default 1).
+
+    The waits poll a condition, so an idle machine pays nothing for a long ceiling; a loaded
+    one (the suite's other workers, a colleague's benchmark on the 2 shared cores) gets the
+    time it needs instead of a timeout (a live Voilà test failed once so).
+    """
+    try:
+        load = os.getloadavg()[0] / max(1, os.cpu_count() or 1)
+    except OSError:                                    # no load average on this platform
+        load = 1.0
+    try:
+        factor = float(os.environ.get("DLFKIT_BROWSER_PATIENCE", "1") or 1)
+    except ValueError:
+        factor = 1.0
+    return min(6.0, max(1.0, load)) * max(1.0, factor)
+
+
+def wait_until(page, predicate, timeout: float = 60.0) -> bool:
+    """Poll ``predicate()`` every 0.1 s (letting the page run) until true; False after
+    ``timeout`` [s] of wall time scaled by :func:`patience` (so a slow predicate, or a loaded
+    machine, does not cut the wait short, and an idle one returns as soon as it holds)."""
+    deadline = time.monotonic() + timeout * patience()
+    while time.monotonic() < deadline:
         if predicate():
             return True
         page.wait_for_timeout(100)
-    return predicate()
+    return bool(predicate())
+
+
+def settle(page, read, quiet: float = 1.0, timeout: float = 60.0):
+    """Wait until ``read()`` gives the same value for ``quiet`` [s] (nothing still queued
+    lands); return that value. The ceiling is ``timeout`` scaled by :func:`patience`."""
+    deadline = time.monotonic() + timeout * patience()
+    value, since = read(), time.monotonic()
+    while time.monotonic() < deadline:
+        page.wait_for_timeout(100)
+        now = read()
+        if now != value:
+            value, since = now, time.monotonic()
+        elif time.monotonic() - since >= quiet:
+            break
+    return value
 
 
 #: JS: per bokeh plot, whether a legend is inside the plot frame (model: in ``center``; view:

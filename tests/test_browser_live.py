@@ -120,10 +120,10 @@ def test_live_dlf_widgets(browser, dlf_app):
     handle.focus()
     for _ in range(10):
         handle.press("ArrowRight")
-    bs.wait_until(page, lambda: float(readout.input_value()) == pytest.approx(60.0))
+    assert bs.wait_until(page, lambda: float(readout.input_value()) == pytest.approx(60.0))
     assert float(readout.input_value()) == pytest.approx(60.0)
     after = _wait_for_source_change(page, "deflection", before)
-    bs.wait_until(page, lambda: "60.0 mph" in _crossing_summary(page))  # same update
+    assert bs.wait_until(page, lambda: "60.0 mph" in _crossing_summary(page))  # same update
     summary = _crossing_summary(page)
     bs.screenshot(page, "live-04-speed")
     assert "60.0 mph" in summary, summary
@@ -138,13 +138,13 @@ def test_live_dlf_widgets(browser, dlf_app):
     assert contact["xs"][0] == 3, contact
     _dropdown(page, "truck").locator("select").select_option("S2")
     _wait_for_source_change(page, "contact", contact)
-    bs.wait_until(page, lambda: bs.bokeh_sources(page)["contact"]["xs"][0] == 2)
+    assert bs.wait_until(page, lambda: bs.bokeh_sources(page)["contact"]["xs"][0] == 2)
     contact_after = bs.bokeh_sources(page)["contact"]
     weight = _entry(page, "gross weight")
-    bs.wait_until(page, lambda: "S2," in _crossing_summary(page))
+    assert bs.wait_until(page, lambda: "S2," in _crossing_summary(page))
     bs.screenshot(page, "live-04-truck")
     assert contact_after["xs"][0] == 2, contact_after
-    bs.wait_until(page, lambda: float(weight.input_value()) == pytest.approx(15.3))
+    assert bs.wait_until(page, lambda: float(weight.input_value()) == pytest.approx(15.3))
     assert float(weight.input_value()) == pytest.approx(15.3)   # Table 2's S2 mean, 0.1 steps
     summary = _crossing_summary(page)
     assert "S2, 15.3 kips at 60.0 mph" in summary, summary
@@ -230,7 +230,10 @@ def _latest_input_wins_beside_fig7(page, watch):
     """At 1366x768 the speed slider and the whole of Fig 7 are on the screen together; five
     quick key presses turn the panel busy at once and give one recompute, of the last value."""
     page.evaluate("() => document.querySelector('.dlf-panel').scrollIntoView({block: 'start'})")
-    page.wait_for_timeout(500)
+    # scrolled and laid out: the panel's top holds still (a condition, not a pause)
+    bs.settle(page, lambda: page.evaluate(
+        "() => Math.round(document.querySelector('.dlf-panel').getBoundingClientRect().top)"),
+        quiet=0.3)
     fig7 = [p for p in page.evaluate(BOXES_JS)["plots"]
             if p["title"] == "Midspan deflection (Fig 7)"]
     slider = _slider(page, "speed").first.bounding_box()
@@ -246,8 +249,12 @@ def _latest_input_wins_beside_fig7(page, watch):
     handle.focus()
     for _ in range(5):                                   # 55 -> 57.5 mph
         handle.press("ArrowRight")
-    bs.wait_until(page, lambda: "57.5 mph" in _crossing_summary(page), timeout=60)
-    page.wait_for_timeout(1500)                           # anything still queued would land
+    assert bs.wait_until(page, lambda: "57.5 mph" in _crossing_summary(page), timeout=60)
+    # idle again, then anything still queued would land: the count of recomputes holds still
+    # for a second (under load the wait grows; idle it costs about that second)
+    assert bs.wait_until(page, lambda: page.locator(".dlf-busy").count() == 0
+                         and "up to date" in page.locator(".dlf-status").inner_text(), 60)
+    bs.settle(page, lambda: page.evaluate("() => window.__dlfChanges"), quiet=1.0)
     bs.screenshot(page, "live20-latest-input")
     assert float(readout.input_value()) == pytest.approx(57.5)
     assert "57.5 mph" in _crossing_summary(page)
@@ -266,8 +273,8 @@ def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
     page, watch = _crossing_page(browser, dlf_app)
     _latest_input_wins_beside_fig7(page, watch)
     page.evaluate(NARROW_JS, JUPYTERLAB_OUTPUT_WIDTH)
-    page.wait_for_timeout(1500)
-    boxes = page.evaluate(BOXES_JS)
+    # bokeh re-lays out after the resize: wait until the boxes hold still (not a fixed pause)
+    boxes = bs.settle(page, lambda: page.evaluate(BOXES_JS), quiet=0.5)
     bs.screenshot(page, "live12-1366-sidebar")
     area = boxes["area"]
     panel_titles = ("Midspan deflection (Fig 7)", "Axle-group loads on road and deck",
@@ -311,7 +318,7 @@ def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
     speed.fill("50")
     speed.press("Enter")
     _wait_for_source_change(page, "deflection", before)
-    bs.wait_until(page, lambda: page.locator(".dlf-busy").count() == 0)
+    assert bs.wait_until(page, lambda: page.locator(".dlf-busy").count() == 0)
     assert page.evaluate("() => window.__dlfBusy") > 0, "no busy state while computing"
     assert page.locator(".dlf-busy").count() == 0
     assert "up to date" in page.locator(".dlf-status").inner_text()
@@ -322,11 +329,12 @@ def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
     speed.fill("150")
     speed.press("Enter")
     status = page.locator(".dlf-status")
-    bs.wait_until(page, lambda: "outside" in status.inner_text())
+    assert bs.wait_until(page, lambda: "outside" in status.inner_text())
     assert "150 mph" in status.inner_text() and "80 mph" in status.inner_text(), \
         status.inner_text()
     bs.screenshot(page, "live12-out-of-range")
-    page.wait_for_timeout(500)
+    # the kernel has answered (the box shows the value in force again): nothing was applied
+    assert bs.wait_until(page, lambda: speed.input_value().strip() not in ("", "150"))
     assert bs.bokeh_sources(page)["deflection"] == digest
     assert "50.0 mph" in _crossing_summary(page)
 
@@ -349,6 +357,37 @@ def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
     m = re.search(r"DLF = ([0-9.]+)", _crossing_summary(page))
     assert m and ns["result"].dlf == pytest.approx(float(m.group(1)), abs=5e-4), (m, code)
     bs.screenshot(page, "live12-export")
+    _no_widget_errors(page, watch)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue #26 item 16, seen in Chromium: ipywidgets' FloatText puts the old number back in an "
+    "emptied box and tells the kernel nothing, so the old out-of-range message stays; the fix "
+    "(the slider's box a Text parsed by the kernel) is in dlfkit/ui/panels/base.py, held for "
+    "its split: remove this mark with it"))
+def test_live_emptied_box_clears_the_old_message(browser, dlf_app):
+    """Issue #26 item 16 in the browser: a box emptied after an out-of-range value clears the
+    old message and shows the value in force again; nothing is recomputed."""
+    page, watch = _crossing_page(browser, dlf_app, (1366, 900))
+    speed, status = _entry(page, "speed"), page.locator(".dlf-status")
+    assert bs.wait_until(page, lambda: "up to date" in status.inner_text())
+    in_force = float(speed.input_value())
+    digest = bs.bokeh_sources(page)["deflection"]
+    speed.fill("150")
+    speed.press("Enter")
+    assert bs.wait_until(page, lambda: "outside" in status.inner_text()), status.inner_text()
+    speed.fill("")
+    speed.press("Enter")
+    # no recompute to wait for: the kernel answers at once (15 s, scaled by the load, is ample;
+    # the bug's wait costs no more than that)
+    assert bs.wait_until(page, lambda: "outside" not in status.inner_text(), 15), \
+        f"an emptied box left the old message: {status.inner_text()!r}"
+    assert bs.wait_until(page, lambda: speed.input_value().strip() != ""), \
+        "the emptied box does not show the value in force"
+    assert float(speed.input_value()) == pytest.approx(in_force)
+    assert "up to date" in status.inner_text(), status.inner_text()
+    bs.screenshot(page, "live26-emptied-box")
+    assert bs.bokeh_sources(page)["deflection"] == digest
     _no_widget_errors(page, watch)
 
 

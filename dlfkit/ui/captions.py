@@ -6,6 +6,9 @@ of crossings, a frequency), the figure's cell ends with :func:`notice`, which sh
 caption from code. :func:`tandem_lift_off` writes the caption of a tandem-arrangement study
 (why walking beams lift a wheel), :func:`calibration_verdict` the verdict of a calibration in
 words, and :func:`is_caption` tells a caption cell from any other (the notebook tests).
+:func:`result` states a computed result as a sentence in the page's type (instead of a
+``print``, which a page shows as monospace program output). Maths between single dollars in
+a caption or a result is typeset (:mod:`dlfkit.ui.maths`).
 """
 
 from __future__ import annotations

@@ -4,7 +4,9 @@
 brackets), fixed decimals per column, no redundant index, "–" for a missing value and 0 for a
 round-off residue such as -4.48e-08; :func:`quantities` does the same for a few named numbers
 (a Series or a dict: one row per quantity). :func:`number` formats one number the same way for
-a sentence. A page shows these instead of a pandas repr (``Name: ..., dtype: float64``).
+a sentence, :func:`percent` a share in per cent from the digits its table shows and
+:func:`decimals_given` the digits that show inputs as given, so that prose and the column
+beside it agree. A page shows these instead of a pandas repr (``Name: ..., dtype: float64``).
 :func:`paper_table` and :func:`truck_tables` show the paper's Tables 1-5 as the paper does
 (kips, ft, per cent); :func:`truck_properties`, :func:`axle_groups`, :func:`modes` and
 :func:`sweep` the package's frames of trucks, bridges and parameter studies in display units.
