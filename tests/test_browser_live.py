@@ -273,12 +273,22 @@ def test_live_panel_fits_1366_with_the_side_bar_open(browser, dlf_app):
     page, watch = _crossing_page(browser, dlf_app)
     _latest_input_wins_beside_fig7(page, watch)
     page.evaluate(NARROW_JS, JUPYTERLAB_OUTPUT_WIDTH)
-    # bokeh re-lays out after the resize: wait until the boxes hold still (not a fixed pause)
+    panel_titles = ("Midspan deflection (Fig 7)", "Axle-group loads on road and deck",
+                    "Road profile under the truck")
+
+    def fitted():
+        b = page.evaluate(BOXES_JS)
+        a = b["area"]
+        mine = [p for p in b["plots"] if p["title"] in panel_titles]
+        return len(mine) >= 3 and all(p["left"] >= a["left"] - 1 and p["right"] <= a["right"] + 1
+                                      for p in mine)
+    # bokeh re-lays out after the resize: wait for the figures to fit the narrowed column
+    # (the condition asserted below; a fixed pause was too short on a loaded machine), then
+    # for the boxes to hold still
+    bs.wait_until(page, fitted, 30)
     boxes = bs.settle(page, lambda: page.evaluate(BOXES_JS), quiet=0.5)
     bs.screenshot(page, "live12-1366-sidebar")
     area = boxes["area"]
-    panel_titles = ("Midspan deflection (Fig 7)", "Axle-group loads on road and deck",
-                    "Road profile under the truck")
     plots = [p for p in boxes["plots"] if p["title"] in panel_titles]
     plots.sort(key=lambda p: panel_titles.index(p["title"]))
     assert area["width"] <= JUPYTERLAB_OUTPUT_WIDTH + 1, area
