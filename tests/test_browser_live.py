@@ -388,9 +388,9 @@ def test_live_emptied_box_clears_the_old_message(browser, dlf_app):
     assert bs.wait_until(page, lambda: "outside" in status.inner_text()), status.inner_text()
     speed.fill("")
     speed.press("Enter")
-    # no recompute to wait for: the kernel answers at once (15 s, scaled by the load, is ample;
-    # the bug's wait costs no more than that)
-    assert bs.wait_until(page, lambda: "outside" not in status.inner_text(), 15), \
+    # no recompute to wait for: the kernel answers at once (5 s, scaled by the load, is ample;
+    # while the bug stands the test costs no more than that)
+    assert bs.wait_until(page, lambda: "outside" not in status.inner_text(), 5), \
         f"an emptied box left the old message: {status.inner_text()!r}"
     assert bs.wait_until(page, lambda: speed.input_value().strip() != ""), \
         "the emptied box does not show the value in force"
