@@ -6,6 +6,7 @@ seen on the full-size report.
 """
 
 import re
+from pathlib import Path
 
 import nbformat
 import pandas as pd
@@ -13,7 +14,8 @@ import pytest
 
 from dlfkit.ui import captions as C
 from dlfkit.ui import tables as T
-from tests.test_notebooks import NOTEBOOKS
+
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 
 def _cell(book: str, needle: str) -> str:

@@ -9,6 +9,7 @@ are plain text, use Unicode or words. tests/test_browser.py scans the built repo
 
 import ast
 import re
+from pathlib import Path
 
 import nbformat
 import pytest
@@ -16,7 +17,9 @@ import pytest
 from dlfkit.ui import captions as C
 from dlfkit.ui import tables as T
 from dlfkit.ui.maths import math_html, math_text, raw_math
-from tests.test_notebooks import BOOKS, ROOT
+
+ROOT = Path(__file__).resolve().parents[1]
+BOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 
 
 @pytest.mark.parametrize("raw", ["K + F_c/β", "d_i/s_i", "the PSD falls as γ^-n",
