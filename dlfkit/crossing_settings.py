@@ -418,6 +418,8 @@ class CrossingSettings:
             q = quantities.get(f.name)
             if q is not None:
                 rows.append((f.name, to_display(v, q, units), unit_label(q, units)))
+            elif f.name == "gamma_range":            # the PSD band, in cycles/m as given
+                rows.append((f.name, v, "cycles/m"))
             elif f.name == "mass_per_length":        # US: as a weight per length, kip/ft
                 rows.append((f.name, v * G / (KIP / FT), "kip/ft (weight)") if units == "US"
                             else (f.name, v, "kg/m"))

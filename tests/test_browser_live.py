@@ -370,11 +370,6 @@ def test_live_panel_feedback_and_export(browser, dlf_app, tmp_path):
     _no_widget_errors(page, watch)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue #26 item 16, seen in Chromium: ipywidgets' FloatText puts the old number back in an "
-    "emptied box and tells the kernel nothing, so the old out-of-range message stays; the fix "
-    "(the slider's box a Text parsed by the kernel) is in dlfkit/ui/panels/base.py, held for "
-    "its split: remove this mark with it"))
 def test_live_emptied_box_clears_the_old_message(browser, dlf_app):
     """Issue #26 item 16 in the browser: a box emptied after an out-of-range value clears the
     old message and shows the value in force again; nothing is recomputed."""

@@ -62,3 +62,10 @@ def test_panel_physics_runs_without_widgets():
     assert np.max(np.abs(res.midspan_deflection - fryba)) < 0.01 * fryba.max()
     eng, ref = scenario.moving_force_amplification(b, [10.0, 30.0])
     assert eng == pytest.approx(ref, rel=0.01)
+
+
+def test_the_settings_table_gives_the_psd_band_its_unit():
+    """Issue 26 item 13: "gamma range 0.05, 3.0" with no unit on 05's page."""
+    frame = scenario.CrossingSettings().to_frame()
+    assert frame.loc["gamma_range", "unit"] == "cycles/m"
+    assert tuple(frame.loc["gamma_range", "value"]) == scenario.CrossingSettings().gamma_range

@@ -184,8 +184,8 @@ def test_unit_toggle_converts_the_display_not_the_si_result():
     np.testing.assert_allclose(p.sources["deflection"].data["dynamic"], y_us * INCH * 1e3)
     np.testing.assert_allclose(p.sources["contact"].data["ys"][0], f_us * KIP / 1e3)
     # shown on the control's grid (1 km/h steps), not as 88.51392 (issue #20)
-    assert c["speed"].value == 89.0 == p.entries["speed"].value
-    assert p.entries["gross_weight"].value == 197.5     # 44.41 kips = 197.5455 kN, 0.5 kN steps
+    assert c["speed"].value == 89.0 == float(p.entries["speed"].value)
+    assert float(p.entries["gross_weight"].value) == 197.5     # 44.41 kips = 197.5455 kN, 0.5 kN steps
     assert c["speed"].description == "speed [km/h]"
     assert c["gross_weight"].description == "gross weight [kN]"
     assert p.figures["deflection"].xaxis.axis_label == "front axle position [m]"
@@ -431,16 +431,16 @@ def test_typed_value_out_of_range_is_reported_in_display_units_not_clamped():
     p = Wd.crossing_panel()
     before = p.state["speed"]
     box, slider = p.entries["speed"], p.controls["speed"]
-    assert box.value == pytest.approx(55.0)
-    box.value = 150.0                                   # mph, above the 80 mph maximum
+    assert float(box.value) == pytest.approx(55.0)
+    box.value = "150"                                   # mph, above the 80 mph maximum
     assert p.state["speed"] == before and slider.value == pytest.approx(55.0)
-    assert box.value == pytest.approx(55.0)             # the box shows what is in force
+    assert float(box.value) == pytest.approx(55.0)      # the box shows what is in force
     assert "150 mph" in p.message and "80 mph" in p.message and "not applied" in p.message
-    box.value = 60.0                                    # in range: applied
+    box.value = "60"                                    # in range: applied
     assert p.message is None and slider.value == pytest.approx(60.0)
     assert p.state["speed"] == pytest.approx(60 * MPH) and "60.0 mph" in p._div.text
     p.set_units("SI")
-    p.entries["span"].value = 5.0                       # m, below the 10 m minimum
+    p.entries["span"].value = "5"                       # m, below the 10 m minimum
     assert "5 m" in p.message and "10 m" in p.message
     p.widget
     p.set_units("US")                                   # the message spoke of metres
@@ -612,7 +612,12 @@ def test_busy_panel_dims_its_figures_and_an_emptied_box_clears_the_message():
     assert panel.message and "outside the range" in panel.message
     panel._on_entry("speed", None)
     assert panel.message is None
-    assert panel._entries["speed"].value == speed
+    panel._on_entry("speed", "150")
+    panel._entries["speed"].value = ""                  # emptied in the browser: text ""
+    assert panel.message is None
+    panel._entries["speed"].value = "fast"
+    assert "not a number" in panel.message
+    assert float(panel._entries["speed"].value) == speed
 
 
 def test_bridge_panel_gives_ei_in_the_panels_units():

@@ -24,6 +24,11 @@ LABEL_WIDTH = 200
 ENTRY_WIDTH = 90
 
 
+def _entry_text(value) -> str:
+    """A slider's value as its box shows it (``55``, ``0.0098``, ``15.3``)."""
+    return f"{float(value):g}"
+
+
 def _round_to_step(value: float, step: float) -> float:
     """``value`` on the control's grid of ``step``, written with the step's decimals."""
     if not step or not math.isfinite(value):
@@ -63,7 +68,11 @@ class PanelInputs:
                     # is typed in the box beside the slider and checked against the range
                     w = W.FloatSlider(continuous_update=False, style=style, layout=lay,
                                       readout=False)
-                    box = W.FloatText(layout=W.Layout(width=f"{ENTRY_WIDTH}px"))
+                    # a text box: the browser's FloatText puts the old number back in an
+                    # emptied box and tells the kernel nothing, so the old out-of-range
+                    # message stayed (issue #26, seen in Chromium); the kernel parses the text
+                    box = W.Text(layout=W.Layout(width=f"{ENTRY_WIDTH}px"),
+                                 continuous_update=False)
                     box.add_class("dlf-entry")
                     box.observe(lambda ch, key=key: self._on_entry(key, ch["new"]),
                                 names="value")
@@ -179,15 +188,23 @@ class PanelInputs:
         w = self._controls[key]
         lo, hi = w.min, w.max
         tol = 1e-9 * max(1.0, abs(lo), abs(hi))
+        if isinstance(value, str):                    # the box's text
+            text = value.strip().replace("\u2212", "-")
+            try:
+                value = float(text) if text else None
+            except ValueError:
+                unit = self._u(_SLIDERS[key][1])
+                unit = "" if unit in _PLAIN_UNITS else f" {unit}"
+                self.message = (f"{self._label(key)}: {text!r} is not a number; not applied, "
+                                f"still {w.value:g}{unit}")
+                self._set_entry(key, w.value)
+                self._show_status()
+                return
         if value is None:
             # an emptied box is no value: the old out-of-range message no longer applies, and
             # the box shows the value in force again (issue #26)
             self.message = None
-            self._syncing = True
-            try:
-                self._entries[key].value = w.value
-            finally:
-                self._syncing = False
+            self._set_entry(key, w.value)
             self._show_status()
             return
         if not (lo - tol <= value <= hi + tol):
@@ -195,11 +212,7 @@ class PanelInputs:
             unit = "" if unit in _PLAIN_UNITS else f" {unit}"
             self.message = (f"{self._label(key)}: {value:g}{unit} is outside the range "
                             f"{lo:g}{unit} to {hi:g}{unit}; not applied, still {w.value:g}{unit}")
-            self._syncing = True
-            try:
-                self._entries[key].value = w.value
-            finally:
-                self._syncing = False
+            self._set_entry(key, w.value)
             self._show_status()
             return
         self.message = None
@@ -207,6 +220,14 @@ class PanelInputs:
             self._show_status()
             return
         w.value = value            # fires _on_control
+
+    def _set_entry(self, key, value) -> None:
+        """Show ``value`` in the slider's box without acting on it."""
+        self._syncing = True
+        try:
+            self._entries[key].value = _entry_text(value)
+        finally:
+            self._syncing = False
 
     def _choice_allowed(self, key, value) -> bool:
         return True
@@ -236,7 +257,7 @@ class PanelInputs:
                     w.description = self._label(key)
                     box = self._entries.get(key)
                     if box is not None:
-                        box.value = value
+                        box.value = _entry_text(value)
                         box.tooltip = self._tooltip(key)
                 elif key in _CHOICES:
                     opts = [o for o in _CHOICES[key][1] if self._choice_allowed(key, o[1])]
@@ -260,10 +281,10 @@ class PanelInputs:
             return
         if key in _SLIDERS:
             box = self._entries.get(key)
-            if box is not None and box.value != value:
+            if box is not None and box.value != _entry_text(value):
                 self._syncing = True
                 try:
-                    box.value = value
+                    box.value = _entry_text(value)
                 finally:
                     self._syncing = False
             value = to_si(value, _SLIDERS[key][1], self._units)

@@ -102,7 +102,7 @@ def psd_data(gamma, psd) -> dict:
     return _positive_pairs(gamma, psd)
 
 
-def psd_figure(gamma, psd, target_gamma=None, target_psd=None, *, psd_unit: str = "m^3",
+def psd_figure(gamma, psd, target_gamma=None, target_psd=None, *, psd_unit: str = "m³",
                frequency_unit: str = "c/m", title: str = "Road profile PSD (Eq 17)",
                width: int = FIG_WIDTH, height: int = FIG_HEIGHT):
     """A PSD estimate (source ``"estimate"``) and its target (source ``"target"``), log-log.
@@ -130,7 +130,7 @@ def psd_figure(gamma, psd, target_gamma=None, target_psd=None, *, psd_unit: str 
         target_gamma, target_psd = [], []
     tgt = ColumnDataSource(psd_data(target_gamma, target_psd), name="target")
     fig.line("x", "psd", source=tgt, color=PALETTE[3], line_width=2.5, line_dash="dashed",
-             legend_label="target a γ^-n")
+             legend_label="target a·γ⁻ⁿ")
     spec = dict(kind="psd", x_label="spatial frequency", x_unit=frequency_unit, y_label="PSD",
                 y_unit=psd_unit, x_format="{0.000}", y_format="{0.00e}")
     _spec(fig, **spec)
