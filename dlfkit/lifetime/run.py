@@ -248,7 +248,15 @@ class _Reservoir:
 
 
 def _run_block(task) -> dict:
-    """One block's results (module docstring); a module-level function for process pools."""
+    """One block's results (module docstring); a module-level function for process pools.
+    Its large temporary arrays are kept off fresh page mappings in Dask's workers
+    (:func:`dlfkit._malloc.large_arrays`: twice as fast there)."""
+    from .._malloc import large_arrays
+    with large_arrays():
+        return _block(task)
+
+
+def _block(task) -> dict:
     import time
     clock = time.perf_counter()
     d0, d1 = task["days"]

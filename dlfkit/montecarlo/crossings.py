@@ -44,7 +44,15 @@ def _sample_profiles(part: pd.DataFrame, opt: SpectrumOptions, bridge: Bridge,
 
 
 def _run_batch(task: dict) -> dict:
-    """Run one batch of crossings; a top-level function of plain data, so it pickles."""
+    """Run one batch of crossings; a top-level function of plain data, so it pickles. Its
+    large temporary arrays are kept off fresh page mappings in Dask's workers
+    (:func:`dlfkit._malloc.large_arrays`)."""
+    from .._malloc import large_arrays
+    with large_arrays():
+        return _batch(task)
+
+
+def _batch(task: dict) -> dict:
     import time
     opt: SpectrumOptions = task["options"]
     bridge: Bridge = task["bridge"]
