@@ -60,3 +60,20 @@ def test_two_way_traffic_runs_with_dynamics(tmp_path, capsys):
     daily = pd.read_csv(out / "daily.csv")
     total = [c for c in daily.columns if c.startswith("total_")]
     assert len(daily) == 10 and total and daily[total].notna().all().all()
+
+
+def test_the_lifetime_bench_prints_the_year_on_both_executors(monkeypatch):
+    """dlfkit bench --lifetime's lines: the year on the machine's processes against the
+    target, the same on Dask, the Dask scaling to 75 years (the timings faked: never timed
+    in a test)."""
+    from dlfkit.app import bench_lifetime as B
+    fake = {"year_seconds": 50.0, "dask_year_seconds": 70.0, "days": 250, "trucks": 10,
+            "events": 9, "dynamic": 3, "workers": 2, "scaling": {1: 0.5, 2: 0.3}}
+    monkeypatch.setattr(B, "lifetime_times", lambda days, scaling_days: fake)
+    lines = []
+    B.run_lifetime_bench(250, 50, print_fn=lines.append)
+    text = "\n".join(lines)
+    assert "on 2 processes (dlfkit lifetime --workers 2): 50.0 s" in text
+    assert "target <= 60 s: met" in text
+    assert "the same on 2 Dask worker(s): 70.0 s" in text
+    assert "75 years 94 min" in text and "speed-up 2 against 1 worker(s): 1.67x" in text
