@@ -188,38 +188,34 @@ class PanelInputs:
         w = self._controls[key]
         lo, hi = w.min, w.max
         tol = 1e-9 * max(1.0, abs(lo), abs(hi))
+        unit = self._u(_SLIDERS[key][1])
+        unit = "" if unit in _PLAIN_UNITS else f" {unit}"
         if isinstance(value, str):                    # the box's text
             text = value.strip().replace("\u2212", "-")
             try:
                 value = float(text) if text else None
             except ValueError:
-                unit = self._u(_SLIDERS[key][1])
-                unit = "" if unit in _PLAIN_UNITS else f" {unit}"
-                self.message = (f"{self._label(key)}: {text!r} is not a number; not applied, "
-                                f"still {w.value:g}{unit}")
-                self._set_entry(key, w.value)
-                self._show_status()
-                return
+                return self._keep_entry(key, f"{self._label(key)}: {text!r} is not a number; "
+                                             f"not applied, still {w.value:g}{unit}")
         if value is None:
             # an emptied box is no value: the old out-of-range message no longer applies, and
             # the box shows the value in force again (issue #26)
-            self.message = None
-            self._set_entry(key, w.value)
-            self._show_status()
-            return
+            return self._keep_entry(key, None)
         if not (lo - tol <= value <= hi + tol):
-            unit = self._u(_SLIDERS[key][1])
-            unit = "" if unit in _PLAIN_UNITS else f" {unit}"
-            self.message = (f"{self._label(key)}: {value:g}{unit} is outside the range "
-                            f"{lo:g}{unit} to {hi:g}{unit}; not applied, still {w.value:g}{unit}")
-            self._set_entry(key, w.value)
-            self._show_status()
-            return
+            return self._keep_entry(
+                key, f"{self._label(key)}: {value:g}{unit} is outside the range {lo:g}{unit} to "
+                     f"{hi:g}{unit}; not applied, still {w.value:g}{unit}")
         self.message = None
         if w.value == value:
             self._show_status()
             return
         w.value = value            # fires _on_control
+
+    def _keep_entry(self, key, message) -> None:
+        """Apply nothing: show ``message`` (None: none) and the value in force in the box."""
+        self.message = message
+        self._set_entry(key, self._controls[key].value)
+        self._show_status()
 
     def _set_entry(self, key, value) -> None:
         """Show ``value`` in the slider's box without acting on it."""
