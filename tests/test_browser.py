@@ -145,9 +145,9 @@ def _tables_02(tables, checked):
 def _tables_03(tables, checked):
     import dlfkit
     from dlfkit.units import FT
-    t = _find(tables, "f1, Cantieni (Eq 22) [Hz]")
+    t = _find(tables, "f₁, Cantieni (Eq 22) [Hz]")
     for span_ft in t.index:
-        _check(t, span_ft, "f1, Cantieni (Eq 22) [Hz]",
+        _check(t, span_ft, "f₁, Cantieni (Eq 22) [Hz]",
                float(dlfkit.cantieni_frequency(float(span_ft) * FT)), checked)
     assert "100" in t.index
     modes = _find(tables, "frequency [Hz]", "modal mass [kip·s²/ft]")  # the default 100-ft bridge
@@ -177,7 +177,7 @@ def _tables_04(tables, checked):
 def _tables_05(tables, checked):
     import dlfkit
     from dlfkit.units import FT
-    f1, aashto = "f1, Cantieni (Eq 22) [Hz]", "AASHTO Eq 1: 1 + I"
+    f1, aashto = "f₁, Cantieni (Eq 22) [Hz]", "AASHTO Eq 1: 1 + I"
     t = _find(tables, f1, aashto)                             # the span study, a row per span
     assert len(t.index) >= 2, t.index
     for label in t.index:
