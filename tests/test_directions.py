@@ -154,3 +154,18 @@ def test_each_lanes_road_is_read_from_its_own_end():
     # and lane 1 read from the left would be another motion altogether
     wrong = dlfkit.simulate(a, b, 20.0, roads[1], dt=0.0005, approach_length=56.0)
     assert np.abs(qb - wrong.vehicle_displacement_all[0, :, 0]).max() > 0.1 * scale
+
+
+def test_a_users_own_modes_from_the_right_are_the_mirror_image():
+    """ModalBridge (tabulated modes of the paper's beam): a force from the right at 0.3 L is
+    one from the left at 0.7 L, to 1e-12."""
+    from dlfkit.bridges import ModalBridge
+    b = dlfkit.Bridge.paper_example()
+    L = b.length
+    m = ModalBridge.from_bridge(b, np.linspace(0, L, 401),
+                                responses=(Deflection(0.3 * L), Deflection(0.7 * L)))
+    f = MovingForce((100e3, 50e3), (4.0,))
+    back = dlfkit.simulate(f, m, 20.0, None, responses=(Deflection(0.3 * L),), direction=-1)
+    fwd = dlfkit.simulate(f, m, 20.0, None, responses=(Deflection(0.7 * L),))
+    np.testing.assert_allclose(back.response_dynamic_all, fwd.response_dynamic_all,
+                               atol=1e-12 * np.abs(fwd.response_dynamic_all).max())

@@ -129,6 +129,9 @@ def test_every_speed_gets_the_same_half_step():
     assert exact >= 0.995 * speeds.size                   # the rest: tables of their own
     assert opt.time_step(23.1) == opt.crossing(23.1)[1] == 0.025 / 23.1
     assert LifetimeOptions(dt=0.001).crossing(20.0) == (20.0, 0.001)
+    for bad in (0.0, -3.0, float("nan"), "fast"):
+        with pytest.raises((ValueError, TypeError), match="speed"):
+            opt.crossing(bad)
 
 
 def _blas_threads():

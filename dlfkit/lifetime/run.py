@@ -110,6 +110,7 @@ class LifetimeOptions:
         speed : float
             The convoy's speed [m/s].
         """
+        speed = V.positive("speed", speed, "m/s")
         if self.dt is not None:
             return float(speed), self.dt
         dt = self.dynamic_step / speed
