@@ -13,7 +13,6 @@ and the block size, and memory is bounded by one block whatever the number of ye
 from __future__ import annotations
 
 import contextlib
-import os
 import zlib
 from concurrent.futures import Executor
 
@@ -531,7 +530,8 @@ def lifetime_load_effects(traffic, bridge, responses, dynamic="governing", seed=
         reservoir.add(res)
         results[b] = res
     todo = [b for b in blocks if b not in results]
-    bar = _progress(n_days, progress)
+    from ..montecarlo.spectrum import _progress
+    bar = _progress(n_days, progress, unit="day", desc="lifetime")
     if bar is not None and results:
         bar.update(sum(b - a for a, b in results))
 
@@ -607,15 +607,6 @@ def process_pool(workers: int):
     from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         yield pool
-
-
-def _progress(total, enabled):
-    if enabled is None:
-        enabled = "PYTEST_CURRENT_TEST" not in os.environ and total > 1
-    if not enabled:
-        return None
-    from tqdm.auto import tqdm
-    return tqdm(total=total, unit="day", desc="lifetime")
 
 
 def _execute(tasks, executor, finished):

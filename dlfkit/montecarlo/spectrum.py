@@ -46,13 +46,14 @@ MAX_STEPS_PER_CROSSING = 2_000_000
 MAX_BATCH_SAMPLES = 50_000_000
 
 
-def _progress(total, enabled):
+def _progress(total, enabled, unit="crossing", desc="DLF spectrum"):
+    """A progress bar of ``total`` ``unit``s, or None (off, in tests, or one step only)."""
     if enabled is None:
         enabled = "PYTEST_CURRENT_TEST" not in os.environ and total > 1
     if not enabled:
         return None
     from tqdm.auto import tqdm     # notebook-aware; comes with papermill
-    return tqdm(total=total, unit="crossing", desc="DLF spectrum")
+    return tqdm(total=total, unit=unit, desc=desc)
 
 
 _OUTPUT_COLUMNS = ("max_dynamic_m", "max_static_m", "dlf", "lift_off")
